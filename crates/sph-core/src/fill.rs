@@ -1,0 +1,95 @@
+//! Filling fluid volumes with particles: a simple-cubic lattice at spacing Δx, optionally
+//! jittered.
+
+use crate::rng;
+use crate::scene::{FluidSpec, Shape};
+use glam::Vec3;
+
+/// Appends the particle positions of one fluid volume to `out`.
+pub fn fill_fluid(fluid: &FluidSpec, dx: f32, seed: u64, out: &mut Vec<Vec3>) {
+    let first = out.len();
+    match &fluid.shape {
+        Shape::Box { min, max } => {
+            let (lo, hi) = (Vec3::from(*min), Vec3::from(*max));
+            let counts = ((hi - lo) / dx).round().as_ivec3().max(glam::IVec3::ONE);
+            // Centre the lattice in the box, so a box that is not a multiple of Δx keeps
+            // equal margins.
+            let start = lo + 0.5 * ((hi - lo) - counts.as_vec3() * dx) + Vec3::splat(0.5 * dx);
+            for k in 0..counts.z {
+                for j in 0..counts.y {
+                    for i in 0..counts.x {
+                        out.push(start + glam::IVec3::new(i, j, k).as_vec3() * dx);
+                    }
+                }
+            }
+        }
+        Shape::Sphere { centre, radius } => {
+            let c = Vec3::from(*centre);
+            let reach = (radius / dx).ceil() as i32;
+            for k in -reach..=reach {
+                for j in -reach..=reach {
+                    for i in -reach..=reach {
+                        let p = c + glam::IVec3::new(i, j, k).as_vec3() * dx;
+                        if (p - c).length() < *radius {
+                            out.push(p);
+                        }
+                    }
+                }
+            }
+        }
+        Shape::Plane { .. } => unreachable!("validation rejects plane fluids"),
+    }
+    if fluid.jitter > 0.0 {
+        let mut state = seed;
+        for p in &mut out[first..] {
+            let r = Vec3::new(
+                rng::unit(&mut state),
+                rng::unit(&mut state),
+                rng::unit(&mut state),
+            );
+            *p += (r - 0.5) * (2.0 * fluid.jitter * dx);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_and_sphere_counts() {
+        let mut pts = Vec::new();
+        let fluid = |shape| FluidSpec {
+            phase: "w".into(),
+            shape,
+            jitter: 0.0,
+            velocity: [0.0; 3],
+        };
+        fill_fluid(
+            &fluid(Shape::Box {
+                min: [0.0; 3],
+                max: [1.45, 2.9, 1.45],
+            }),
+            0.05,
+            1,
+            &mut pts,
+        );
+        assert_eq!(pts.len(), 29 * 58 * 29);
+        pts.clear();
+        fill_fluid(
+            &fluid(Shape::Sphere {
+                centre: [0.0; 3],
+                radius: 10.0,
+            }),
+            1.0,
+            1,
+            &mut pts,
+        );
+        let ideal = 4.0 / 3.0 * std::f32::consts::PI * 1000.0;
+        println!(
+            "lattice sphere R = 10Δx: {} particles, volume/Δx³ = {ideal:.0}",
+            pts.len()
+        );
+        assert!((pts.len() as f32 / ideal - 1.0).abs() < 0.02);
+    }
+}

@@ -1,0 +1,143 @@
+//! Uniform neighbour grid: cells of the largest interaction radius, a counting sort of
+//! particles by cell, and a 27-cell scan done as 9 rows of 3 x-adjacent cells (contiguous in
+//! the sorted order).
+//!
+//! Particles outside the grid are clamped into its border cells. Clamping moves coordinates
+//! by at most the amount they lie outside, so two particles within one cell size of each other
+//! still land in adjacent cells and no neighbour is lost.
+
+use glam::{IVec3, Vec3};
+use rayon::prelude::*;
+
+/// Largest number of cells a grid may have; larger domains get larger cells.
+pub const MAX_CELLS: usize = 1 << 24;
+
+/// Geometry of the grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UniformGrid {
+    origin: Vec3,
+    inv_cell: f32,
+    cell_size: f32,
+    dims: IVec3,
+}
+
+impl UniformGrid {
+    /// A grid over [lo, hi] with cells of at least `cell_size`.
+    pub fn new(lo: Vec3, hi: Vec3, cell_size: f32) -> Self {
+        let extent = (hi - lo).max(Vec3::splat(cell_size));
+        let mut size = cell_size;
+        let dims_for = |s: f32| (extent / s).ceil().as_ivec3().max(IVec3::ONE);
+        let mut dims = dims_for(size);
+        while (dims.x as usize) * (dims.y as usize) * (dims.z as usize) > MAX_CELLS {
+            size *= 1.25;
+            dims = dims_for(size);
+        }
+        Self {
+            origin: lo,
+            inv_cell: 1.0 / size,
+            cell_size: size,
+            dims,
+        }
+    }
+
+    /// Cell edge length (≥ the requested radius).
+    pub fn cell_size(&self) -> f32 {
+        self.cell_size
+    }
+
+    /// Cells along x, y, z.
+    pub fn dims(&self) -> IVec3 {
+        self.dims
+    }
+
+    /// Total number of cells.
+    pub fn cell_count(&self) -> usize {
+        (self.dims.x * self.dims.y * self.dims.z) as usize
+    }
+
+    /// Integer cell coordinates of a point, clamped into the grid (NaN goes to cell 0).
+    #[inline]
+    pub fn coords(&self, p: Vec3) -> IVec3 {
+        let c = ((p - self.origin) * self.inv_cell).floor();
+        // `as` saturates and maps NaN to 0, so any input gives a valid cell.
+        IVec3::new(c.x as i32, c.y as i32, c.z as i32).clamp(IVec3::ZERO, self.dims - IVec3::ONE)
+    }
+
+    /// Linear cell index (x fastest, so x-neighbours are adjacent).
+    #[inline]
+    pub fn linear(&self, c: IVec3) -> usize {
+        (c.x + self.dims.x * (c.y + self.dims.y * c.z)) as usize
+    }
+}
+
+/// Result of sorting one set of particles by cell.
+#[derive(Clone, Debug, Default)]
+pub struct CellSort {
+    /// cell_start[c]..cell_start[c + 1] is the range of sorted particles in cell c.
+    pub cell_start: Vec<u32>,
+    /// order[k] = the unsorted index that goes to position k.
+    pub order: Vec<u32>,
+    cell_of: Vec<u32>,
+}
+
+impl CellSort {
+    /// Counting sort of `positions` by cell. Stable, so the result is deterministic. After
+    /// this call, permute the particle arrays by [`CellSort::order`]; `cell_start` then
+    /// describes the permuted arrays.
+    pub fn sort(&mut self, grid: &UniformGrid, positions: &[Vec3]) {
+        let n_cells = grid.cell_count();
+        self.cell_of.clear();
+        self.cell_of.par_extend(
+            positions
+                .par_iter()
+                .map(|&p| grid.linear(grid.coords(p)) as u32),
+        );
+        self.cell_start.clear();
+        self.cell_start.resize(n_cells + 1, 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..n_cells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.order.clear();
+        self.order.resize(positions.len(), 0);
+        // Scatter with a running cursor per cell: cell_start[c] is advanced and restored after.
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut self.cell_start[c as usize];
+            self.order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        for c in (1..=n_cells).rev() {
+            self.cell_start[c] = self.cell_start[c - 1];
+        }
+        self.cell_start[0] = 0;
+    }
+
+    /// Calls `f(j)` for every sorted particle j in the 27 cells around `p` (a superset of the
+    /// particles within one cell size; callers test the distance).
+    #[inline]
+    pub fn for_each_candidate(&self, grid: &UniformGrid, p: Vec3, mut f: impl FnMut(usize)) {
+        let c = grid.coords(p);
+        let dims = grid.dims();
+        let x0 = (c.x - 1).max(0);
+        let x1 = (c.x + 1).min(dims.x - 1);
+        for z in (c.z - 1).max(0)..=(c.z + 1).min(dims.z - 1) {
+            for y in (c.y - 1).max(0)..=(c.y + 1).min(dims.y - 1) {
+                let start = self.cell_start[grid.linear(IVec3::new(x0, y, z))] as usize;
+                let end = self.cell_start[grid.linear(IVec3::new(x1, y, z)) + 1] as usize;
+                for j in start..end {
+                    f(j);
+                }
+            }
+        }
+    }
+}
+
+/// Brute-force reference: indices j ≠ i with |x_i − x_j| < radius, ascending.
+pub fn brute_force_neighbours(positions: &[Vec3], i: usize, radius: f32) -> Vec<usize> {
+    let r2 = radius * radius;
+    (0..positions.len())
+        .filter(|&j| j != i && (positions[i] - positions[j]).length_squared() < r2)
+        .collect()
+}

@@ -1,0 +1,29 @@
+//! # sph-core
+//!
+//! The engine of sphrs: an SPH fluid simulator after Yang et al., *Versatile Interactions at
+//! Interfaces for SPH-Based Simulations* (SCA 2016), on a PCISPH solver.
+//!
+//! Modules follow the method: [`kernels`], [`grid`] and [`neighbours`] (neighbour search),
+//! [`solver`] (PCISPH), [`forces`] (non-pressure forces), [`boundary`] (solid sampling and
+//! Akinci 2012 volumes), [`fill`] (fluid volumes), [`scene`] (the serde model and its
+//! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), and [`simulation`], which
+//! runs Algorithm 1.
+
+pub mod boundary;
+pub mod error;
+pub mod fill;
+pub mod forces;
+pub mod grid;
+pub mod io;
+pub mod kernels;
+pub mod neighbours;
+pub mod particles;
+pub mod phase;
+pub mod rng;
+pub mod scene;
+pub mod simulation;
+pub mod solver;
+
+pub use error::{SceneError, SimulationError};
+pub use scene::Scene;
+pub use simulation::{FrameStats, Simulation, SimulationInfo, StepStats};

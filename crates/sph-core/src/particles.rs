@@ -1,0 +1,108 @@
+//! Particle state as structure of arrays (SPEC §4).
+//!
+//! Fluid and boundary particles form one id space: fluid particles take ids 0..n_fluid and
+//! boundary particles the ids after them. The neighbour grid reorders each block for memory
+//! locality, so array position ≠ id; exports and user-facing arrays are put back in id order.
+
+use glam::Vec3;
+
+/// Moving (fluid) particles. Capacity is fixed at scene load.
+#[derive(Clone, Debug, Default)]
+pub struct FluidParticles {
+    /// Position x (m).
+    pub position: Vec<Vec3>,
+    /// Velocity v (m/s).
+    pub velocity: Vec<Vec3>,
+    /// Stable id.
+    pub id: Vec<u32>,
+    /// Index into the phase table.
+    pub phase: Vec<u16>,
+    /// Density ρ (kg/m³) predicted in the last PCISPH iteration of the last step.
+    pub density: Vec<f32>,
+    /// Pressure p (Pa) at the end of the last step.
+    pub pressure: Vec<f32>,
+}
+
+impl FluidParticles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Appends one particle at rest density and zero pressure.
+    pub fn push(&mut self, x: Vec3, v: Vec3, id: u32, phase: u16, rest_density: f32) {
+        self.position.push(x);
+        self.velocity.push(v);
+        self.id.push(id);
+        self.phase.push(phase);
+        self.density.push(rest_density);
+        self.pressure.push(0.0);
+    }
+
+    /// Puts every array in the order `order` (new index k holds old index order[k]), using
+    /// the preallocated `scratch` buffers.
+    pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch) {
+        permute_into(&mut self.position, order, &mut scratch.vec3);
+        permute_into(&mut self.velocity, order, &mut scratch.vec3);
+        permute_into(&mut self.id, order, &mut scratch.u32);
+        permute_into(&mut self.phase, order, &mut scratch.u16);
+        permute_into(&mut self.density, order, &mut scratch.f32);
+        permute_into(&mut self.pressure, order, &mut scratch.f32);
+    }
+}
+
+/// Static boundary particles (Akinci et al. 2012).
+#[derive(Clone, Debug, Default)]
+pub struct BoundaryParticles {
+    /// Position (m).
+    pub position: Vec<Vec3>,
+    /// Volume ψ_b/ρ0 = 1/Σ_k W_bk over boundary neighbours (m³).
+    pub volume: Vec<f32>,
+    /// Stable id.
+    pub id: Vec<u32>,
+    /// Index into the phase table (a solid phase).
+    pub phase: Vec<u16>,
+}
+
+impl BoundaryParticles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Puts every array in the order `order`.
+    pub fn permute(&mut self, order: &[u32], scratch: &mut PermuteScratch) {
+        permute_into(&mut self.position, order, &mut scratch.vec3);
+        permute_into(&mut self.volume, order, &mut scratch.f32);
+        permute_into(&mut self.id, order, &mut scratch.u32);
+        permute_into(&mut self.phase, order, &mut scratch.u16);
+    }
+}
+
+/// Reusable buffers for reordering, so a step allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct PermuteScratch {
+    vec3: Vec<Vec3>,
+    f32: Vec<f32>,
+    u32: Vec<u32>,
+    u16: Vec<u16>,
+}
+
+fn permute_into<T: Copy + Send + Sync>(data: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+    use rayon::prelude::*;
+    debug_assert_eq!(data.len(), order.len());
+    scratch.clear();
+    scratch.reserve(order.len());
+    scratch.par_extend(order.par_iter().map(|&o| data[o as usize]));
+    std::mem::swap(data, scratch);
+}

@@ -1,0 +1,352 @@
+//! Reading scenes: TOML or JSON text → generic document → `--set` overrides → typed [`Scene`]
+//! → validation. Errors carry the file, the line (located through the TOML parser's spans)
+//! and the key path.
+
+use super::{Scene, validate};
+use crate::error::{Problem, SceneError};
+use serde_json::Value;
+use std::path::Path;
+use std::str::FromStr;
+
+/// Source language of a scene text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SourceFormat {
+    /// TOML (the shipped scenes; comments welcome).
+    Toml,
+    /// JSON (same schema; what Python dicts turn into).
+    Json,
+}
+
+/// Scene text and where it came from.
+#[derive(Clone, Debug)]
+pub struct SceneSource {
+    /// File path or a description such as `<dict>`.
+    pub origin: String,
+    /// TOML or JSON.
+    pub format: SourceFormat,
+    /// The text.
+    pub text: String,
+}
+
+impl SceneSource {
+    /// Reads a `.toml` or `.json` file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, SceneError> {
+        let path = path.as_ref();
+        let origin = path.display().to_string();
+        let format = match path.extension().and_then(|e| e.to_str()) {
+            Some("toml") => SourceFormat::Toml,
+            Some("json") => SourceFormat::Json,
+            _ => {
+                return Err(SceneError::single(
+                    origin,
+                    "",
+                    None,
+                    "unknown scene file extension: expected .toml or .json",
+                ));
+            }
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            SceneError::single(
+                origin.clone(),
+                "",
+                None,
+                format!("cannot read the file: {e}"),
+            )
+        })?;
+        Ok(Self {
+            origin,
+            format,
+            text,
+        })
+    }
+
+    /// Scene text held in memory.
+    pub fn from_text(
+        origin: impl Into<String>,
+        format: SourceFormat,
+        text: impl Into<String>,
+    ) -> Self {
+        Self {
+            origin: origin.into(),
+            format,
+            text: text.into(),
+        }
+    }
+
+    /// Parses, applies overrides, deserializes and validates. Returns the scene and the
+    /// validation warnings.
+    pub fn load(
+        &self,
+        overrides: &[Override],
+    ) -> Result<(Scene, Vec<validate::Warning>), SceneError> {
+        let mut doc = self.parse_document()?;
+        for o in overrides {
+            o.apply(&mut doc)?;
+        }
+        let locate = |path: &[Segment]| self.locate(path);
+        let mut scene = deserialize(doc, &self.origin, &locate)?;
+        if scene.name.is_none() {
+            scene.name = Path::new(&self.origin)
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .map(str::to_owned);
+        }
+        let warnings = validate::validate(&scene).map_err(|issues| SceneError {
+            origin: self.origin.clone(),
+            problems: issues
+                .into_iter()
+                .map(|i| Problem {
+                    line: self.locate(&i.path),
+                    key: display_path(&i.path),
+                    message: i.message,
+                })
+                .collect(),
+        })?;
+        Ok((scene, warnings))
+    }
+
+    fn parse_document(&self) -> Result<Value, SceneError> {
+        match self.format {
+            SourceFormat::Toml => toml::from_str::<Value>(&self.text).map_err(|e| {
+                let line = e.span().map(|s| line_of(&self.text, s.start));
+                SceneError::single(
+                    &self.origin,
+                    "",
+                    line,
+                    format!("not valid TOML: {}", e.message().trim()),
+                )
+            }),
+            SourceFormat::Json => serde_json::from_str::<Value>(&self.text).map_err(|e| {
+                SceneError::single(
+                    &self.origin,
+                    "",
+                    Some(e.line()),
+                    format!("not valid JSON: {e}"),
+                )
+            }),
+        }
+    }
+
+    /// The line of the deepest key of `path` present in the text (TOML only: the parser keeps
+    /// spans; JSON errors name the key path).
+    fn locate(&self, path: &[Segment]) -> Option<usize> {
+        if self.format != SourceFormat::Toml {
+            return None;
+        }
+        use toml::de::{DeTable, DeValue};
+        let root = DeTable::parse(&self.text).ok()?;
+        let mut table: &DeTable = root.get_ref();
+        let mut value: Option<&DeValue> = None;
+        let mut best = None;
+        for seg in path {
+            match (seg, value) {
+                (Segment::Key(k), None) => {
+                    let (key, v) = table.get_key_value(k.as_str())?;
+                    best = Some(key.span().start);
+                    value = Some(v.get_ref());
+                }
+                (Segment::Key(k), Some(DeValue::Table(t))) => {
+                    table = t;
+                    let (key, v) = table.get_key_value(k.as_str())?;
+                    best = Some(key.span().start);
+                    value = Some(v.get_ref());
+                }
+                (Segment::Index(i), Some(DeValue::Array(a))) => {
+                    let item = a.get(*i)?;
+                    best = Some(item.span().start);
+                    value = Some(item.get_ref());
+                }
+                _ => break,
+            }
+            if let Some(DeValue::Table(t)) = value {
+                table = t;
+            }
+        }
+        best.map(|offset| line_of(&self.text, offset))
+    }
+}
+
+/// Deserializes a generic document into a [`Scene`] without validating it (used for
+/// in-memory scenes, e.g. Python dicts, whose validation follows).
+pub fn scene_from_value(doc: Value, origin: &str) -> Result<Scene, SceneError> {
+    deserialize(doc, origin, &|_| None)
+}
+
+fn deserialize(
+    doc: Value,
+    origin: &str,
+    locate: &dyn Fn(&[Segment]) -> Option<usize>,
+) -> Result<Scene, SceneError> {
+    serde_path_to_error::deserialize::<_, Scene>(doc).map_err(|e| {
+        let mut path: Vec<Segment> = e
+            .path()
+            .iter()
+            .filter_map(|s| match s {
+                serde_path_to_error::Segment::Map { key } => Some(Segment::Key(key.clone())),
+                serde_path_to_error::Segment::Seq { index } => Some(Segment::Index(*index)),
+                _ => None,
+            })
+            .collect();
+        let message = e.inner().to_string();
+        // For an unknown key serde reports the enclosing table; point at the key itself.
+        if let Some(rest) = message.strip_prefix("unknown field `") {
+            if let Some(end) = rest.find('`') {
+                path.push(Segment::Key(rest[..end].to_owned()));
+            }
+        }
+        let message = if message.starts_with("unknown field") {
+            format!("{message} (unknown keys are errors; check the spelling against docs/scene-format.md)")
+        } else {
+            message
+        };
+        SceneError { origin: origin.to_owned(), problems: vec![Problem { line: locate(&path), key: display_path(&path), message }] }
+    })
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())]
+        .bytes()
+        .filter(|&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// One step of a key path.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Segment {
+    /// A table key.
+    Key(String),
+    /// An array index.
+    Index(usize),
+}
+
+/// Formats a path as `phase[1].name`; the scene's array sections use their file names
+/// (`phase`, `fluid`, `solid`).
+pub fn display_path(path: &[Segment]) -> String {
+    let mut s = String::new();
+    for seg in path {
+        match seg {
+            Segment::Key(k) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(k);
+            }
+            Segment::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+/// A `key.path=value` override, as `sphrs run --set` takes it. The value is read as a TOML
+/// value (`0.02`, `[0, -9.81, 0]`, `"water"`, `true`); anything that is not valid TOML is
+/// taken as a string, so `--set simulation.kernel=cubic` works.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// Where the value goes.
+    pub path: Vec<Segment>,
+    /// The new value.
+    pub value: Value,
+    /// The override as written, for error messages.
+    pub raw: String,
+}
+
+impl FromStr for Override {
+    type Err = String;
+    fn from_str(raw: &str) -> Result<Self, String> {
+        let (key, value) = raw.split_once('=').ok_or_else(|| {
+            format!("`{raw}`: expected key.path=value, e.g. simulation.particle_spacing=0.02")
+        })?;
+        let mut path = Vec::new();
+        for part in key.trim().split('.') {
+            let (name, indices) = match part.find('[') {
+                Some(p) => (&part[..p], &part[p..]),
+                None => (part, ""),
+            };
+            if let Ok(i) = name.parse::<usize>() {
+                path.push(Segment::Index(i));
+            } else if name.is_empty() {
+                return Err(format!("`{raw}`: empty key in `{key}`"));
+            } else {
+                path.push(Segment::Key(name.to_owned()));
+            }
+            for idx in indices.split('[').skip(1) {
+                let i = idx
+                    .strip_suffix(']')
+                    .and_then(|n| n.parse::<usize>().ok())
+                    .ok_or_else(|| {
+                        format!("`{raw}`: bad index `[{idx}` in `{key}`: expected e.g. phase[0]")
+                    })?;
+                path.push(Segment::Index(i));
+            }
+        }
+        let text = value.trim();
+        let value = toml::from_str::<toml::Table>(&format!("v = {text}"))
+            .ok()
+            .and_then(|t| t.get("v").cloned())
+            .and_then(|v| serde_json::to_value(v).ok())
+            .unwrap_or_else(|| Value::String(text.to_owned()));
+        Ok(Self {
+            path,
+            value,
+            raw: raw.to_owned(),
+        })
+    }
+}
+
+impl Override {
+    /// Writes the value into a generic document, creating missing tables.
+    pub fn apply(&self, doc: &mut Value) -> Result<(), SceneError> {
+        let err = |msg: String| {
+            SceneError::single(
+                format!("--set {}", self.raw),
+                display_path(&self.path),
+                None,
+                msg,
+            )
+        };
+        // Scene arrays are spelled `phase`, `fluid`, `solid` both in files and here.
+        let mut node = doc;
+        for (depth, seg) in self.path.iter().enumerate() {
+            let last = depth + 1 == self.path.len();
+            node = match seg {
+                Segment::Key(k) => {
+                    if !node.is_object() {
+                        return Err(err(format!(
+                            "`{}` is not a table",
+                            display_path(&self.path[..depth])
+                        )));
+                    }
+                    let map = node.as_object_mut().expect("checked object");
+                    if last {
+                        map.insert(k.clone(), self.value.clone());
+                        return Ok(());
+                    }
+                    map.entry(k.clone())
+                        .or_insert_with(|| Value::Object(Default::default()))
+                }
+                Segment::Index(i) => {
+                    let Some(items) = node.as_array_mut() else {
+                        return Err(err(format!(
+                            "`{}` is not an array",
+                            display_path(&self.path[..depth])
+                        )));
+                    };
+                    let len = items.len();
+                    let Some(item) = items.get_mut(*i) else {
+                        return Err(err(format!(
+                            "index {i} is out of range: `{}` has {len} entries",
+                            display_path(&self.path[..depth])
+                        )));
+                    };
+                    if last {
+                        *item = self.value.clone();
+                        return Ok(());
+                    }
+                    item
+                }
+            };
+        }
+        Err(err("empty key".into()))
+    }
+}

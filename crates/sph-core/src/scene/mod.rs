@@ -1,0 +1,314 @@
+//! The scene model (SPEC §3): one serde model read from TOML or JSON.
+//!
+//! [`load`] turns text into a [`Scene`] (with `--set` style overrides and errors that name the
+//! file, line and key); [`validate`] checks everything a run depends on before it starts.
+
+pub mod load;
+pub mod validate;
+
+use serde::{Deserialize, Serialize};
+
+pub use load::{Override, SceneSource};
+pub use validate::Warning;
+
+/// The only format string this version reads.
+pub const FORMAT: &str = "sphrs-scene/1";
+
+/// A whole scene file.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Must be [`FORMAT`].
+    pub format: String,
+    /// A name for the scene (default: the file stem).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Resolution, time stepping and solver settings.
+    pub simulation: SimulationSettings,
+    /// Materials; particles refer to them by name.
+    #[serde(default, rename = "phase")]
+    pub phases: Vec<PhaseSpec>,
+    /// Fluid volumes filled with particles at the start.
+    #[serde(default, rename = "fluid")]
+    pub fluids: Vec<FluidSpec>,
+    /// Solids sampled into boundary particles.
+    #[serde(default, rename = "solid")]
+    pub solids: Vec<SolidSpec>,
+    /// What a run writes.
+    #[serde(default)]
+    pub output: OutputSettings,
+}
+
+/// `[simulation]`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSettings {
+    /// Rest particle spacing Δx in m.
+    pub particle_spacing: f32,
+    /// Support radius over spacing, h/Δx.
+    #[serde(default = "default_support_ratio")]
+    pub support_ratio: f32,
+    /// Kernels for density and pressure gradient.
+    #[serde(default)]
+    pub kernel: KernelChoice,
+    /// Gravity in m/s².
+    #[serde(default = "default_gravity")]
+    pub gravity: [f32; 3],
+    /// Frames per simulated second.
+    #[serde(default = "default_fps")]
+    pub fps: f32,
+    /// Steps per frame (fixed step), or the minimum steps per frame (adaptive step).
+    #[serde(default = "default_substeps")]
+    pub substeps: u32,
+    /// Fixed Δt = 1/(fps·substeps), or adaptive by the CFL condition.
+    #[serde(default)]
+    pub time_step: TimeStepMode,
+    /// λ in Δt ≤ λ·Δx/v_max: the bound checked at load and used by the adaptive step.
+    #[serde(default = "default_cfl")]
+    pub cfl_number: f32,
+    /// Simulated time of a run in s.
+    #[serde(default = "default_duration")]
+    pub duration: f32,
+    /// A particle faster than this (m/s) stops the run with an error. Default: h/Δt,
+    /// i.e. a particle crossing a whole support radius in one step.
+    #[serde(default)]
+    pub max_speed: Option<f32>,
+    /// XSPH velocity smoothing ε (0 = off).
+    #[serde(default)]
+    pub xsph: f32,
+    /// Seed for jittered placements.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// PCISPH settings.
+    #[serde(default)]
+    pub solver: SolverSettings,
+}
+
+/// `[simulation.solver]`: the PCISPH loop of SPEC §5.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSettings {
+    /// Stop iterating when the largest compression (ρ* − ρ0)/ρ0 over fluid particles is below this.
+    #[serde(default = "default_max_density_error")]
+    pub max_density_error: f32,
+    /// Iterations always done.
+    #[serde(default = "default_min_iterations")]
+    pub min_iterations: u32,
+    /// Iterations never exceeded.
+    #[serde(default = "default_max_iterations")]
+    pub max_iterations: u32,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            max_density_error: default_max_density_error(),
+            min_iterations: default_min_iterations(),
+            max_iterations: default_max_iterations(),
+        }
+    }
+}
+
+/// Kernel pair used by the solver.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelChoice {
+    /// Poly6 density, Spiky gradient (the paper, Müller 2003).
+    #[default]
+    Poly6Spiky,
+    /// Cubic spline for both (SPlisHSPlasH's default).
+    Cubic,
+}
+
+/// How Δt is chosen.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum TimeStepMode {
+    /// Δt = 1/(fps·substeps).
+    #[default]
+    Fixed,
+    /// Δt = min(frame/substeps, cfl_number·Δx/v_max), landing exactly on frame times.
+    Adaptive,
+}
+
+/// `[[phase]]`: a material.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseSpec {
+    /// Name that fluids and solids refer to.
+    pub name: String,
+    /// Fluid or solid.
+    pub kind: PhaseKind,
+    /// ρ0 in kg/m³.
+    #[serde(default = "default_rest_density")]
+    pub rest_density: f32,
+    /// Kinematic viscosity ν in m²/s; for a solid, the friction its wall exerts on fluid.
+    #[serde(default)]
+    pub viscosity: f32,
+    /// Preview colour, linear RGB in [0, 1].
+    #[serde(default = "default_color")]
+    pub color: [f32; 3],
+}
+
+/// What a phase is.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseKind {
+    /// Moves and is solved for.
+    Fluid,
+    /// Sampled into static boundary particles.
+    Solid,
+}
+
+/// A geometric shape; which shapes a fluid or a solid accepts is checked by validation.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Shape {
+    /// Axis-aligned box.
+    Box {
+        /// Lower corner (m).
+        min: [f32; 3],
+        /// Upper corner (m).
+        max: [f32; 3],
+    },
+    /// Sphere.
+    Sphere {
+        /// Centre (m).
+        centre: [f32; 3],
+        /// Radius (m).
+        radius: f32,
+    },
+    /// A finite rectangular piece of a plane (solids only).
+    Plane {
+        /// A point on the plane, the centre of the sampled rectangle (m).
+        point: [f32; 3],
+        /// Normal, pointing to the fluid side.
+        normal: [f32; 3],
+        /// Side lengths of the sampled rectangle (m).
+        size: [f32; 2],
+    },
+}
+
+impl Shape {
+    /// The name used in scene files.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Shape::Box { .. } => "box",
+            Shape::Sphere { .. } => "sphere",
+            Shape::Plane { .. } => "plane",
+        }
+    }
+}
+
+/// `[[fluid]]`: a volume of one fluid phase.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    /// Phase name (a fluid phase).
+    pub phase: String,
+    /// Box or sphere.
+    pub shape: Shape,
+    /// Random displacement of each lattice point, as a fraction of Δx (0 = perfect lattice).
+    #[serde(default)]
+    pub jitter: f32,
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity: [f32; 3],
+}
+
+/// `[[solid]]`: a static solid sampled into boundary particles.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SolidSpec {
+    /// Phase name (a solid phase).
+    pub phase: String,
+    /// Plane, box or sphere.
+    pub shape: Shape,
+    /// For boxes and spheres: true = a container (fluid inside), false = an obstacle.
+    #[serde(default)]
+    pub inside: bool,
+    /// Number of particle layers, growing away from the fluid side.
+    #[serde(default = "default_layers")]
+    pub layers: u32,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSettings {
+    /// Output directory (default `out/<scene name>`); `sphrs run --out` overrides it.
+    #[serde(default)]
+    pub directory: Option<String>,
+    /// Frame formats written: "ply" and/or "vtk".
+    #[serde(default = "default_formats")]
+    pub formats: Vec<FrameFormat>,
+    /// Write boundary particles into the frames too (kind = 1).
+    #[serde(default = "default_true")]
+    pub include_boundary: bool,
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        Self {
+            directory: None,
+            formats: default_formats(),
+            include_boundary: true,
+        }
+    }
+}
+
+/// A frame file format.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FrameFormat {
+    /// Binary little-endian PLY (Blender, Houdini, MeshLab).
+    Ply,
+    /// VTK XML PolyData `.vtp` plus a `.pvd` series (ParaView).
+    Vtk,
+}
+
+fn default_support_ratio() -> f32 {
+    2.0
+}
+fn default_gravity() -> [f32; 3] {
+    [0.0, -9.81, 0.0]
+}
+fn default_fps() -> f32 {
+    50.0
+}
+fn default_substeps() -> u32 {
+    10
+}
+fn default_cfl() -> f32 {
+    0.4
+}
+fn default_duration() -> f32 {
+    2.0
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_max_density_error() -> f32 {
+    0.01
+}
+fn default_min_iterations() -> u32 {
+    3
+}
+fn default_max_iterations() -> u32 {
+    50
+}
+fn default_rest_density() -> f32 {
+    1000.0
+}
+fn default_color() -> [f32; 3] {
+    [0.3, 0.5, 0.9]
+}
+fn default_layers() -> u32 {
+    1
+}
+fn default_formats() -> Vec<FrameFormat> {
+    vec![FrameFormat::Ply, FrameFormat::Vtk]
+}
+fn default_true() -> bool {
+    true
+}

@@ -1,0 +1,427 @@
+//! Validation of a deserialized scene: everything a run relies on is checked before it starts,
+//! and every problem names its key and what would be valid.
+
+use super::load::Segment;
+use super::{FORMAT, PhaseKind, Scene, Shape, TimeStepMode};
+use std::collections::HashMap;
+
+/// A problem found by validation, before it is given a line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Issue {
+    /// Key path of the offending value.
+    pub path: Vec<Segment>,
+    /// What is wrong and what would be valid.
+    pub message: String,
+}
+
+/// Something legal but probably unintended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Warning(pub String);
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// The most particles a scene may create (fluid and boundary), so that a typo in the spacing
+/// fails at load instead of exhausting memory.
+pub const MAX_PARTICLES: f64 = 5.0e7;
+
+fn key(k: &str) -> Segment {
+    Segment::Key(k.to_owned())
+}
+
+/// The time-step figures a scene implies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeStepBounds {
+    /// Δt of a fixed step, or the largest Δt of an adaptive one: 1/(fps·substeps).
+    pub dt: f32,
+    /// The speed the CFL bound assumes: fastest initial velocity plus free fall over the
+    /// scene's extent along gravity.
+    pub speed_estimate: f32,
+    /// cfl_number·Δx / speed_estimate.
+    pub cfl_dt: f32,
+}
+
+/// The time step in use and the CFL bound (SPEC §4.2 of the validation notes: Δt ≤ λΔx/v).
+pub fn time_step_bounds(scene: &Scene) -> TimeStepBounds {
+    let sim = &scene.simulation;
+    let dt = 1.0 / (sim.fps * sim.substeps as f32);
+    let g = glam::Vec3::from(sim.gravity);
+    let (lo, hi) = scene_bounds(scene);
+    let height = if g.length() > 0.0 {
+        let d = g.normalize();
+        let corners = (0..8).map(|c| {
+            glam::Vec3::new(
+                if c & 1 == 0 { lo.x } else { hi.x },
+                if c & 2 == 0 { lo.y } else { hi.y },
+                if c & 4 == 0 { lo.z } else { hi.z },
+            )
+            .dot(d)
+        });
+        let (mn, mx) = corners.fold((f32::MAX, f32::MIN), |(a, b), v| (a.min(v), b.max(v)));
+        mx - mn
+    } else {
+        0.0
+    };
+    let initial = scene
+        .fluids
+        .iter()
+        .map(|f| glam::Vec3::from(f.velocity).length())
+        .fold(0.0f32, f32::max);
+    let speed = initial + (2.0 * g.length() * height).sqrt();
+    let cfl_dt = if speed > 0.0 {
+        sim.cfl_number * sim.particle_spacing / speed
+    } else {
+        f32::INFINITY
+    };
+    TimeStepBounds {
+        dt,
+        speed_estimate: speed,
+        cfl_dt,
+    }
+}
+
+/// Axis-aligned bounds of every shape in the scene (planes by their sampled rectangle).
+pub fn scene_bounds(scene: &Scene) -> (glam::Vec3, glam::Vec3) {
+    let mut lo = glam::Vec3::splat(f32::MAX);
+    let mut hi = glam::Vec3::splat(f32::MIN);
+    let shapes = scene
+        .fluids
+        .iter()
+        .map(|f| &f.shape)
+        .chain(scene.solids.iter().map(|s| &s.shape));
+    for shape in shapes {
+        let (a, b) = shape_bounds(shape);
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    if lo.x > hi.x {
+        (glam::Vec3::ZERO, glam::Vec3::ZERO)
+    } else {
+        (lo, hi)
+    }
+}
+
+/// Axis-aligned bounds of one shape.
+pub fn shape_bounds(shape: &Shape) -> (glam::Vec3, glam::Vec3) {
+    match shape {
+        Shape::Box { min, max } => (glam::Vec3::from(*min), glam::Vec3::from(*max)),
+        Shape::Sphere { centre, radius } => {
+            let c = glam::Vec3::from(*centre);
+            (
+                c - glam::Vec3::splat(*radius),
+                c + glam::Vec3::splat(*radius),
+            )
+        }
+        Shape::Plane { point, size, .. } => {
+            let c = glam::Vec3::from(*point);
+            let r = glam::Vec3::splat(0.5 * size[0].hypot(size[1]));
+            (c - r, c + r)
+        }
+    }
+}
+
+fn approx_volume(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Box { min, max } => (0..3).map(|a| (max[a] - min[a]).max(0.0) as f64).product(),
+        Shape::Sphere { radius, .. } => 4.0 / 3.0 * std::f64::consts::PI * (*radius as f64).powi(3),
+        Shape::Plane { .. } => 0.0,
+    }
+}
+
+fn approx_area(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Box { min, max } => {
+            let d: Vec<f64> = (0..3).map(|a| (max[a] - min[a]).max(0.0) as f64).collect();
+            2.0 * (d[0] * d[1] + d[1] * d[2] + d[0] * d[2])
+        }
+        Shape::Sphere { radius, .. } => 4.0 * std::f64::consts::PI * (*radius as f64).powi(2),
+        Shape::Plane { size, .. } => size[0] as f64 * size[1] as f64,
+    }
+}
+
+/// Checks a scene. Returns its warnings, or every problem found.
+pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
+    let mut issues = Vec::new();
+    let mut warnings = Vec::new();
+    let mut bad = |path: Vec<Segment>, message: String| issues.push(Issue { path, message });
+
+    if scene.format != FORMAT {
+        bad(
+            vec![key("format")],
+            format!(
+                "unsupported format \"{}\": this version reads \"{FORMAT}\"",
+                scene.format
+            ),
+        );
+    }
+    let sim = &scene.simulation;
+    let at = |k: &str| vec![key("simulation"), key(k)];
+    let positive = |v: f32| v.is_finite() && v > 0.0;
+    if !positive(sim.particle_spacing) {
+        bad(
+            at("particle_spacing"),
+            format!(
+                "must be a positive length in m (e.g. 0.02), got {}",
+                sim.particle_spacing
+            ),
+        );
+    }
+    if !(sim.support_ratio.is_finite() && (1.0..=5.0).contains(&sim.support_ratio)) {
+        bad(
+            at("support_ratio"),
+            format!(
+                "h/Δx must be within [1, 5] (2.0 gives ~30 neighbours), got {}",
+                sim.support_ratio
+            ),
+        );
+    }
+    if !positive(sim.fps) {
+        bad(at("fps"), format!("must be positive, got {}", sim.fps));
+    }
+    if sim.substeps == 0 {
+        bad(at("substeps"), "must be at least 1".into());
+    }
+    if !positive(sim.duration) {
+        bad(
+            at("duration"),
+            format!("must be a positive time in s, got {}", sim.duration),
+        );
+    }
+    if !(sim.cfl_number.is_finite() && sim.cfl_number > 0.0 && sim.cfl_number <= 1.0) {
+        bad(
+            at("cfl_number"),
+            format!(
+                "must be within (0, 1] (0.4 is usual), got {}",
+                sim.cfl_number
+            ),
+        );
+    }
+    if sim.gravity.iter().any(|g| !g.is_finite()) {
+        bad(at("gravity"), "must be three finite numbers in m/s²".into());
+    }
+    if let Some(v) = sim.max_speed {
+        if !positive(v) {
+            bad(
+                at("max_speed"),
+                format!("must be a positive speed in m/s, got {v}"),
+            );
+        }
+    }
+    if !(sim.xsph.is_finite() && (0.0..=1.0).contains(&sim.xsph)) {
+        bad(
+            at("xsph"),
+            format!(
+                "must be within [0, 1] (0 = off, 0.01–0.1 typical), got {}",
+                sim.xsph
+            ),
+        );
+    }
+    let solver = &sim.solver;
+    let at_solver = |k: &str| vec![key("simulation"), key("solver"), key(k)];
+    if !(solver.max_density_error.is_finite()
+        && solver.max_density_error > 0.0
+        && solver.max_density_error < 0.5)
+    {
+        bad(
+            at_solver("max_density_error"),
+            format!(
+                "must be a fraction within (0, 0.5) (0.01 = 1 %), got {}",
+                solver.max_density_error
+            ),
+        );
+    }
+    if solver.min_iterations == 0
+        || solver.min_iterations > solver.max_iterations
+        || solver.max_iterations > 1000
+    {
+        bad(
+            at_solver("min_iterations"),
+            format!(
+                "need 1 ≤ min_iterations ≤ max_iterations ≤ 1000, got {} and {}",
+                solver.min_iterations, solver.max_iterations
+            ),
+        );
+    }
+
+    let mut phase_kinds: HashMap<&str, PhaseKind> = HashMap::new();
+    for (i, p) in scene.phases.iter().enumerate() {
+        let at = |k: &str| vec![key("phase"), Segment::Index(i), key(k)];
+        if p.name.is_empty() {
+            bad(at("name"), "must not be empty".into());
+        } else if phase_kinds.insert(&p.name, p.kind).is_some() {
+            bad(
+                at("name"),
+                format!(
+                    "phase \"{}\" is defined twice; names must be unique",
+                    p.name
+                ),
+            );
+        }
+        if !positive(p.rest_density) {
+            bad(
+                at("rest_density"),
+                format!(
+                    "must be a positive density in kg/m³, got {}",
+                    p.rest_density
+                ),
+            );
+        }
+        if !(p.viscosity.is_finite() && p.viscosity >= 0.0) {
+            bad(
+                at("viscosity"),
+                format!(
+                    "must be a kinematic viscosity ≥ 0 in m²/s, got {}",
+                    p.viscosity
+                ),
+            );
+        }
+        if p.color.iter().any(|c| !(0.0..=1.0).contains(c)) {
+            bad(at("color"), "must be three numbers within [0, 1]".into());
+        }
+    }
+    let names: Vec<&str> = scene.phases.iter().map(|p| p.name.as_str()).collect();
+    let check_phase = |path: Vec<Segment>, name: &str, want: PhaseKind, issues: &mut Vec<Issue>| {
+        match phase_kinds.get(name) {
+            None => issues.push(Issue {
+                path,
+                message: format!("unknown phase \"{name}\"; the scene defines {names:?}"),
+            }),
+            Some(k) if *k != want => issues.push(Issue {
+                path,
+                message: format!(
+                    "phase \"{name}\" is a {k:?} phase; a {want:?} phase is needed here"
+                ),
+            }),
+            _ => {}
+        }
+    };
+    let mut estimated = 0.0f64;
+    let dx = sim.particle_spacing.max(1e-9) as f64;
+    if scene.fluids.is_empty() {
+        bad(
+            vec![key("fluid")],
+            "the scene has no [[fluid]] entry: nothing to simulate".into(),
+        );
+    }
+    for (i, f) in scene.fluids.iter().enumerate() {
+        let at = |k: &str| vec![key("fluid"), Segment::Index(i), key(k)];
+        check_phase(at("phase"), &f.phase, PhaseKind::Fluid, &mut issues);
+        if let Err(m) = check_shape(&f.shape, false) {
+            issues.push(Issue {
+                path: at("shape"),
+                message: m,
+            });
+        }
+        if !(f.jitter.is_finite() && (0.0..0.5).contains(&f.jitter)) {
+            issues.push(Issue {
+                path: at("jitter"),
+                message: format!("must be a fraction of Δx within [0, 0.5), got {}", f.jitter),
+            });
+        }
+        if f.velocity.iter().any(|v| !v.is_finite()) {
+            issues.push(Issue {
+                path: at("velocity"),
+                message: "must be three finite numbers in m/s".into(),
+            });
+        }
+        estimated += approx_volume(&f.shape) / dx.powi(3);
+    }
+    for (i, s) in scene.solids.iter().enumerate() {
+        let at = |k: &str| vec![key("solid"), Segment::Index(i), key(k)];
+        check_phase(at("phase"), &s.phase, PhaseKind::Solid, &mut issues);
+        if let Err(m) = check_shape(&s.shape, true) {
+            issues.push(Issue {
+                path: at("shape"),
+                message: m,
+            });
+        }
+        if !(1..=8).contains(&s.layers) {
+            issues.push(Issue {
+                path: at("layers"),
+                message: format!("must be within 1..=8, got {}", s.layers),
+            });
+        }
+        if matches!(s.shape, Shape::Plane { .. }) && s.inside {
+            issues.push(Issue {
+                path: at("inside"),
+                message: "a plane has no inside; remove `inside`".into(),
+            });
+        }
+        estimated += approx_area(&s.shape) * s.layers as f64 / dx.powi(2);
+    }
+    if estimated > MAX_PARTICLES {
+        issues.push(Issue {
+            path: vec![key("simulation"), key("particle_spacing")],
+            message: format!(
+                "this spacing makes about {estimated:.3e} particles, above the limit of {MAX_PARTICLES:.0e}; use a larger spacing"
+            ),
+        });
+    }
+
+    if issues.is_empty() {
+        let bounds = time_step_bounds(scene);
+        if sim.time_step == TimeStepMode::Fixed && bounds.dt > bounds.cfl_dt {
+            let needed = (1.0 / (sim.fps * bounds.cfl_dt)).ceil() as u32;
+            issues.push(Issue {
+                path: vec![key("simulation"), key("substeps")],
+                message: format!(
+                    "Δt = 1/(fps·substeps) = {:.3e} s exceeds the CFL bound {:.3e} s (cfl_number·Δx/v with v ≈ {:.2} m/s, \
+                     the fastest initial speed plus free fall over the scene's height); use substeps ≥ {needed} or \
+                     time_step = \"adaptive\"",
+                    bounds.dt, bounds.cfl_dt, bounds.speed_estimate
+                ),
+            });
+        }
+        if scene.solids.is_empty() && glam::Vec3::from(sim.gravity).length() > 0.0 {
+            warnings.push(Warning(
+                "the scene has gravity but no solids: the fluid falls forever".into(),
+            ));
+        }
+    }
+    if issues.is_empty() {
+        Ok(warnings)
+    } else {
+        Err(issues)
+    }
+}
+
+fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {
+    let finite = |v: &[f32]| v.iter().all(|x| x.is_finite());
+    match shape {
+        Shape::Box { min, max } => {
+            if !finite(min) || !finite(max) || (0..3).any(|a| max[a] <= min[a]) {
+                return Err(format!(
+                    "box needs finite min < max on every axis, got min {min:?} max {max:?}"
+                ));
+            }
+        }
+        Shape::Sphere { centre, radius } => {
+            if !finite(centre) || !(radius.is_finite() && *radius > 0.0) {
+                return Err(format!(
+                    "sphere needs a finite centre and a positive radius, got radius {radius}"
+                ));
+            }
+        }
+        Shape::Plane {
+            point,
+            normal,
+            size,
+        } => {
+            if !solid {
+                return Err("a fluid cannot be a plane; use a box or a sphere".into());
+            }
+            if !finite(point) || !finite(normal) || glam::Vec3::from(*normal).length() < 1e-6 {
+                return Err("plane needs a finite point and a non-zero normal".into());
+            }
+            if !(size.iter().all(|s| s.is_finite() && *s > 0.0)) {
+                return Err(format!(
+                    "plane size must be two positive lengths in m, got {size:?}"
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,732 @@
+//! A running simulation: builds particles from a validated scene and advances them with
+//! Algorithm 1 (neighbour search, non-pressure forces, pressure loop, integration).
+
+use crate::boundary::{akinci_volumes, sample_solid};
+use crate::error::{SceneError, SimulationError};
+use crate::fill::fill_fluid;
+use crate::forces::viscosity::Viscosity;
+use crate::forces::{FluidContext, NonPressureForce, xsph};
+use crate::grid::{CellSort, UniformGrid};
+use crate::io::{KIND_BOUNDARY, KIND_FLUID, Snapshot};
+use crate::kernels::{
+    CubicSpline, Kernel, Poly6, Spiky, lattice_neighbourhood, lattice_number_density, pcisph_delta,
+};
+use crate::neighbours::NeighbourList;
+use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
+use crate::phase::PhaseTable;
+use crate::scene::validate::{TimeStepBounds, scene_bounds, time_step_bounds};
+use crate::scene::{KernelChoice, PhaseKind, Scene, TimeStepMode};
+use crate::solver::pcisph::{Pcisph, PcisphSettings};
+use crate::solver::{PressureOutput, PressureSolver, SolveStats};
+use glam::Vec3;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+/// The kernels a scene selected, resolved to concrete types so hot loops are monomorphic.
+#[derive(Clone, Copy, Debug)]
+enum Kernels {
+    Poly6Spiky { density: Poly6, gradient: Spiky },
+    Cubic(CubicSpline),
+}
+
+/// Wall-clock time of each stage of a step, in ms.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StageTimes {
+    /// Cell sort, reordering and neighbour lists.
+    pub neighbours_ms: f64,
+    /// Gravity, viscosity, wall friction.
+    pub non_pressure_ms: f64,
+    /// The PCISPH loop.
+    pub pressure_ms: f64,
+    /// Integration, XSPH and the stability check.
+    pub integrate_ms: f64,
+}
+
+/// Figures of one step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StepStats {
+    /// Index of the step (0-based).
+    pub step: u64,
+    /// Δt used (s).
+    pub dt: f32,
+    /// PCISPH iterations.
+    pub iterations: u32,
+    /// Largest compression (ρ* − ρ0)/ρ0 over fluid particles after the last iteration.
+    pub max_density_error: f32,
+    /// Mean compression over fluid particles.
+    pub mean_density_error: f32,
+    /// Largest fluid speed after the step (m/s).
+    pub max_speed: f32,
+    /// Stage timings.
+    pub times: StageTimes,
+}
+
+/// Figures of one frame (the steps between two outputs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct FrameStats {
+    /// Frame index (1 = the first frame after the initial state).
+    pub frame: u64,
+    /// Simulated time at the end of the frame (s).
+    pub time: f64,
+    /// Steps in this frame.
+    pub steps: u32,
+    /// Fluid plus boundary particles.
+    pub particles: usize,
+    /// Mean PCISPH iterations per step.
+    pub avg_iterations: f64,
+    /// Largest max density error of the frame's steps.
+    pub max_density_error: f32,
+    /// Mean of the steps' mean density errors.
+    pub mean_density_error: f32,
+    /// Wall-clock ms per step.
+    pub ms_per_step: f64,
+}
+
+/// Per-phase figures for `sphrs info`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PhaseInfo {
+    /// Phase name.
+    pub name: String,
+    /// `fluid` or `solid`.
+    pub kind: PhaseKind,
+    /// Particles of this phase.
+    pub particles: usize,
+    /// Rest density (kg/m³).
+    pub rest_density: f32,
+    /// Particle mass (kg); for solids, the mass a fluid particle of this ρ0 would have.
+    pub mass: f32,
+}
+
+/// What a scene resolves to: counts, scales and solver constants.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimulationInfo {
+    /// Scene name.
+    pub name: String,
+    /// Fluid particles.
+    pub n_fluid: usize,
+    /// Boundary particles.
+    pub n_boundary: usize,
+    /// Per phase.
+    pub phases: Vec<PhaseInfo>,
+    /// Δx (m).
+    pub particle_spacing: f32,
+    /// h (m).
+    pub support_radius: f32,
+    /// Kernel pair.
+    pub kernel: KernelChoice,
+    /// n0 = Σ W of the prototype lattice (1/m³).
+    pub rest_number_density: f32,
+    /// Neighbours of the prototype particle within h (self excluded).
+    pub prototype_neighbours: usize,
+    /// PCISPH δ at the scene's Δt (Pa·m³/kg), the same for every phase.
+    pub delta: f32,
+    /// δ·Δt²/Δx² (dimensionless; 1.339 for Spiky with h = 2Δx and m = ρ0Δx³).
+    pub delta_dt2_over_dx2: f32,
+    /// Fixed or adaptive.
+    pub time_step: TimeStepMode,
+    /// Δt in use, or the largest adaptive Δt (s).
+    pub dt: f32,
+    /// CFL bound cfl_number·Δx/v (s).
+    pub cfl_dt: f32,
+    /// The speed v the CFL bound assumes (m/s).
+    pub speed_estimate: f32,
+    /// Speed that stops the run (m/s).
+    pub max_speed: f32,
+    /// Steps per frame (fixed step) or the minimum (adaptive).
+    pub substeps: u32,
+    /// Frames in `duration`.
+    pub frames: u64,
+    /// Fluid particles dropped because they overlapped a solid.
+    pub removed_overlapping: usize,
+}
+
+/// A simulation in progress.
+pub struct Simulation {
+    scene: Scene,
+    phases: PhaseTable,
+    dx: f32,
+    h: f32,
+    n0: f32,
+    kernels: Kernels,
+    grid: UniformGrid,
+    fluid: FluidParticles,
+    boundary: BoundaryParticles,
+    fluid_cells: CellSort,
+    boundary_cells: CellSort,
+    fluid_neighbours: NeighbourList,
+    boundary_neighbours: NeighbourList,
+    solver: Box<dyn PressureSolver>,
+    forces: Vec<Box<dyn NonPressureForce>>,
+    accel: Vec<Vec3>,
+    permute_scratch: PermuteScratch,
+    xsph_scratch: Vec<Vec3>,
+    delta_dt2: f32,
+    bounds: TimeStepBounds,
+    removed_overlapping: usize,
+    time: f64,
+    steps: u64,
+    frame: u64,
+    last: StepStats,
+}
+
+impl Simulation {
+    /// Loads, validates and builds a scene file with `--set` style overrides.
+    pub fn from_file(
+        path: impl AsRef<std::path::Path>,
+        overrides: &[crate::scene::Override],
+    ) -> Result<Self, SceneError> {
+        let (scene, _warnings) = crate::scene::SceneSource::from_file(path)?.load(overrides)?;
+        Self::new(scene)
+    }
+
+    /// Builds the particles of a validated scene.
+    pub fn new(scene: Scene) -> Result<Self, SceneError> {
+        if let Err(issues) = crate::scene::validate::validate(&scene) {
+            return Err(SceneError {
+                origin: scene.name.clone().unwrap_or_else(|| "<scene>".into()),
+                problems: issues
+                    .into_iter()
+                    .map(|i| crate::error::Problem {
+                        key: crate::scene::load::display_path(&i.path),
+                        line: None,
+                        message: i.message,
+                    })
+                    .collect(),
+            });
+        }
+        let sim = &scene.simulation;
+        let dx = sim.particle_spacing;
+        let h = sim.support_ratio * dx;
+        let kernels = match sim.kernel {
+            KernelChoice::Poly6Spiky => Kernels::Poly6Spiky {
+                density: Poly6::new(h),
+                gradient: Spiky::new(h),
+            },
+            KernelChoice::Cubic => Kernels::Cubic(CubicSpline::new(h)),
+        };
+        let n0 = match kernels {
+            Kernels::Poly6Spiky { density, .. } => lattice_number_density(&density, dx),
+            Kernels::Cubic(k) => lattice_number_density(&k, dx),
+        };
+        let phases = PhaseTable::new(&scene, n0);
+        // δ·Δt² is independent of the phase (m/ρ0 = 1/n0); evaluate it for unit density.
+        let delta_dt2 = match kernels {
+            Kernels::Poly6Spiky { gradient, .. } => pcisph_delta(&gradient, dx, 1.0, 1.0 / n0, 1.0),
+            Kernels::Cubic(k) => pcisph_delta(&k, dx, 1.0, 1.0 / n0, 1.0),
+        };
+
+        let (lo, hi) = scene_bounds(&scene);
+        let pad = Vec3::splat(h + 9.0 * dx);
+        let grid = UniformGrid::new(lo - pad, hi + pad, h);
+
+        // Boundary particles, sorted once: they are static.
+        let mut boundary = BoundaryParticles::default();
+        for solid in &scene.solids {
+            let first = boundary.position.len();
+            sample_solid(solid, dx, &mut boundary.position);
+            let phase = phases.index_of(&solid.phase).expect("validated phase") as u16;
+            boundary.phase.resize(boundary.position.len(), phase);
+            debug_assert!(boundary.position.len() >= first);
+        }
+        let mut boundary_cells = CellSort::default();
+        boundary_cells.sort(&grid, &boundary.position);
+        boundary.volume = vec![0.0; boundary.position.len()];
+        boundary.id = vec![0; boundary.position.len()];
+        let mut permute_scratch = PermuteScratch::default();
+        boundary.permute(&boundary_cells.order, &mut permute_scratch);
+        boundary.volume = match kernels {
+            Kernels::Poly6Spiky { density, .. } => {
+                akinci_volumes(&boundary.position, &boundary_cells, &grid, &density, n0)
+            }
+            Kernels::Cubic(k) => akinci_volumes(&boundary.position, &boundary_cells, &grid, &k, n0),
+        };
+
+        // Fluid particles, minus any that would sit inside a solid's particle layer.
+        let mut fluid = FluidParticles::default();
+        let mut removed_overlapping = 0;
+        let min_gap2 = (0.5 * dx) * (0.5 * dx);
+        for (f, spec) in scene.fluids.iter().enumerate() {
+            let mut positions = Vec::new();
+            fill_fluid(spec, dx, sim.seed.wrapping_add(f as u64), &mut positions);
+            let phase = phases.index_of(&spec.phase).expect("validated phase");
+            let rest_density = phases.get(phase).rest_density;
+            for x in positions {
+                let mut overlaps = false;
+                boundary_cells.for_each_candidate(&grid, x, |b| {
+                    overlaps |= (x - boundary.position[b]).length_squared() < min_gap2;
+                });
+                if overlaps {
+                    removed_overlapping += 1;
+                    continue;
+                }
+                let id = fluid.len() as u32;
+                fluid.push(x, Vec3::from(spec.velocity), id, phase as u16, rest_density);
+            }
+        }
+        if fluid.is_empty() {
+            return Err(SceneError::single(
+                scene.name.clone().unwrap_or_default(),
+                "fluid",
+                None,
+                "no fluid particle is left: every [[fluid]] volume is empty at this spacing or lies inside a solid",
+            ));
+        }
+        let n_fluid = fluid.len() as u32;
+        for (k, id) in boundary.id.iter_mut().enumerate() {
+            *id = n_fluid + boundary_cells.order[k];
+        }
+
+        let settings = PcisphSettings {
+            max_density_error: sim.solver.max_density_error,
+            min_iterations: sim.solver.min_iterations,
+            max_iterations: sim.solver.max_iterations,
+            delta_dt2,
+        };
+        let solver: Box<dyn PressureSolver> = match kernels {
+            Kernels::Poly6Spiky { density, .. } => {
+                let mut s = Pcisph::new(settings, density);
+                s.reserve(fluid.len());
+                Box::new(s)
+            }
+            Kernels::Cubic(k) => {
+                let mut s = Pcisph::new(settings, k);
+                s.reserve(fluid.len());
+                Box::new(s)
+            }
+        };
+        let bounds = time_step_bounds(&scene);
+        let n = fluid.len();
+        Ok(Self {
+            phases,
+            dx,
+            h,
+            n0,
+            kernels,
+            grid,
+            fluid,
+            boundary,
+            fluid_cells: CellSort::default(),
+            boundary_cells,
+            fluid_neighbours: NeighbourList::default(),
+            boundary_neighbours: NeighbourList::default(),
+            solver,
+            forces: vec![Box::new(Viscosity)],
+            accel: Vec::with_capacity(n),
+            permute_scratch,
+            xsph_scratch: Vec::with_capacity(n),
+            delta_dt2,
+            bounds,
+            removed_overlapping,
+            time: 0.0,
+            steps: 0,
+            frame: 0,
+            last: StepStats::default(),
+            scene,
+        })
+    }
+
+    /// The scene this simulation runs.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The phase table.
+    pub fn phases(&self) -> &PhaseTable {
+        &self.phases
+    }
+
+    /// Fluid particles (in grid order; use [`Simulation::snapshot`] for id order).
+    pub fn fluid(&self) -> &FluidParticles {
+        &self.fluid
+    }
+
+    /// Boundary particles.
+    pub fn boundary(&self) -> &BoundaryParticles {
+        &self.boundary
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps done.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Frames done.
+    pub fn frame(&self) -> u64 {
+        self.frame
+    }
+
+    /// Figures of the last step.
+    pub fn last_step(&self) -> &StepStats {
+        &self.last
+    }
+
+    /// Support radius h.
+    pub fn support_radius(&self) -> f32 {
+        self.h
+    }
+
+    /// Frames in the scene's duration.
+    pub fn frame_count(&self) -> u64 {
+        (self.scene.simulation.duration * self.scene.simulation.fps)
+            .round()
+            .max(1.0) as u64
+    }
+
+    fn frame_dt(&self) -> f64 {
+        1.0 / self.scene.simulation.fps as f64
+    }
+
+    fn max_speed_bound(&self, dt: f32) -> f32 {
+        self.scene.simulation.max_speed.unwrap_or(self.h / dt)
+    }
+
+    /// Counts, scales and solver constants.
+    pub fn info(&self) -> SimulationInfo {
+        let mut counts = vec![0usize; self.phases.len()];
+        for &p in self.fluid.phase.iter().chain(&self.boundary.phase) {
+            counts[p as usize] += 1;
+        }
+        let sim = &self.scene.simulation;
+        let dt = self.bounds.dt;
+        SimulationInfo {
+            name: self.scene.name.clone().unwrap_or_default(),
+            n_fluid: self.fluid.len(),
+            n_boundary: self.boundary.len(),
+            phases: self
+                .phases
+                .iter()
+                .zip(&counts)
+                .map(|(p, &c)| PhaseInfo {
+                    name: p.name.clone(),
+                    kind: p.kind,
+                    particles: c,
+                    rest_density: p.rest_density,
+                    mass: p.mass,
+                })
+                .collect(),
+            particle_spacing: self.dx,
+            support_radius: self.h,
+            kernel: sim.kernel,
+            rest_number_density: self.n0,
+            prototype_neighbours: lattice_neighbourhood(self.dx, self.h).len(),
+            delta: self.delta_dt2 / (dt * dt),
+            delta_dt2_over_dx2: self.delta_dt2 / (self.dx * self.dx),
+            time_step: sim.time_step,
+            dt,
+            cfl_dt: self.bounds.cfl_dt,
+            speed_estimate: self.bounds.speed_estimate,
+            max_speed: self.max_speed_bound(dt),
+            substeps: sim.substeps,
+            frames: self.frame_count(),
+            removed_overlapping: self.removed_overlapping,
+        }
+    }
+
+    /// Bytes held by particle state, grid, neighbour lists and solver buffers.
+    pub fn memory_bytes(&self) -> usize {
+        let fluid = self.fluid.position.capacity() * (12 + 12 + 4 + 2 + 4 + 4);
+        let boundary = self.boundary.position.capacity() * (12 + 4 + 4 + 2);
+        fluid
+            + boundary
+            + self.fluid_neighbours.memory_bytes()
+            + self.boundary_neighbours.memory_bytes()
+            + (self.fluid_cells.cell_start.capacity() + self.boundary_cells.cell_start.capacity())
+                * 4
+            + self.accel.capacity() * 12
+    }
+
+    /// Δt of the next step: fixed, or CFL-adaptive landing exactly on the next frame time.
+    fn next_dt(&self) -> f32 {
+        let sim = &self.scene.simulation;
+        match sim.time_step {
+            TimeStepMode::Fixed => self.bounds.dt,
+            TimeStepMode::Adaptive => {
+                let frame_dt = self.frame_dt();
+                let frame_end = (self.frame + 1) as f64 * frame_dt;
+                let remaining = (frame_end - self.time).max(1e-9);
+                let v = self.last.max_speed.max(if self.steps == 0 {
+                    self.bounds.speed_estimate
+                } else {
+                    0.0
+                });
+                let cfl = if v > 0.0 {
+                    sim.cfl_number as f64 * self.dx as f64 / v as f64
+                } else {
+                    f64::INFINITY
+                };
+                let largest = cfl.min(frame_dt / sim.substeps as f64);
+                (remaining / (remaining / largest).ceil()) as f32
+            }
+        }
+    }
+
+    /// Advances one step (Algorithm 1).
+    pub fn step(&mut self) -> Result<&StepStats, SimulationError> {
+        let dt = self.next_dt();
+        let mut times = StageTimes::default();
+
+        let t = Instant::now();
+        self.fluid_cells.sort(&self.grid, &self.fluid.position);
+        self.fluid
+            .permute(&self.fluid_cells.order, &mut self.permute_scratch);
+        match self.kernels {
+            Kernels::Poly6Spiky { gradient, .. } => self.build_neighbours(&gradient),
+            Kernels::Cubic(k) => self.build_neighbours(&k),
+        }
+        times.neighbours_ms = ms_since(t);
+
+        let t = Instant::now();
+        // The solver writes density and pressure while reading the rest of the state.
+        let mut density = std::mem::take(&mut self.fluid.density);
+        let mut pressure = std::mem::take(&mut self.fluid.pressure);
+        let gravity = Vec3::from(self.scene.simulation.gravity);
+        self.accel.clear();
+        self.accel.resize(self.fluid.len(), gravity);
+        let ctx = FluidContext {
+            fluid: &self.fluid,
+            boundary: &self.boundary,
+            fluid_neighbours: &self.fluid_neighbours,
+            boundary_neighbours: &self.boundary_neighbours,
+            phases: &self.phases,
+            h: self.h,
+            rest_number_density: self.n0,
+            gravity,
+        };
+        for force in &self.forces {
+            force.add_acceleration(&ctx, &mut self.accel);
+        }
+        times.non_pressure_ms = ms_since(t);
+
+        let t = Instant::now();
+        let solve: SolveStats = self.solver.solve(
+            &ctx,
+            &self.accel,
+            dt,
+            PressureOutput {
+                density: &mut density,
+                pressure: &mut pressure,
+            },
+        );
+        self.fluid.density = density;
+        self.fluid.pressure = pressure;
+        times.pressure_ms = ms_since(t);
+
+        let t = Instant::now();
+        let pressure_accel = self.solver.pressure_acceleration();
+        let accel = &self.accel;
+        self.fluid
+            .velocity
+            .par_iter_mut()
+            .zip(self.fluid.position.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (v, x))| {
+                *v += dt * (accel[i] + pressure_accel[i]);
+                *x += dt * *v;
+            });
+        let xsph_eps = self.scene.simulation.xsph;
+        if xsph_eps > 0.0 {
+            let (pos, vel) = (&self.fluid.position, &mut self.fluid.velocity);
+            match self.kernels {
+                Kernels::Poly6Spiky { density, .. } => xsph::apply(
+                    xsph_eps,
+                    &density,
+                    self.n0,
+                    pos,
+                    vel,
+                    &self.fluid_neighbours,
+                    &mut self.xsph_scratch,
+                ),
+                Kernels::Cubic(k) => xsph::apply(
+                    xsph_eps,
+                    &k,
+                    self.n0,
+                    pos,
+                    vel,
+                    &self.fluid_neighbours,
+                    &mut self.xsph_scratch,
+                ),
+            }
+        }
+        let max_speed = self.check_stability(dt)?;
+        times.integrate_ms = ms_since(t);
+
+        self.last = StepStats {
+            step: self.steps,
+            dt,
+            iterations: solve.iterations,
+            max_density_error: solve.max_density_error,
+            mean_density_error: solve.mean_density_error,
+            max_speed,
+            times,
+        };
+        self.time += dt as f64;
+        self.steps += 1;
+        Ok(&self.last)
+    }
+
+    fn build_neighbours<G: Kernel>(&mut self, gradient: &G) {
+        let pos = &self.fluid.position;
+        self.fluid_neighbours.build(
+            pos,
+            pos,
+            &self.fluid_cells,
+            &self.grid,
+            self.h,
+            gradient,
+            true,
+        );
+        self.boundary_neighbours.build(
+            pos,
+            &self.boundary.position,
+            &self.boundary_cells,
+            &self.grid,
+            self.h,
+            gradient,
+            false,
+        );
+    }
+
+    /// Largest speed after the step, or the error for the first (lowest-id) particle with a
+    /// non-finite value or a speed above the bound.
+    fn check_stability(&self, dt: f32) -> Result<f32, SimulationError> {
+        let fluid = &self.fluid;
+        let bad_value = |i: usize| !fluid.position[i].is_finite() || !fluid.velocity[i].is_finite();
+        let max_speed2 = fluid
+            .velocity
+            .par_iter()
+            .enumerate()
+            .map(|(i, v)| {
+                if bad_value(i) {
+                    f32::INFINITY
+                } else {
+                    v.length_squared()
+                }
+            })
+            .reduce(|| 0.0, f32::max);
+        let bound = self.max_speed_bound(dt);
+        if max_speed2 <= bound * bound {
+            return Ok(max_speed2.sqrt());
+        }
+        let offender = (0..fluid.len())
+            .filter(|&i| bad_value(i) || fluid.velocity[i].length() > bound)
+            .min_by_key(|&i| fluid.id[i])
+            .expect("a particle exceeded the bound");
+        let (field, what) = if !fluid.position[offender].is_finite() {
+            ("position", "a non-finite value".to_owned())
+        } else if !fluid.velocity[offender].is_finite() {
+            ("velocity", "a non-finite value".to_owned())
+        } else {
+            (
+                "velocity",
+                format!(
+                    "speed {:.3} m/s above the bound {bound:.3} m/s",
+                    fluid.velocity[offender].length()
+                ),
+            )
+        };
+        let cause = format!(
+            "the time step is too large for the forces (Δt = {dt:.3e} s, CFL bound {:.3e} s): raise \
+             simulation.substeps, use time_step = \"adaptive\", or check for fluid placed inside a solid; \
+             simulation.max_speed sets the bound",
+            self.bounds.cfl_dt
+        );
+        Err(SimulationError::Unstable {
+            step: self.steps,
+            time: self.time,
+            particle_id: fluid.id[offender],
+            field,
+            what,
+            cause,
+        })
+    }
+
+    /// Advances to the next frame time. Returns the frame's figures.
+    pub fn advance_frame(&mut self) -> Result<FrameStats, SimulationError> {
+        let frame_end = (self.frame + 1) as f64 * self.frame_dt();
+        let fixed = self.scene.simulation.time_step == TimeStepMode::Fixed;
+        let substeps = self.scene.simulation.substeps;
+        let start = Instant::now();
+        let (mut steps, mut iterations, mut max_err, mut mean_err) = (0u32, 0u64, 0.0f32, 0.0f64);
+        loop {
+            let s = *self.step()?;
+            steps += 1;
+            iterations += s.iterations as u64;
+            max_err = max_err.max(s.max_density_error);
+            mean_err += s.mean_density_error as f64;
+            let done = if fixed {
+                steps >= substeps
+            } else {
+                self.time >= frame_end - 1e-9
+            };
+            if done {
+                break;
+            }
+        }
+        self.frame += 1;
+        if !fixed {
+            self.time = frame_end;
+        }
+        Ok(FrameStats {
+            frame: self.frame,
+            time: self.time,
+            steps,
+            particles: self.fluid.len() + self.boundary.len(),
+            avg_iterations: iterations as f64 / steps as f64,
+            max_density_error: max_err,
+            mean_density_error: (mean_err / steps as f64) as f32,
+            ms_per_step: start.elapsed().as_secs_f64() * 1e3 / steps as f64,
+        })
+    }
+
+    /// The current state in stable-id order (fluid ids first, then boundary ids when
+    /// `include_boundary`).
+    pub fn snapshot(&self, include_boundary: bool) -> Snapshot {
+        let nf = self.fluid.len();
+        let n = nf
+            + if include_boundary {
+                self.boundary.len()
+            } else {
+                0
+            };
+        let mut s = Snapshot {
+            time: self.time,
+            position: vec![[0.0; 3]; n],
+            velocity: vec![[0.0; 3]; n],
+            density: vec![0.0; n],
+            pressure: vec![0.0; n],
+            id: (0..n as u32).collect(),
+            phase: vec![0; n],
+            kind: vec![KIND_FLUID; n],
+        };
+        let f = &self.fluid;
+        for k in 0..nf {
+            let i = f.id[k] as usize;
+            s.position[i] = f.position[k].into();
+            s.velocity[i] = f.velocity[k].into();
+            s.density[i] = f.density[k];
+            s.pressure[i] = f.pressure[k];
+            s.phase[i] = f.phase[k] as u32;
+        }
+        if include_boundary {
+            let b = &self.boundary;
+            for k in 0..b.len() {
+                let i = b.id[k] as usize;
+                s.position[i] = b.position[k].into();
+                s.density[i] = self.phases.get(b.phase[k] as usize).rest_density;
+                s.phase[i] = b.phase[k] as u32;
+                s.kind[i] = KIND_BOUNDARY;
+            }
+        }
+        s
+    }
+}
+
+fn ms_since(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}

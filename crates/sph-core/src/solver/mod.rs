@@ -1,0 +1,41 @@
+//! Pressure solvers. [`pcisph`] implements the predictive-corrective loop of Algorithm 1.
+
+pub mod pcisph;
+
+use crate::forces::FluidContext;
+use glam::Vec3;
+
+/// Outcome of one pressure solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    /// Iterations done.
+    pub iterations: u32,
+    /// Largest compression (ρ* − ρ0)/ρ0 over fluid particles in the last iteration.
+    pub max_density_error: f32,
+    /// Mean of the same over fluid particles.
+    pub mean_density_error: f32,
+}
+
+/// A pressure solver: given the non-pressure acceleration, finds the pressure acceleration
+/// for a step of `dt` and writes density and pressure into the fluid particles.
+pub trait PressureSolver: Send {
+    /// Solves for this step. `ctx.fluid` is read for x(t), v(t); `density` and `pressure`
+    /// are written through `out`.
+    fn solve(
+        &mut self,
+        ctx: &FluidContext<'_>,
+        nonpressure: &[Vec3],
+        dt: f32,
+        out: PressureOutput<'_>,
+    ) -> SolveStats;
+    /// Acceleration from pressure found by the last solve, per fluid particle.
+    fn pressure_acceleration(&self) -> &[Vec3];
+}
+
+/// Per-particle outputs a pressure solve writes.
+pub struct PressureOutput<'a> {
+    /// Density ρ (kg/m³).
+    pub density: &'a mut [f32],
+    /// Pressure p (Pa).
+    pub pressure: &'a mut [f32],
+}

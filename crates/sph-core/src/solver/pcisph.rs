@@ -1,0 +1,202 @@
+//! PCISPH (Solenthaler & Pajarola 2009) as in Algorithm 1 of the paper and SPEC §5, in the
+//! number-density form of Solenthaler & Pajarola 2008 so that phases of different rest
+//! density meet without spurious pressure:
+//!
+//! - density:  ρ*_i = m_i (Σ_j W(x*_i − x*_j) + Σ_b n0 V_b W(x*_i − x_b)), self included;
+//! - pressure: p_i += δ·max(ρ*_i − ρ0_i, 0) (clamped at the free surface), p_i = 0 at start;
+//! - force:    m_i a^p_i = −Σ_j (p_i + p_j)/n0² ∇W_ij − Σ_b n0 V_b (p_i + p_b)/n0² ∇W_ib.
+//!
+//! With equal masses the force is the usual −m² Σ (p_i/ρ0² + p_j/ρ0²) ∇W_ij. A boundary
+//! neighbour carries the fluid particle's pressure extrapolated hydrostatically to its
+//! position, p_b = max(p_i + ρ0_i g·(x_b − x_i), 0) (Adami et al. 2012, static wall). Plain
+//! mirroring (p_b = p_i) gives a wall no vertical pressure gradient: the fluid beside a
+//! vertical wall then lacks support, sinks along it and drives a circulation that keeps a
+//! tank from coming to rest (measured: rms speed 0.08 m/s in a 0.4 m deep tank, ∝ g, with
+//! or without a gravity ramp, against 0.009 m/s and falling with the extrapolation).
+//!
+//! δ = n0² / (2 Δt² Σ_j |∇W_ij|²) is the same for every phase: the prototype is the same
+//! lattice and m/ρ0 = 1/n0. The loop runs at least `min_iterations` and stops when the largest
+//! compression is below `max_density_error` or at `max_iterations`. The pressure gradient
+//! uses the kernel gradients at x(t) stored in the neighbour lists; densities use the
+//! predicted positions.
+
+use super::{PressureOutput, PressureSolver, SolveStats};
+use crate::forces::FluidContext;
+use crate::kernels::Kernel;
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// Particles per chunk of the mean-error sum: fixed chunks keep the f64 sum deterministic.
+const SUM_CHUNK: usize = 4096;
+
+/// PCISPH settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PcisphSettings {
+    /// Stop when max (ρ* − ρ0)/ρ0 ≤ this.
+    pub max_density_error: f32,
+    /// Iterations always done.
+    pub min_iterations: u32,
+    /// Iterations never exceeded.
+    pub max_iterations: u32,
+    /// δ·Δt² from the prototype (δ itself depends on the step's Δt).
+    pub delta_dt2: f32,
+}
+
+/// The PCISPH pressure solver with its reusable buffers.
+pub struct Pcisph<K: Kernel> {
+    settings: PcisphSettings,
+    density_kernel: K,
+    predicted: Vec<Vec3>,
+    pressure_accel: Vec<Vec3>,
+    error: Vec<f32>,
+    chunk_sums: Vec<f64>,
+}
+
+impl<K: Kernel> Pcisph<K> {
+    /// A solver using `density_kernel` for the predicted density.
+    pub fn new(settings: PcisphSettings, density_kernel: K) -> Self {
+        Self {
+            settings,
+            density_kernel,
+            predicted: Vec::new(),
+            pressure_accel: Vec::new(),
+            error: Vec::new(),
+            chunk_sums: Vec::new(),
+        }
+    }
+
+    /// Preallocates buffers for `n` fluid particles.
+    pub fn reserve(&mut self, n: usize) {
+        self.predicted.reserve(n);
+        self.pressure_accel.reserve(n);
+        self.error.reserve(n);
+        self.chunk_sums.reserve(n.div_ceil(SUM_CHUNK));
+    }
+
+    /// Bytes held by the solver's buffers.
+    pub fn memory_bytes(&self) -> usize {
+        self.predicted.capacity() * 12
+            + self.pressure_accel.capacity() * 12
+            + self.error.capacity() * 4
+    }
+}
+
+impl<K: Kernel> PressureSolver for Pcisph<K> {
+    fn solve(
+        &mut self,
+        ctx: &FluidContext<'_>,
+        nonpressure: &[Vec3],
+        dt: f32,
+        out: PressureOutput<'_>,
+    ) -> SolveStats {
+        let fluid = ctx.fluid;
+        let n = fluid.len();
+        let s = self.settings;
+        let delta = s.delta_dt2 / (dt * dt);
+        let n0 = ctx.rest_number_density;
+        let inv_n0_sq = 1.0 / (n0 * n0);
+        let kernel = self.density_kernel;
+        let w0 = kernel.value(0.0);
+        let h2 = kernel.support() * kernel.support();
+        let phases = ctx.phases;
+
+        self.pressure_accel.clear();
+        self.pressure_accel.resize(n, Vec3::ZERO);
+        self.error.clear();
+        self.error.resize(n, 0.0);
+        out.pressure.fill(0.0);
+        self.predicted.clear();
+        self.predicted.par_extend(
+            (0..n)
+                .into_par_iter()
+                .map(|i| fluid.position[i] + dt * (fluid.velocity[i] + dt * nonpressure[i])),
+        );
+
+        let mut stats = SolveStats::default();
+        for iteration in 1..=s.max_iterations {
+            // Predicted density and pressure update.
+            let predicted = &self.predicted;
+            out.density
+                .par_iter_mut()
+                .zip(out.pressure.par_iter_mut())
+                .zip(self.error.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, ((rho, p), err))| {
+                    let xi = predicted[i];
+                    let mut number = w0;
+                    let list = ctx.fluid_neighbours;
+                    for &j in &list.index[list.range(i)] {
+                        let d2 = (xi - predicted[j as usize]).length_squared();
+                        if d2 < h2 {
+                            number += kernel.value(d2.sqrt());
+                        }
+                    }
+                    let list = ctx.boundary_neighbours;
+                    for &b in &list.index[list.range(i)] {
+                        let d2 = (xi - ctx.boundary.position[b as usize]).length_squared();
+                        if d2 < h2 {
+                            number +=
+                                n0 * ctx.boundary.volume[b as usize] * kernel.value(d2.sqrt());
+                        }
+                    }
+                    let phase = phases.get(fluid.phase[i] as usize);
+                    *rho = phase.mass * number;
+                    let compression = (*rho - phase.rest_density).max(0.0);
+                    *p += delta * compression;
+                    *err = compression / phase.rest_density;
+                });
+            let max_error = self.error.par_iter().copied().reduce(|| 0.0, f32::max);
+            self.chunk_sums.clear();
+            self.chunk_sums.par_extend(
+                self.error
+                    .par_chunks(SUM_CHUNK)
+                    .map(|c| c.iter().map(|&e| e as f64).sum::<f64>()),
+            );
+            let mean_error = if n > 0 {
+                self.chunk_sums.iter().sum::<f64>() / n as f64
+            } else {
+                0.0
+            };
+
+            // Pressure acceleration and the next prediction.
+            let pressure = &*out.pressure;
+            self.pressure_accel
+                .par_iter_mut()
+                .zip(self.predicted.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, (a, x_pred))| {
+                    let pi = pressure[i];
+                    let mut force = Vec3::ZERO;
+                    let list = ctx.fluid_neighbours;
+                    for k in list.range(i) {
+                        force -= list.gradient[k] * (pi + pressure[list.index[k] as usize]);
+                    }
+                    let list = ctx.boundary_neighbours;
+                    let xi = fluid.position[i];
+                    let rho0_g = phases.get(fluid.phase[i] as usize).rest_density * ctx.gravity;
+                    for k in list.range(i) {
+                        let b = list.index[k] as usize;
+                        let pb = (pi + rho0_g.dot(ctx.boundary.position[b] - xi)).max(0.0);
+                        force -= list.gradient[k] * ((pi + pb) * n0 * ctx.boundary.volume[b]);
+                    }
+                    *a = force * (inv_n0_sq / phases.get(fluid.phase[i] as usize).mass);
+                    *x_pred =
+                        fluid.position[i] + dt * (fluid.velocity[i] + dt * (nonpressure[i] + *a));
+                });
+
+            stats = SolveStats {
+                iterations: iteration,
+                max_density_error: max_error,
+                mean_density_error: mean_error as f32,
+            };
+            if iteration >= s.min_iterations && max_error <= s.max_density_error {
+                break;
+            }
+        }
+        stats
+    }
+
+    fn pressure_acceleration(&self) -> &[Vec3] {
+        &self.pressure_accel
+    }
+}

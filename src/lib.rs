@@ -1,1 +1,16 @@
+//! # sphrs
+//!
+//! SPH fluids that behave right at their interfaces, after Yang et al., *Versatile
+//! Interactions at Interfaces for SPH-Based Simulations* (SCA 2016), on a PCISPH solver.
+//!
+//! This facade re-exports the engine ([`sph_core`]); the `sphrs` binary runs scene files.
+//!
+//! ```no_run
+//! let mut sim = sphrs::Simulation::from_file("scenes/dam_break.toml", &[]).unwrap();
+//! for _ in 0..10 {
+//!     let frame = sim.advance_frame().unwrap();
+//!     println!("t = {:.2} s, {:.1} iterations/step", frame.time, frame.avg_iterations);
+//! }
+//! ```
 
+pub use sph_core::*;

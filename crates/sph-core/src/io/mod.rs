@@ -1,6 +1,7 @@
 //! Frame export: binary PLY, VTK XML PolyData with a `.pvd` series, and the per-frame
 //! stats log. Writers take a [`Snapshot`], the particle state in stable-id order.
 
+pub mod output;
 pub mod ply;
 pub mod vtk;
 

@@ -1,0 +1,64 @@
+//! Command-line interface: `sphrs run`, `sphrs info`, `sphrs bench`.
+
+mod bench;
+mod info;
+mod run;
+
+use clap::{Parser, Subcommand};
+use sph_core::Scene;
+use sph_core::scene::{Override, SceneSource, Warning};
+use std::path::PathBuf;
+
+/// SPH fluids with versatile interface interactions (Yang et al., SCA 2016).
+#[derive(Parser, Debug)]
+#[command(name = "sphrs", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scene and write frames (PLY, VTK) and per-frame stats.
+    Run(run::RunArgs),
+    /// Print particle counts, scales and solver constants of a scene.
+    Info(info::InfoArgs),
+    /// Time the stepping of a scene.
+    Bench(bench::BenchArgs),
+}
+
+/// A scene file and `--set` overrides, shared by every subcommand.
+#[derive(clap::Args, Debug)]
+struct SceneArgs {
+    /// Scene file (.toml or .json).
+    scene: PathBuf,
+    /// Override a scene value, e.g. `--set simulation.particle_spacing=0.02` (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
+}
+
+fn parse_override(s: &str) -> Result<Override, String> {
+    s.parse()
+}
+
+impl SceneArgs {
+    /// Loads and validates the scene, printing warnings to stderr.
+    fn load(&self) -> Result<Scene, String> {
+        let (scene, warnings) = SceneSource::from_file(&self.scene)
+            .and_then(|s| s.load(&self.overrides))
+            .map_err(|e| e.to_string())?;
+        for Warning(w) in warnings {
+            eprintln!("warning: {w}");
+        }
+        Ok(scene)
+    }
+}
+
+/// Runs the chosen subcommand.
+pub fn dispatch(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Run(a) => run::run(a),
+        Command::Info(a) => info::info(a),
+        Command::Bench(a) => bench::bench(a),
+    }
+}

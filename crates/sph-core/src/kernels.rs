@@ -215,6 +215,27 @@ pub fn pcisph_delta<K: Kernel>(kernel: &K, dx: f32, dt: f32, mass: f32, rest_den
     (-1.0 / (beta * (-sum_grad.length_squared() - sum_grad2))) as f32
 }
 
+/// C = −(1/n0) Σ_j (x_ij)_x ∂W/∂x_i over the prototype lattice: the factor by which the SPH
+/// gradient Σ_j V0 (f_j − f_i) ∇W_ij of a linear field f misreads its slope on the lattice
+/// (1 in the continuum). At h = 2Δx it is 0.947 for Spiky with Poly6's n0 and 1.020 for the
+/// cubic spline, so an uncorrected pressure gradient needs a 5.6 % steeper hydrostatic
+/// pressure to hold water up.
+pub fn lattice_gradient_normalisation<K: Kernel>(
+    kernel: &K,
+    dx: f32,
+    rest_number_density: f32,
+) -> f32 {
+    let sum: f64 = lattice_neighbourhood(dx, kernel.support())
+        .iter()
+        .map(|&x| {
+            // x = x_j − x_i; x_ij = −x.
+            let g = kernel.gradient(-x, x.length());
+            (x.x * g.x) as f64
+        })
+        .sum();
+    (sum / rest_number_density as f64) as f32
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -319,6 +340,18 @@ mod tests {
         );
         assert!((spiky - 1.339).abs() < 1e-3);
         assert!((cubic - 1.177).abs() < 1e-3);
+    }
+
+    #[test]
+    fn gradient_normalisation_on_the_lattice() {
+        let dx = 0.05;
+        let h = 2.0 * dx;
+        let n_poly6 = lattice_number_density(&Poly6::new(h), dx);
+        let n_cubic = lattice_number_density(&CubicSpline::new(h), dx);
+        let spiky = lattice_gradient_normalisation(&Spiky::new(h), dx, n_poly6);
+        let cubic = lattice_gradient_normalisation(&CubicSpline::new(h), dx, n_cubic);
+        println!("gradient normalisation C (h = 2Δx): spiky/poly6 {spiky:.4}, cubic {cubic:.4}");
+        assert!((spiky - 0.9470).abs() < 1e-3 && (cubic - 1.0201).abs() < 1e-3);
     }
 
     #[test]

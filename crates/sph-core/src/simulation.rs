@@ -9,7 +9,8 @@ use crate::forces::{FluidContext, NonPressureForce, xsph};
 use crate::grid::{CellSort, UniformGrid};
 use crate::io::{KIND_BOUNDARY, KIND_FLUID, Snapshot};
 use crate::kernels::{
-    CubicSpline, Kernel, Poly6, Spiky, lattice_neighbourhood, lattice_number_density, pcisph_delta,
+    CubicSpline, Kernel, Poly6, Spiky, lattice_gradient_normalisation, lattice_neighbourhood,
+    lattice_number_density, pcisph_delta,
 };
 use crate::neighbours::NeighbourList;
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
@@ -119,10 +120,13 @@ pub struct SimulationInfo {
     pub rest_number_density: f32,
     /// Neighbours of the prototype particle within h (self excluded).
     pub prototype_neighbours: usize,
-    /// PCISPH δ at the scene's Δt (Pa·m³/kg), the same for every phase.
+    /// PCISPH δ in use at the scene's Δt (Pa·m³/kg), the same for every phase.
     pub delta: f32,
-    /// δ·Δt²/Δx² (dimensionless; 1.339 for Spiky with h = 2Δx and m = ρ0Δx³).
+    /// δ·Δt²/Δx² of the prototype before the gradient normalisation (dimensionless; 1.339 for
+    /// Spiky with h = 2Δx and m = ρ0Δx³, 1.365 with the lattice mass).
     pub delta_dt2_over_dx2: f32,
+    /// Lattice normalisation C of the pressure gradient (see `kernels`).
+    pub gradient_normalisation: f32,
     /// Fixed or adaptive.
     pub time_step: TimeStepMode,
     /// Δt in use, or the largest adaptive Δt (s).
@@ -162,6 +166,7 @@ pub struct Simulation {
     permute_scratch: PermuteScratch,
     xsph_scratch: Vec<Vec3>,
     delta_dt2: f32,
+    gradient_normalisation: f32,
     bounds: TimeStepBounds,
     removed_overlapping: usize,
     time: f64,
@@ -211,10 +216,17 @@ impl Simulation {
         };
         let phases = PhaseTable::new(&scene, n0);
         // δ·Δt² is independent of the phase (m/ρ0 = 1/n0); evaluate it for unit density.
-        let delta_dt2 = match kernels {
-            Kernels::Poly6Spiky { gradient, .. } => pcisph_delta(&gradient, dx, 1.0, 1.0 / n0, 1.0),
-            Kernels::Cubic(k) => pcisph_delta(&k, dx, 1.0, 1.0 / n0, 1.0),
+        let (raw_delta_dt2, gradient_normalisation) = match kernels {
+            Kernels::Poly6Spiky { gradient, .. } => (
+                pcisph_delta(&gradient, dx, 1.0, 1.0 / n0, 1.0),
+                lattice_gradient_normalisation(&gradient, dx, n0),
+            ),
+            Kernels::Cubic(k) => (
+                pcisph_delta(&k, dx, 1.0, 1.0 / n0, 1.0),
+                lattice_gradient_normalisation(&k, dx, n0),
+            ),
         };
+        let delta_dt2 = raw_delta_dt2 * gradient_normalisation;
 
         let (lo, hi) = scene_bounds(&scene);
         let pad = Vec3::splat(h + 9.0 * dx);
@@ -282,6 +294,7 @@ impl Simulation {
             min_iterations: sim.solver.min_iterations,
             max_iterations: sim.solver.max_iterations,
             delta_dt2,
+            gradient_scale: 1.0 / gradient_normalisation,
         };
         let solver: Box<dyn PressureSolver> = match kernels {
             Kernels::Poly6Spiky { density, .. } => {
@@ -316,6 +329,7 @@ impl Simulation {
             permute_scratch,
             xsph_scratch: Vec::with_capacity(n),
             delta_dt2,
+            gradient_normalisation,
             bounds,
             removed_overlapping,
             time: 0.0,
@@ -416,7 +430,8 @@ impl Simulation {
             rest_number_density: self.n0,
             prototype_neighbours: lattice_neighbourhood(self.dx, self.h).len(),
             delta: self.delta_dt2 / (dt * dt),
-            delta_dt2_over_dx2: self.delta_dt2 / (self.dx * self.dx),
+            delta_dt2_over_dx2: self.delta_dt2 / self.gradient_normalisation / (self.dx * self.dx),
+            gradient_normalisation: self.gradient_normalisation,
             time_step: sim.time_step,
             dt,
             cfl_dt: self.bounds.cfl_dt,

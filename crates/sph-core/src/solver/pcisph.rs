@@ -7,15 +7,24 @@
 //! - force:    m_i a^p_i = −Σ_j (p_i + p_j)/n0² ∇W_ij − Σ_b n0 V_b (p_i + p_b)/n0² ∇W_ib.
 //!
 //! With equal masses the force is the usual −m² Σ (p_i/ρ0² + p_j/ρ0²) ∇W_ij. A boundary
-//! neighbour carries the fluid particle's pressure extrapolated hydrostatically to its
-//! position, p_b = max(p_i + ρ0_i g·(x_b − x_i), 0) (Adami et al. 2012, static wall). Plain
-//! mirroring (p_b = p_i) gives a wall no vertical pressure gradient: the fluid beside a
-//! vertical wall then lacks support, sinks along it and drives a circulation that keeps a
-//! tank from coming to rest (measured: rms speed 0.08 m/s in a 0.4 m deep tank, ∝ g, with
-//! or without a gravity ramp, against 0.009 m/s and falling with the extrapolation).
+//! neighbour carries the fluid pressure around i extrapolated hydrostatically to its
+//! position, p_b = max(p̄_i + ρ0_i g·(x_b − x_i), 0), with p̄_i the Shepard average
+//! Σ_j p_j W_ij / Σ_j W_ij over i and its fluid neighbours (Adami et al. 2012, static wall).
+//! Two simpler choices fail a still tank: plain mirroring (p_b = p_i) gives a wall no
+//! vertical pressure gradient, so the fluid beside a vertical wall lacks support, sinks along
+//! it and drives a circulation (rms speed 0.08 m/s in a 0.4 m deep tank, ∝ g); and
+//! extrapolating p_i itself leaves a slightly under-dense wall particle (p_i = 0) pushed into
+//! the wall by its neighbours' pressure with nothing pushing back, which fires it off the
+//! wall again (single-particle spikes of 0.2–0.4 m/s).
 //!
-//! δ = n0² / (2 Δt² Σ_j |∇W_ij|²) is the same for every phase: the prototype is the same
-//! lattice and m/ρ0 = 1/n0. The loop runs at least `min_iterations` and stops when the largest
+//! The pressure gradient is divided by the lattice normalisation C of
+//! [`crate::kernels::lattice_gradient_normalisation`], so that on the prototype lattice it
+//! reads the slope of a linear pressure field exactly (uncorrected, Spiky at h = 2Δx makes a
+//! still tank's pressure grow 5.6 % faster than ρ0·g·d). The scale is the same for every
+//! pair, so forces stay antisymmetric.
+//!
+//! δ = C·n0² / (2 Δt² Σ_j |∇W_ij|²) is the same for every phase: the prototype is the same
+//! lattice and m/ρ0 = 1/n0; the factor C undoes the gradient scale in the prediction. The loop runs at least `min_iterations` and stops when the largest
 //! compression is below `max_density_error` or at `max_iterations`. The pressure gradient
 //! uses the kernel gradients at x(t) stored in the neighbour lists; densities use the
 //! predicted positions.
@@ -38,8 +47,10 @@ pub struct PcisphSettings {
     pub min_iterations: u32,
     /// Iterations never exceeded.
     pub max_iterations: u32,
-    /// δ·Δt² from the prototype (δ itself depends on the step's Δt).
+    /// δ·Δt² from the prototype, including the factor C (δ itself depends on the step's Δt).
     pub delta_dt2: f32,
+    /// 1/C: the pressure-gradient normalisation.
+    pub gradient_scale: f32,
 }
 
 /// The PCISPH pressure solver with its reusable buffers.
@@ -94,7 +105,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
         let s = self.settings;
         let delta = s.delta_dt2 / (dt * dt);
         let n0 = ctx.rest_number_density;
-        let inv_n0_sq = 1.0 / (n0 * n0);
+        let force_scale = s.gradient_scale / (n0 * n0);
         let kernel = self.density_kernel;
         let w0 = kernel.value(0.0);
         let h2 = kernel.support() * kernel.support();
@@ -166,20 +177,34 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                 .enumerate()
                 .for_each(|(i, (a, x_pred))| {
                     let pi = pressure[i];
+                    let xi = fluid.position[i];
+                    let walls = ctx.boundary_neighbours.range(i);
+                    let near_wall = !walls.is_empty();
                     let mut force = Vec3::ZERO;
+                    // Shepard average of the fluid pressure around i, for the wall pressure.
+                    let (mut weighted_p, mut weight) = (pi * w0, w0);
                     let list = ctx.fluid_neighbours;
                     for k in list.range(i) {
-                        force -= list.gradient[k] * (pi + pressure[list.index[k] as usize]);
+                        let j = list.index[k] as usize;
+                        let pj = pressure[j];
+                        force -= list.gradient[k] * (pi + pj);
+                        if near_wall {
+                            let w = kernel.value((xi - fluid.position[j]).length());
+                            weighted_p += pj * w;
+                            weight += w;
+                        }
                     }
-                    let list = ctx.boundary_neighbours;
-                    let xi = fluid.position[i];
-                    let rho0_g = phases.get(fluid.phase[i] as usize).rest_density * ctx.gravity;
-                    for k in list.range(i) {
-                        let b = list.index[k] as usize;
-                        let pb = (pi + rho0_g.dot(ctx.boundary.position[b] - xi)).max(0.0);
-                        force -= list.gradient[k] * ((pi + pb) * n0 * ctx.boundary.volume[b]);
+                    if near_wall {
+                        let mean_p = weighted_p / weight;
+                        let rho0_g = phases.get(fluid.phase[i] as usize).rest_density * ctx.gravity;
+                        let list = ctx.boundary_neighbours;
+                        for k in walls {
+                            let b = list.index[k] as usize;
+                            let pb = (mean_p + rho0_g.dot(ctx.boundary.position[b] - xi)).max(0.0);
+                            force -= list.gradient[k] * ((pi + pb) * n0 * ctx.boundary.volume[b]);
+                        }
                     }
-                    *a = force * (inv_n0_sq / phases.get(fluid.phase[i] as usize).mass);
+                    *a = force * (force_scale / phases.get(fluid.phase[i] as usize).mass);
                     *x_pred =
                         fluid.position[i] + dt * (fluid.velocity[i] + dt * (nonpressure[i] + *a));
                 });

@@ -40,17 +40,12 @@ fn load_error(text: &str) -> String {
 }
 
 fn line_of(text: &str, needle: &str) -> usize {
-    text.lines()
-        .position(|l| l.contains(needle))
-        .expect("needle in text")
-        + 1
+    text.lines().position(|l| l.contains(needle)).expect("needle in text") + 1
 }
 
 #[test]
 fn the_good_scene_loads() {
-    let (scene, warnings) = SceneSource::from_text("good.toml", SourceFormat::Toml, GOOD)
-        .load(&[])
-        .unwrap();
+    let (scene, warnings) = SceneSource::from_text("good.toml", SourceFormat::Toml, GOOD).load(&[]).unwrap();
     assert_eq!(scene.phases.len(), 2);
     assert!(warnings.is_empty(), "{warnings:?}");
 }
@@ -60,10 +55,7 @@ fn unknown_key_names_the_key_and_its_line() {
     let text = GOOD.replace("fps = 50", "fps = 50\nsubstepz = 3");
     let msg = load_error(&text);
     assert!(msg.contains("substepz"), "{msg}");
-    assert!(
-        msg.contains(&format!("line {}", line_of(&text, "substepz"))),
-        "{msg}"
-    );
+    assert!(msg.contains(&format!("line {}", line_of(&text, "substepz"))), "{msg}");
     assert!(msg.contains("expected one of"), "{msg}");
 }
 
@@ -71,72 +63,42 @@ fn unknown_key_names_the_key_and_its_line() {
 fn missing_phase_names_the_entry_and_the_defined_phases() {
     let text = GOOD.replace("phase = \"water\"", "phase = \"milk\"");
     let msg = load_error(&text);
-    assert!(
-        msg.contains("fluid[0].phase") && msg.contains("milk"),
-        "{msg}"
-    );
-    assert!(
-        msg.contains(&format!("line {}", line_of(&text, "\"milk\""))),
-        "{msg}"
-    );
-    assert!(
-        msg.contains("\"water\"") && msg.contains("\"wall\""),
-        "{msg}"
-    );
+    assert!(msg.contains("fluid[0].phase") && msg.contains("milk"), "{msg}");
+    assert!(msg.contains(&format!("line {}", line_of(&text, "\"milk\""))), "{msg}");
+    assert!(msg.contains("\"water\"") && msg.contains("\"wall\""), "{msg}");
 }
 
 #[test]
 fn negative_spacing_says_what_would_be_valid() {
     let text = GOOD.replace("particle_spacing = 0.05", "particle_spacing = -0.05");
     let msg = load_error(&text);
-    assert!(
-        msg.contains("simulation.particle_spacing") && msg.contains("positive"),
-        "{msg}"
-    );
-    assert!(
-        msg.contains(&format!("line {}", line_of(&text, "particle_spacing"))),
-        "{msg}"
-    );
+    assert!(msg.contains("simulation.particle_spacing") && msg.contains("positive"), "{msg}");
+    assert!(msg.contains(&format!("line {}", line_of(&text, "particle_spacing"))), "{msg}");
 }
 
 #[test]
 fn malformed_value_names_the_type_expected() {
     let text = GOOD.replace("fps = 50", "fps = \"fifty\"");
     let msg = load_error(&text);
-    assert!(
-        msg.contains("simulation.fps") && msg.contains("expected f32"),
-        "{msg}"
-    );
-    assert!(
-        msg.contains(&format!("line {}", line_of(&text, "fifty"))),
-        "{msg}"
-    );
+    assert!(msg.contains("simulation.fps") && msg.contains("expected f32"), "{msg}");
+    assert!(msg.contains(&format!("line {}", line_of(&text, "fifty"))), "{msg}");
 
     let text = GOOD.replace("max = [0.5, 0.5, 0.5]", "max = [0.5, 0.5]");
     let msg = load_error(&text);
-    assert!(
-        msg.contains("fluid[0].shape") && msg.contains("length 3"),
-        "{msg}"
-    );
+    assert!(msg.contains("fluid[0].shape") && msg.contains("length 3"), "{msg}");
 }
 
 #[test]
 fn broken_toml_gives_the_line() {
     let text = GOOD.replace("fps = 50", "fps = = 50");
     let msg = load_error(&text);
-    assert!(
-        msg.contains("not valid TOML") && msg.contains(&format!("line {}", line_of(&text, "= ="))),
-        "{msg}"
-    );
+    assert!(msg.contains("not valid TOML") && msg.contains(&format!("line {}", line_of(&text, "= ="))), "{msg}");
 }
 
 #[test]
 fn wrong_format_and_unknown_shape_and_time_step_beyond_cfl() {
     let msg = load_error(&GOOD.replace("sphrs-scene/1", "sphrs-scene/9"));
-    assert!(
-        msg.contains("format") && msg.contains("sphrs-scene/1"),
-        "{msg}"
-    );
+    assert!(msg.contains("format") && msg.contains("sphrs-scene/1"), "{msg}");
     let msg = load_error(&GOOD.replace(
         "type = \"box\", min = [0.0, 0.0, 0.0], max = [0.5",
         "type = \"cone\", min = [0.0, 0.0, 0.0], max = [0.5",
@@ -151,50 +113,26 @@ fn overrides_apply_and_bad_overrides_are_named() {
     let src = SceneSource::from_text("good.toml", SourceFormat::Toml, GOOD);
     let set = |s: &str| s.parse::<sph_core::scene::Override>().unwrap();
     let (scene, _) = src
-        .load(&[
-            set("simulation.particle_spacing=0.04"),
-            set("phase[0].viscosity=0.5"),
-            set("simulation.kernel=cubic"),
-        ])
+        .load(&[set("simulation.particle_spacing=0.04"), set("phase[0].viscosity=0.5"), set("simulation.kernel=cubic")])
         .unwrap();
     assert_eq!(scene.simulation.particle_spacing, 0.04);
     assert_eq!(scene.phases[0].viscosity, 0.5);
-    assert_eq!(
-        scene.simulation.kernel,
-        sph_core::scene::KernelChoice::Cubic
-    );
-    let err = src
-        .load(&[set("phase[5].viscosity=0.5")])
-        .unwrap_err()
-        .to_string();
+    assert_eq!(scene.simulation.kernel, sph_core::scene::KernelChoice::Cubic);
+    let err = src.load(&[set("phase[5].viscosity=0.5")]).unwrap_err().to_string();
     println!("{err}");
-    assert!(
-        err.contains("--set phase[5].viscosity=0.5") && err.contains("2 entries"),
-        "{err}"
-    );
-    let err = src
-        .load(&[set("simulation.particle_spacing=-1")])
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.contains("particle_spacing") && err.contains("positive"),
-        "{err}"
-    );
+    assert!(err.contains("--set phase[5].viscosity=0.5") && err.contains("2 entries"), "{err}");
+    let err = src.load(&[set("simulation.particle_spacing=-1")]).unwrap_err().to_string();
+    assert!(err.contains("particle_spacing") && err.contains("positive"), "{err}");
 }
 
 #[test]
 fn json_scenes_use_the_same_schema() {
     let value: serde_json::Value = toml::from_str(GOOD).unwrap();
     let json = serde_json::to_string(&value).unwrap();
-    let (scene, _) = SceneSource::from_text("good.json", SourceFormat::Json, json.clone())
-        .load(&[])
-        .unwrap();
+    let (scene, _) = SceneSource::from_text("good.json", SourceFormat::Json, json.clone()).load(&[]).unwrap();
     assert_eq!(scene.fluids.len(), 1);
     let bad = json.replace("\"fps\"", "\"fpz\"");
-    let err = SceneSource::from_text("bad.json", SourceFormat::Json, bad)
-        .load(&[])
-        .unwrap_err()
-        .to_string();
+    let err = SceneSource::from_text("bad.json", SourceFormat::Json, bad).load(&[]).unwrap_err().to_string();
     println!("{err}");
     assert!(err.contains("fpz") && err.contains("simulation"), "{err}");
 }

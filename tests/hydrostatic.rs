@@ -23,10 +23,7 @@ fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
 fn check_tank(kernel: &str, rest_factor: f64) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hydrostatic_tank.toml");
     let settle_s = 6.0;
-    let overrides = [
-        set(&format!("simulation.duration={settle_s}")),
-        set(&format!("simulation.kernel={kernel}")),
-    ];
+    let overrides = [set(&format!("simulation.duration={settle_s}")), set(&format!("simulation.kernel={kernel}"))];
     let mut sim = Simulation::from_file(path, &overrides).unwrap();
     let frames = sim.frame_count();
     let (mut max_iterations_late, mut iterations_late, mut steps_late) = (0u32, 0u64, 0u64);
@@ -44,13 +41,7 @@ fn check_tank(kernel: &str, rest_factor: f64) {
                 mean_pressure[*id as usize] += *p as f64 / averaged_frames as f64;
             }
         }
-        let rms = (f
-            .velocity
-            .iter()
-            .map(|v| v.length_squared() as f64)
-            .sum::<f64>()
-            / f.len() as f64)
-            .sqrt();
+        let rms = (f.velocity.iter().map(|v| v.length_squared() as f64).sum::<f64>() / f.len() as f64).sqrt();
         kinetic.push((stats.time, rms, sim.last_step().max_speed));
         if frame >= frames - 50 {
             max_iterations_late = max_iterations_late.max(sim.last_step().iterations);
@@ -69,12 +60,7 @@ fn check_tank(kernel: &str, rest_factor: f64) {
     let dx = scene.simulation.particle_spacing as f64;
     let h = sim.support_radius() as f64;
     let f = sim.fluid();
-    let surface = f
-        .position
-        .iter()
-        .map(|p| p.y as f64)
-        .fold(f64::MIN, f64::max)
-        + 0.5 * dx;
+    let surface = f.position.iter().map(|p| p.y as f64).fold(f64::MIN, f64::max) + 0.5 * dx;
     let (width, depth_total) = (0.5f64, surface);
     let (mut depths, mut pressures) = (Vec::new(), Vec::new());
     for (p, id) in f.position.iter().zip(&f.id) {
@@ -89,11 +75,7 @@ fn check_tank(kernel: &str, rest_factor: f64) {
     }
     let (slope, intercept, r2) = linear_fit(&depths, &pressures);
     let ratio = slope / (rho0 * g);
-    let residual = (pressures
-        .iter()
-        .zip(&depths)
-        .map(|(p, d)| (p - slope * d - intercept).powi(2))
-        .sum::<f64>()
+    let residual = (pressures.iter().zip(&depths).map(|(p, d)| (p - slope * d - intercept).powi(2)).sum::<f64>()
         / pressures.len() as f64)
         .sqrt();
     let rest_bound = rest_factor * 1e-2 * (g * depth_total).sqrt();
@@ -110,14 +92,8 @@ fn check_tank(kernel: &str, rest_factor: f64) {
     assert!(depths.len() > 200);
     assert!((ratio - 1.0).abs() < 0.03, "pressure slope {ratio:.4}·ρ0·g");
     assert!(worst_mean_error_late <= scene.simulation.solver.max_density_error);
-    assert!(
-        max_iterations_late <= 10,
-        "iterations per step not bounded: {max_iterations_late}"
-    );
-    assert!(
-        max_speed < rest_bound,
-        "tank not at rest: max speed {max_speed} m/s"
-    );
+    assert!(max_iterations_late <= 10, "iterations per step not bounded: {max_iterations_late}");
+    assert!(max_speed < rest_bound, "tank not at rest: max speed {max_speed} m/s");
 }
 
 #[test]

@@ -62,10 +62,7 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         if t == 0 {
             return Err("--threads must be at least 1".into());
         }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build_global()
-            .map_err(|e| e.to_string())?;
+        rayon::ThreadPoolBuilder::new().num_threads(t).build_global().map_err(|e| e.to_string())?;
     }
     let scene = args.scene.load()?;
     let mut sim = Simulation::new(scene).map_err(|e| e.to_string())?;
@@ -81,12 +78,7 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         max_iterations = max_iterations.max(s.iterations);
         max_error = max_error.max(s.max_density_error);
         let t = s.times;
-        for (acc, v) in stages.iter_mut().zip([
-            t.neighbours_ms,
-            t.non_pressure_ms,
-            t.pressure_ms,
-            t.integrate_ms,
-        ]) {
+        for (acc, v) in stages.iter_mut().zip([t.neighbours_ms, t.non_pressure_ms, t.pressure_ms, t.integrate_ms]) {
             *acc += v;
         }
     }
@@ -113,14 +105,10 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         integrate_ms: stages[3] / steps,
         engine_bytes: sim.memory_bytes(),
         peak_rss_bytes: peak,
-        peak_rss_bytes_per_particle: peak
-            .map(|p| p as f64 / (info.n_fluid + info.n_boundary) as f64),
+        peak_rss_bytes_per_particle: peak.map(|p| p as f64 / (info.n_fluid + info.n_boundary) as f64),
     };
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string(&report).expect("report serializes")
-        );
+        println!("{}", serde_json::to_string(&report).expect("report serializes"));
     } else {
         println!(
             "{}: {} fluid + {} boundary, {} threads, Δt = {:.3e} s",
@@ -139,11 +127,7 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
             report.neighbours_ms, report.non_pressure_ms, report.pressure_ms, report.integrate_ms
         );
         if let Some(p) = report.peak_rss_bytes_per_particle {
-            println!(
-                "peak memory {:.1} MiB, {:.0} bytes per particle",
-                peak.unwrap_or(0) as f64 / 1048576.0,
-                p
-            );
+            println!("peak memory {:.1} MiB, {:.0} bytes per particle", peak.unwrap_or(0) as f64 / 1048576.0, p);
         }
     }
     Ok(())

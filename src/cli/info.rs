@@ -16,17 +16,11 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
     let sim = Simulation::new(args.scene.load()?).map_err(|e| e.to_string())?;
     let i = sim.info();
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&i).expect("info serializes")
-        );
+        println!("{}", serde_json::to_string_pretty(&i).expect("info serializes"));
         return Ok(());
     }
     println!("scene            {}", i.name);
-    println!(
-        "particles        {} fluid, {} boundary",
-        i.n_fluid, i.n_boundary
-    );
+    println!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary);
     for p in &i.phases {
         println!(
             "  phase {:<10} {:?}: {} particles, ρ0 = {} kg/m³, m = {:.6e} kg",
@@ -34,37 +28,22 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
         );
     }
     if i.removed_overlapping > 0 {
-        println!(
-            "  ({} fluid particles inside solids were removed)",
-            i.removed_overlapping
-        );
+        println!("  ({} fluid particles inside solids were removed)", i.removed_overlapping);
     }
     println!("spacing Δx       {} m", i.particle_spacing);
-    println!(
-        "support h        {} m ({:?} kernels)",
-        i.support_radius, i.kernel
-    );
+    println!("support h        {} m ({:?} kernels)", i.support_radius, i.kernel);
     println!(
         "n0 = ΣW          {:.6e} 1/m³ (Δx³·n0 = {:.4})",
         i.rest_number_density,
         i.rest_number_density * i.particle_spacing.powi(3)
     );
-    println!(
-        "prototype        {} neighbours within h",
-        i.prototype_neighbours
-    );
-    println!(
-        "PCISPH δ         {:.6e} (δ·Δt²/Δx² = {:.4}), the same for every phase",
-        i.delta, i.delta_dt2_over_dx2
-    );
+    println!("prototype        {} neighbours within h", i.prototype_neighbours);
+    println!("PCISPH δ         {:.6e} (δ·Δt²/Δx² = {:.4}), the same for every phase", i.delta, i.delta_dt2_over_dx2);
     println!(
         "time step        {:?}, Δt = {:.4e} s, {} steps/frame, {} frames",
         i.time_step, i.dt, i.substeps, i.frames
     );
-    println!(
-        "CFL bound        {:.4e} s (v ≈ {:.3} m/s)",
-        i.cfl_dt, i.speed_estimate
-    );
+    println!("CFL bound        {:.4e} s (v ≈ {:.3} m/s)", i.cfl_dt, i.speed_estimate);
     println!("speed bound      {:.3} m/s", i.max_speed);
     Ok(())
 }

@@ -44,9 +44,8 @@ fn parse_override(s: &str) -> Result<Override, String> {
 impl SceneArgs {
     /// Loads and validates the scene, printing warnings to stderr.
     fn load(&self) -> Result<Scene, String> {
-        let (scene, warnings) = SceneSource::from_file(&self.scene)
-            .and_then(|s| s.load(&self.overrides))
-            .map_err(|e| e.to_string())?;
+        let (scene, warnings) =
+            SceneSource::from_file(&self.scene).and_then(|s| s.load(&self.overrides)).map_err(|e| e.to_string())?;
         for Warning(w) in warnings {
             eprintln!("warning: {w}");
         }

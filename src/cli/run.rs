@@ -35,9 +35,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     }
     let info = sim.info();
     let mut writer = FrameWriter::create(&out, &output.formats).map_err(|e| e.to_string())?;
-    writer
-        .write_frame(0, &sim.snapshot(output.include_boundary))
-        .map_err(|e| e.to_string())?;
+    writer.write_frame(0, &sim.snapshot(output.include_boundary)).map_err(|e| e.to_string())?;
     if !args.quiet {
         eprintln!(
             "{}: {} fluid + {} boundary particles, Δt = {:.3e} s, {} frames → {}",
@@ -49,32 +47,20 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             out.display()
         );
     }
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(frames)
-    };
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(frames) };
     bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} frames  {elapsed_precise} (eta {eta})  {msg}",
-        )
-        .expect("valid template"),
+        ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {elapsed_precise} (eta {eta})  {msg}")
+            .expect("valid template"),
     );
     for _ in 0..frames {
         let stats = match sim.advance_frame() {
             Ok(s) => s,
             Err(e) => {
                 bar.abandon();
-                return Err(format!(
-                    "{e}\n(frames up to {} are in {})",
-                    sim.frame(),
-                    out.display()
-                ));
+                return Err(format!("{e}\n(frames up to {} are in {})", sim.frame(), out.display()));
             }
         };
-        writer
-            .write_frame(stats.frame, &sim.snapshot(output.include_boundary))
-            .map_err(|e| e.to_string())?;
+        writer.write_frame(stats.frame, &sim.snapshot(output.include_boundary)).map_err(|e| e.to_string())?;
         writer.write_stats(&stats).map_err(|e| e.to_string())?;
         let line = format!(
             "frame {:>5}  t = {:.3} s  {} steps  {:.2} it/step  max ρ err {:.2} %  mean {:.3} %  {:.1} ms/step",

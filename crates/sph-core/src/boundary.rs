@@ -27,11 +27,7 @@ use rayon::prelude::*;
 pub fn sample_solid(solid: &SolidSpec, dx: f32, out: &mut Vec<Vec3>) {
     let layers = solid.layers as i32;
     match &solid.shape {
-        Shape::Plane {
-            point,
-            normal,
-            size,
-        } => {
+        Shape::Plane { point, normal, size } => {
             let n = Vec3::from(*normal).normalize();
             let (t1, t2) = n.any_orthonormal_pair();
             let c = Vec3::from(*point);
@@ -52,17 +48,15 @@ pub fn sample_solid(solid: &SolidSpec, dx: f32, out: &mut Vec<Vec3>) {
             // Per-axis spacing close to dx that tiles the box exactly.
             let counts = ((hi - lo) / dx).round().as_ivec3().max(glam::IVec3::ONE);
             let step = (hi - lo) / counts.as_vec3();
-            let at =
-                |i: i32, j: i32, k: i32| lo + (glam::IVec3::new(i, j, k).as_vec3() + 0.5) * step;
+            let at = |i: i32, j: i32, k: i32| lo + (glam::IVec3::new(i, j, k).as_vec3() + 0.5) * step;
             let inside_index = |i: i32, n: i32| (0..n).contains(&i);
             if solid.inside {
                 // Container: the shell of lattice cells outside [lo, hi], `layers` thick.
                 for k in -layers..counts.z + layers {
                     for j in -layers..counts.y + layers {
                         for i in -layers..counts.x + layers {
-                            let interior = inside_index(i, counts.x)
-                                && inside_index(j, counts.y)
-                                && inside_index(k, counts.z);
+                            let interior =
+                                inside_index(i, counts.x) && inside_index(j, counts.y) && inside_index(k, counts.z);
                             if !interior {
                                 out.push(at(i, j, k));
                             }
@@ -74,17 +68,10 @@ pub fn sample_solid(solid: &SolidSpec, dx: f32, out: &mut Vec<Vec3>) {
                 for k in 0..counts.z {
                     for j in 0..counts.y {
                         for i in 0..counts.x {
-                            let depth = [
-                                i,
-                                j,
-                                k,
-                                counts.x - 1 - i,
-                                counts.y - 1 - j,
-                                counts.z - 1 - k,
-                            ]
-                            .into_iter()
-                            .min()
-                            .unwrap_or(0);
+                            let depth = [i, j, k, counts.x - 1 - i, counts.y - 1 - j, counts.z - 1 - k]
+                                .into_iter()
+                                .min()
+                                .unwrap_or(0);
                             if depth < layers {
                                 out.push(at(i, j, k));
                             }
@@ -97,11 +84,7 @@ pub fn sample_solid(solid: &SolidSpec, dx: f32, out: &mut Vec<Vec3>) {
             let c = Vec3::from(*centre);
             for l in 0..layers {
                 let offset = (l as f32 + 0.5) * dx;
-                let r = if solid.inside {
-                    radius + offset
-                } else {
-                    radius - offset
-                };
+                let r = if solid.inside { radius + offset } else { radius - offset };
                 if r <= 0.0 {
                     break;
                 }
@@ -154,42 +137,20 @@ mod tests {
     use crate::scene::SolidSpec;
 
     fn solid(shape: Shape, inside: bool, layers: u32) -> SolidSpec {
-        SolidSpec {
-            phase: "wall".into(),
-            shape,
-            inside,
-            layers,
-        }
+        SolidSpec { phase: "wall".into(), shape, inside, layers }
     }
 
     #[test]
     fn box_container_is_a_closed_shell_on_the_fluid_lattice() {
         let dx = 0.1;
         let mut pts = Vec::new();
-        sample_solid(
-            &solid(
-                Shape::Box {
-                    min: [0.0; 3],
-                    max: [1.0, 0.5, 0.3],
-                },
-                true,
-                2,
-            ),
-            dx,
-            &mut pts,
-        );
+        sample_solid(&solid(Shape::Box { min: [0.0; 3], max: [1.0, 0.5, 0.3] }, true, 2), dx, &mut pts);
         // (10+4)(5+4)(3+4) − 10·5·3 lattice cells.
         assert_eq!(pts.len(), 14 * 9 * 7 - 150);
         // Nearest boundary particle to the fluid corner particle (0.05, 0.05, 0.05) is one spacing away.
         let corner = Vec3::splat(0.05);
-        let nearest = pts
-            .iter()
-            .map(|p| (*p - corner).length())
-            .fold(f32::MAX, f32::min);
-        println!(
-            "box container: {} particles, nearest to the fluid corner {nearest:.4} m",
-            pts.len()
-        );
+        let nearest = pts.iter().map(|p| (*p - corner).length()).fold(f32::MAX, f32::min);
+        println!("box container: {} particles, nearest to the fluid corner {nearest:.4} m", pts.len());
         assert!((nearest - dx).abs() < 1e-5);
     }
 
@@ -197,11 +158,7 @@ mod tests {
     fn plane_layers_sit_behind_the_surface() {
         let dx = 0.05;
         let mut pts = Vec::new();
-        let plane = Shape::Plane {
-            point: [0.0, 1.0, 0.0],
-            normal: [0.0, 2.0, 0.0],
-            size: [1.0, 0.5],
-        };
+        let plane = Shape::Plane { point: [0.0, 1.0, 0.0], normal: [0.0, 2.0, 0.0], size: [1.0, 0.5] };
         sample_solid(&solid(plane, false, 3), dx, &mut pts);
         assert_eq!(pts.len(), 20 * 10 * 3);
         let ys: Vec<f32> = pts.iter().map(|p| p.y).collect();
@@ -217,18 +174,7 @@ mod tests {
         let dx = 0.1f32;
         let h = 2.0 * dx;
         let mut pts = Vec::new();
-        sample_solid(
-            &solid(
-                Shape::Box {
-                    min: [0.0; 3],
-                    max: [1.2; 3],
-                },
-                false,
-                8,
-            ),
-            dx,
-            &mut pts,
-        );
+        sample_solid(&solid(Shape::Box { min: [0.0; 3], max: [1.2; 3] }, false, 8), dx, &mut pts);
         let lo = Vec3::splat(-0.5);
         let grid = UniformGrid::new(lo, Vec3::splat(2.0), h);
         let mut cells = CellSort::default();
@@ -237,19 +183,9 @@ mod tests {
         let kernel = Poly6::new(h);
         let n0 = crate::kernels::lattice_number_density(&kernel, dx);
         let vol = akinci_volumes(&sorted, &cells, &grid, &kernel, n0);
-        let centre = sorted
-            .iter()
-            .position(|p| (*p - Vec3::splat(0.65)).length() < 1e-4)
-            .unwrap();
-        let corner = sorted
-            .iter()
-            .position(|p| (*p - Vec3::splat(0.05)).length() < 1e-4)
-            .unwrap();
-        println!(
-            "V_b·n0: centre {:.5}, corner {:.5}",
-            vol[centre] * n0,
-            vol[corner] * n0
-        );
+        let centre = sorted.iter().position(|p| (*p - Vec3::splat(0.65)).length() < 1e-4).unwrap();
+        let corner = sorted.iter().position(|p| (*p - Vec3::splat(0.05)).length() < 1e-4).unwrap();
+        println!("V_b·n0: centre {:.5}, corner {:.5}", vol[centre] * n0, vol[corner] * n0);
         assert!((vol[centre] * n0 - 1.0).abs() < 1e-4);
         assert!(vol.iter().all(|v| v * n0 <= 1.0 + 1e-5));
     }

@@ -31,14 +31,7 @@ impl SceneError {
         line: Option<usize>,
         message: impl Into<String>,
     ) -> Self {
-        Self {
-            origin: origin.into(),
-            problems: vec![Problem {
-                key: key.into(),
-                line,
-                message: message.into(),
-            }],
-        }
+        Self { origin: origin.into(), problems: vec![Problem { key: key.into(), line, message: message.into() }] }
     }
 }
 
@@ -71,9 +64,7 @@ impl std::error::Error for SceneError {}
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimulationError {
     /// A particle field became NaN/∞ or exceeded the scene's speed bound.
-    #[error(
-        "step {step} (t = {time:.5} s): particle id {particle_id} has {what} in `{field}`; likely cause: {cause}"
-    )]
+    #[error("step {step} (t = {time:.5} s): particle id {particle_id} has {what} in `{field}`; likely cause: {cause}")]
     Unstable {
         /// Index of the step that produced the value (0-based).
         step: u64,

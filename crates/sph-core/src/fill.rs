@@ -42,11 +42,7 @@ pub fn fill_fluid(fluid: &FluidSpec, dx: f32, seed: u64, out: &mut Vec<Vec3>) {
     if fluid.jitter > 0.0 {
         let mut state = seed;
         for p in &mut out[first..] {
-            let r = Vec3::new(
-                rng::unit(&mut state),
-                rng::unit(&mut state),
-                rng::unit(&mut state),
-            );
+            let r = Vec3::new(rng::unit(&mut state), rng::unit(&mut state), rng::unit(&mut state));
             *p += (r - 0.5) * (2.0 * fluid.jitter * dx);
         }
     }
@@ -59,37 +55,13 @@ mod tests {
     #[test]
     fn box_and_sphere_counts() {
         let mut pts = Vec::new();
-        let fluid = |shape| FluidSpec {
-            phase: "w".into(),
-            shape,
-            jitter: 0.0,
-            velocity: [0.0; 3],
-        };
-        fill_fluid(
-            &fluid(Shape::Box {
-                min: [0.0; 3],
-                max: [1.45, 2.9, 1.45],
-            }),
-            0.05,
-            1,
-            &mut pts,
-        );
+        let fluid = |shape| FluidSpec { phase: "w".into(), shape, jitter: 0.0, velocity: [0.0; 3] };
+        fill_fluid(&fluid(Shape::Box { min: [0.0; 3], max: [1.45, 2.9, 1.45] }), 0.05, 1, &mut pts);
         assert_eq!(pts.len(), 29 * 58 * 29);
         pts.clear();
-        fill_fluid(
-            &fluid(Shape::Sphere {
-                centre: [0.0; 3],
-                radius: 10.0,
-            }),
-            1.0,
-            1,
-            &mut pts,
-        );
+        fill_fluid(&fluid(Shape::Sphere { centre: [0.0; 3], radius: 10.0 }), 1.0, 1, &mut pts);
         let ideal = 4.0 / 3.0 * std::f32::consts::PI * 1000.0;
-        println!(
-            "lattice sphere R = 10Δx: {} particles, volume/Δx³ = {ideal:.0}",
-            pts.len()
-        );
+        println!("lattice sphere R = 10Δx: {} particles, volume/Δx³ = {ideal:.0}", pts.len());
         assert!((pts.len() as f32 / ideal - 1.0).abs() < 0.02);
     }
 }

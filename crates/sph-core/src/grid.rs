@@ -32,12 +32,7 @@ impl UniformGrid {
             size *= 1.25;
             dims = dims_for(size);
         }
-        Self {
-            origin: lo,
-            inv_cell: 1.0 / size,
-            cell_size: size,
-            dims,
-        }
+        Self { origin: lo, inv_cell: 1.0 / size, cell_size: size, dims }
     }
 
     /// Cell edge length (≥ the requested radius).
@@ -87,11 +82,7 @@ impl CellSort {
     pub fn sort(&mut self, grid: &UniformGrid, positions: &[Vec3]) {
         let n_cells = grid.cell_count();
         self.cell_of.clear();
-        self.cell_of.par_extend(
-            positions
-                .par_iter()
-                .map(|&p| grid.linear(grid.coords(p)) as u32),
-        );
+        self.cell_of.par_extend(positions.par_iter().map(|&p| grid.linear(grid.coords(p)) as u32));
         self.cell_start.clear();
         self.cell_start.resize(n_cells + 1, 0);
         for &c in &self.cell_of {
@@ -137,7 +128,5 @@ impl CellSort {
 /// Brute-force reference: indices j ≠ i with |x_i − x_j| < radius, ascending.
 pub fn brute_force_neighbours(positions: &[Vec3], i: usize, radius: f32) -> Vec<usize> {
     let r2 = radius * radius;
-    (0..positions.len())
-        .filter(|&j| j != i && (positions[i] - positions[j]).length_squared() < r2)
-        .collect()
+    (0..positions.len()).filter(|&j| j != i && (positions[i] - positions[j]).length_squared() < r2).collect()
 }

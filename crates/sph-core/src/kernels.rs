@@ -32,12 +32,7 @@ pub struct Poly6 {
 impl Poly6 {
     /// Poly6 with support radius `h`.
     pub fn new(h: f32) -> Self {
-        Self {
-            h,
-            h2: h * h,
-            norm: 315.0 / (64.0 * PI * h.powi(9)),
-            grad_norm: -945.0 / (32.0 * PI * h.powi(9)),
-        }
+        Self { h, h2: h * h, norm: 315.0 / (64.0 * PI * h.powi(9)), grad_norm: -945.0 / (32.0 * PI * h.powi(9)) }
     }
 
     /// W from the squared distance, which saves the square root in density loops.
@@ -82,11 +77,7 @@ pub struct Spiky {
 impl Spiky {
     /// Spiky with support radius `h`.
     pub fn new(h: f32) -> Self {
-        Self {
-            h,
-            norm: 15.0 / (PI * h.powi(6)),
-            grad_norm: -45.0 / (PI * h.powi(6)),
-        }
+        Self { h, norm: 15.0 / (PI * h.powi(6)), grad_norm: -45.0 / (PI * h.powi(6)) }
     }
 }
 
@@ -126,12 +117,7 @@ pub struct CubicSpline {
 impl CubicSpline {
     /// Cubic spline with support radius `h`.
     pub fn new(h: f32) -> Self {
-        Self {
-            h,
-            inv_h: 1.0 / h,
-            norm: 8.0 / (PI * h.powi(3)),
-            grad_norm: 48.0 / (PI * h.powi(3)),
-        }
+        Self { h, inv_h: 1.0 / h, norm: 8.0 / (PI * h.powi(3)), grad_norm: 48.0 / (PI * h.powi(3)) }
     }
 }
 
@@ -192,10 +178,7 @@ pub fn lattice_neighbourhood(dx: f32, h: f32) -> Vec<Vec3> {
 /// Σ_j W(x_i − x_j) over the prototype's full neighbourhood, self included: the number density
 /// a lattice at rest reads. The particle mass m = ρ0 / this sum makes that lattice read ρ0.
 pub fn lattice_number_density<K: Kernel>(kernel: &K, dx: f32) -> f32 {
-    let sum: f64 = lattice_neighbourhood(dx, kernel.support())
-        .iter()
-        .map(|x| kernel.value(x.length()) as f64)
-        .sum();
+    let sum: f64 = lattice_neighbourhood(dx, kernel.support()).iter().map(|x| kernel.value(x.length()) as f64).sum();
     (sum + kernel.value(0.0) as f64) as f32
 }
 
@@ -220,11 +203,7 @@ pub fn pcisph_delta<K: Kernel>(kernel: &K, dx: f32, dt: f32, mass: f32, rest_den
 /// (1 in the continuum). At h = 2Δx it is 0.947 for Spiky with Poly6's n0 and 1.020 for the
 /// cubic spline, so an uncorrected pressure gradient needs a 5.6 % steeper hydrostatic
 /// pressure to hold water up.
-pub fn lattice_gradient_normalisation<K: Kernel>(
-    kernel: &K,
-    dx: f32,
-    rest_number_density: f32,
-) -> f32 {
+pub fn lattice_gradient_normalisation<K: Kernel>(kernel: &K, dx: f32, rest_number_density: f32) -> f32 {
     let sum: f64 = lattice_neighbourhood(dx, kernel.support())
         .iter()
         .map(|&x| {
@@ -242,18 +221,9 @@ mod tests {
 
     const H: f32 = 0.1;
 
-    fn all_kernels() -> Vec<(
-        &'static str,
-        Box<dyn Fn(f32) -> f32>,
-        Box<dyn Fn(Vec3) -> Vec3>,
-    )> {
-        fn boxed<K: Kernel + 'static>(
-            k: K,
-        ) -> (Box<dyn Fn(f32) -> f32>, Box<dyn Fn(Vec3) -> Vec3>) {
-            (
-                Box::new(move |r| k.value(r)),
-                Box::new(move |x: Vec3| k.gradient(x, x.length())),
-            )
+    fn all_kernels() -> Vec<(&'static str, Box<dyn Fn(f32) -> f32>, Box<dyn Fn(Vec3) -> Vec3>)> {
+        fn boxed<K: Kernel + 'static>(k: K) -> (Box<dyn Fn(f32) -> f32>, Box<dyn Fn(Vec3) -> Vec3>) {
+            (Box::new(move |r| k.value(r)), Box::new(move |x: Vec3| k.gradient(x, x.length())))
         }
         let (p, pg) = boxed(Poly6::new(H));
         let (s, sg) = boxed(Spiky::new(H));
@@ -292,14 +262,9 @@ mod tests {
                     w(r as f32) as f64 * 4.0 * std::f64::consts::PI * r * r * dr
                 })
                 .sum();
-            println!(
-                "{name}: 50³-grid ∫W = {integral:.6}, radial ∫W = {radial:.7}, |∫∇W| = {grad_integral:.2e}"
-            );
+            println!("{name}: 50³-grid ∫W = {integral:.6}, radial ∫W = {radial:.7}, |∫∇W| = {grad_integral:.2e}");
             assert!((radial - 1.0).abs() < 1e-4, "{name}: radial ∫W = {radial}");
-            assert!(
-                (integral - 1.0).abs() < 2e-2,
-                "{name}: grid ∫W = {integral}"
-            );
+            assert!((integral - 1.0).abs() < 2e-2, "{name}: grid ∫W = {integral}");
             assert!(grad_integral < 1e-4, "{name}: |∫∇W| = {grad_integral}");
         }
     }
@@ -314,14 +279,8 @@ mod tests {
                 let mut e = Vec3::ZERO;
                 e[axis] = eps;
                 let fd = (w((x + e).length()) - w((x - e).length())) / (2.0 * eps);
-                println!(
-                    "{name} axis {axis}: analytic {:.4} finite-difference {fd:.4}",
-                    g[axis]
-                );
-                assert!(
-                    (fd - g[axis]).abs() < 1e-2 * g.length(),
-                    "{name} axis {axis}"
-                );
+                println!("{name} axis {axis}: analytic {:.4} finite-difference {fd:.4}", g[axis]);
+                assert!((fd - g[axis]).abs() < 1e-2 * g.length(), "{name} axis {axis}");
             }
         }
     }
@@ -335,9 +294,7 @@ mod tests {
         let mass = rho0 * dx.powi(3);
         let spiky = pcisph_delta(&Spiky::new(h), dx, dt, mass, rho0) * dt * dt / (dx * dx);
         let cubic = pcisph_delta(&CubicSpline::new(h), dx, dt, mass, rho0) * dt * dt / (dx * dx);
-        println!(
-            "δ·Δt²/Δx² (h = 2Δx): spiky {spiky:.4} (expect 1.339), cubic {cubic:.4} (expect 1.177)"
-        );
+        println!("δ·Δt²/Δx² (h = 2Δx): spiky {spiky:.4} (expect 1.339), cubic {cubic:.4} (expect 1.177)");
         assert!((spiky - 1.339).abs() < 1e-3);
         assert!((cubic - 1.177).abs() < 1e-3);
     }

@@ -39,19 +39,16 @@ impl NeighbourList {
         let n = queries.len();
         self.start.clear();
         self.start.resize(n + 1, 0);
-        self.start[1..]
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, count)| {
-                let xi = queries[i];
-                let mut c = 0u32;
-                cells.for_each_candidate(grid, xi, |j| {
-                    if (xi - targets[j]).length_squared() < r2 && !(same_set && j == i) {
-                        c += 1;
-                    }
-                });
-                *count = c;
+        self.start[1..].par_iter_mut().enumerate().for_each(|(i, count)| {
+            let xi = queries[i];
+            let mut c = 0u32;
+            cells.for_each_candidate(grid, xi, |j| {
+                if (xi - targets[j]).length_squared() < r2 && !(same_set && j == i) {
+                    c += 1;
+                }
             });
+            *count = c;
+        });
         for i in 0..n {
             self.start[i + 1] += self.start[i];
         }
@@ -59,16 +56,7 @@ impl NeighbourList {
         // Grows only when a configuration has more pairs than any before it.
         self.index.resize(total, 0);
         self.gradient.resize(total, Vec3::ZERO);
-        let ctx = Fill {
-            queries,
-            targets,
-            cells,
-            grid,
-            r2,
-            kernel,
-            same_set,
-            start: &self.start,
-        };
+        let ctx = Fill { queries, targets, cells, grid, r2, kernel, same_set, start: &self.start };
         ctx.fill(0..n, &mut self.index, &mut self.gradient);
     }
 
@@ -109,10 +97,7 @@ impl<G: Kernel> Fill<'_, G> {
             let split = (self.start[mid] - self.start[range.start]) as usize;
             let (il, ir) = index.split_at_mut(split);
             let (gl, gr) = gradient.split_at_mut(split);
-            rayon::join(
-                || self.fill(range.start..mid, il, gl),
-                || self.fill(mid..range.end, ir, gr),
-            );
+            rayon::join(|| self.fill(range.start..mid, il, gl), || self.fill(mid..range.end, ir, gr));
             return;
         }
         let base = self.start[range.start] as usize;
@@ -169,11 +154,7 @@ mod tests {
         let mut state = 7u64;
         let positions: Vec<Vec3> = (0..20_000)
             .map(|_| {
-                Vec3::new(
-                    crate::rng::unit(&mut state),
-                    crate::rng::unit(&mut state),
-                    crate::rng::unit(&mut state),
-                )
+                Vec3::new(crate::rng::unit(&mut state), crate::rng::unit(&mut state), crate::rng::unit(&mut state))
             })
             .collect();
         let radius = 0.05;
@@ -182,21 +163,10 @@ mod tests {
         cells.sort(&grid, &positions);
         let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
         let mut list = NeighbourList::default();
-        list.build(
-            &sorted,
-            &sorted,
-            &cells,
-            &grid,
-            radius,
-            &Spiky::new(radius),
-            true,
-        );
+        list.build(&sorted, &sorted, &cells, &grid, radius, &Spiky::new(radius), true);
         let mut mismatches = 0;
         for i in (0..sorted.len()).step_by(97) {
-            let mut got: Vec<usize> = list.index[list.range(i)]
-                .iter()
-                .map(|&j| j as usize)
-                .collect();
+            let mut got: Vec<usize> = list.index[list.range(i)].iter().map(|&j| j as usize).collect();
             got.sort_unstable();
             mismatches += (got != brute_force_neighbours(&sorted, i, radius)) as usize;
         }

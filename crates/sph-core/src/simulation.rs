@@ -9,8 +9,8 @@ use crate::forces::{FluidContext, NonPressureForce, xsph};
 use crate::grid::{CellSort, UniformGrid};
 use crate::io::{KIND_BOUNDARY, KIND_FLUID, Snapshot};
 use crate::kernels::{
-    CubicSpline, Kernel, Poly6, Spiky, lattice_gradient_normalisation, lattice_neighbourhood,
-    lattice_number_density, pcisph_delta,
+    CubicSpline, Kernel, Poly6, Spiky, lattice_gradient_normalisation, lattice_neighbourhood, lattice_number_density,
+    pcisph_delta,
 };
 use crate::neighbours::NeighbourList;
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
@@ -204,10 +204,7 @@ impl Simulation {
         let dx = sim.particle_spacing;
         let h = sim.support_ratio * dx;
         let kernels = match sim.kernel {
-            KernelChoice::Poly6Spiky => Kernels::Poly6Spiky {
-                density: Poly6::new(h),
-                gradient: Spiky::new(h),
-            },
+            KernelChoice::Poly6Spiky => Kernels::Poly6Spiky { density: Poly6::new(h), gradient: Spiky::new(h) },
             KernelChoice::Cubic => Kernels::Cubic(CubicSpline::new(h)),
         };
         let n0 = match kernels {
@@ -217,14 +214,10 @@ impl Simulation {
         let phases = PhaseTable::new(&scene, n0);
         // δ·Δt² is independent of the phase (m/ρ0 = 1/n0); evaluate it for unit density.
         let (raw_delta_dt2, gradient_normalisation) = match kernels {
-            Kernels::Poly6Spiky { gradient, .. } => (
-                pcisph_delta(&gradient, dx, 1.0, 1.0 / n0, 1.0),
-                lattice_gradient_normalisation(&gradient, dx, n0),
-            ),
-            Kernels::Cubic(k) => (
-                pcisph_delta(&k, dx, 1.0, 1.0 / n0, 1.0),
-                lattice_gradient_normalisation(&k, dx, n0),
-            ),
+            Kernels::Poly6Spiky { gradient, .. } => {
+                (pcisph_delta(&gradient, dx, 1.0, 1.0 / n0, 1.0), lattice_gradient_normalisation(&gradient, dx, n0))
+            }
+            Kernels::Cubic(k) => (pcisph_delta(&k, dx, 1.0, 1.0 / n0, 1.0), lattice_gradient_normalisation(&k, dx, n0)),
         };
         let delta_dt2 = raw_delta_dt2 * gradient_normalisation;
 
@@ -387,9 +380,7 @@ impl Simulation {
 
     /// Frames in the scene's duration.
     pub fn frame_count(&self) -> u64 {
-        (self.scene.simulation.duration * self.scene.simulation.fps)
-            .round()
-            .max(1.0) as u64
+        (self.scene.simulation.duration * self.scene.simulation.fps).round().max(1.0) as u64
     }
 
     fn frame_dt(&self) -> f64 {
@@ -451,8 +442,7 @@ impl Simulation {
             + boundary
             + self.fluid_neighbours.memory_bytes()
             + self.boundary_neighbours.memory_bytes()
-            + (self.fluid_cells.cell_start.capacity() + self.boundary_cells.cell_start.capacity())
-                * 4
+            + (self.fluid_cells.cell_start.capacity() + self.boundary_cells.cell_start.capacity()) * 4
             + self.accel.capacity() * 12
     }
 
@@ -465,16 +455,8 @@ impl Simulation {
                 let frame_dt = self.frame_dt();
                 let frame_end = (self.frame + 1) as f64 * frame_dt;
                 let remaining = (frame_end - self.time).max(1e-9);
-                let v = self.last.max_speed.max(if self.steps == 0 {
-                    self.bounds.speed_estimate
-                } else {
-                    0.0
-                });
-                let cfl = if v > 0.0 {
-                    sim.cfl_number as f64 * self.dx as f64 / v as f64
-                } else {
-                    f64::INFINITY
-                };
+                let v = self.last.max_speed.max(if self.steps == 0 { self.bounds.speed_estimate } else { 0.0 });
+                let cfl = if v > 0.0 { sim.cfl_number as f64 * self.dx as f64 / v as f64 } else { f64::INFINITY };
                 let largest = cfl.min(frame_dt / sim.substeps as f64);
                 (remaining / (remaining / largest).ceil()) as f32
             }
@@ -488,8 +470,7 @@ impl Simulation {
 
         let t = Instant::now();
         self.fluid_cells.sort(&self.grid, &self.fluid.position);
-        self.fluid
-            .permute(&self.fluid_cells.order, &mut self.permute_scratch);
+        self.fluid.permute(&self.fluid_cells.order, &mut self.permute_scratch);
         match self.kernels {
             Kernels::Poly6Spiky { gradient, .. } => self.build_neighbours(&gradient),
             Kernels::Cubic(k) => self.build_neighbours(&k),
@@ -519,15 +500,8 @@ impl Simulation {
         times.non_pressure_ms = ms_since(t);
 
         let t = Instant::now();
-        let solve: SolveStats = self.solver.solve(
-            &ctx,
-            &self.accel,
-            dt,
-            PressureOutput {
-                density: &mut density,
-                pressure: &mut pressure,
-            },
-        );
+        let solve: SolveStats =
+            self.solver.solve(&ctx, &self.accel, dt, PressureOutput { density: &mut density, pressure: &mut pressure });
         self.fluid.density = density;
         self.fluid.pressure = pressure;
         times.pressure_ms = ms_since(t);
@@ -535,37 +509,22 @@ impl Simulation {
         let t = Instant::now();
         let pressure_accel = self.solver.pressure_acceleration();
         let accel = &self.accel;
-        self.fluid
-            .velocity
-            .par_iter_mut()
-            .zip(self.fluid.position.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (v, x))| {
+        self.fluid.velocity.par_iter_mut().zip(self.fluid.position.par_iter_mut()).enumerate().for_each(
+            |(i, (v, x))| {
                 *v += dt * (accel[i] + pressure_accel[i]);
                 *x += dt * *v;
-            });
+            },
+        );
         let xsph_eps = self.scene.simulation.xsph;
         if xsph_eps > 0.0 {
             let (pos, vel) = (&self.fluid.position, &mut self.fluid.velocity);
             match self.kernels {
-                Kernels::Poly6Spiky { density, .. } => xsph::apply(
-                    xsph_eps,
-                    &density,
-                    self.n0,
-                    pos,
-                    vel,
-                    &self.fluid_neighbours,
-                    &mut self.xsph_scratch,
-                ),
-                Kernels::Cubic(k) => xsph::apply(
-                    xsph_eps,
-                    &k,
-                    self.n0,
-                    pos,
-                    vel,
-                    &self.fluid_neighbours,
-                    &mut self.xsph_scratch,
-                ),
+                Kernels::Poly6Spiky { density, .. } => {
+                    xsph::apply(xsph_eps, &density, self.n0, pos, vel, &self.fluid_neighbours, &mut self.xsph_scratch)
+                }
+                Kernels::Cubic(k) => {
+                    xsph::apply(xsph_eps, &k, self.n0, pos, vel, &self.fluid_neighbours, &mut self.xsph_scratch)
+                }
             }
         }
         let max_speed = self.check_stability(dt)?;
@@ -587,15 +546,7 @@ impl Simulation {
 
     fn build_neighbours<G: Kernel>(&mut self, gradient: &G) {
         let pos = &self.fluid.position;
-        self.fluid_neighbours.build(
-            pos,
-            pos,
-            &self.fluid_cells,
-            &self.grid,
-            self.h,
-            gradient,
-            true,
-        );
+        self.fluid_neighbours.build(pos, pos, &self.fluid_cells, &self.grid, self.h, gradient, true);
         self.boundary_neighbours.build(
             pos,
             &self.boundary.position,
@@ -616,13 +567,7 @@ impl Simulation {
             .velocity
             .par_iter()
             .enumerate()
-            .map(|(i, v)| {
-                if bad_value(i) {
-                    f32::INFINITY
-                } else {
-                    v.length_squared()
-                }
-            })
+            .map(|(i, v)| if bad_value(i) { f32::INFINITY } else { v.length_squared() })
             .reduce(|| 0.0, f32::max);
         let bound = self.max_speed_bound(dt);
         if max_speed2 <= bound * bound {
@@ -637,13 +582,7 @@ impl Simulation {
         } else if !fluid.velocity[offender].is_finite() {
             ("velocity", "a non-finite value".to_owned())
         } else {
-            (
-                "velocity",
-                format!(
-                    "speed {:.3} m/s above the bound {bound:.3} m/s",
-                    fluid.velocity[offender].length()
-                ),
-            )
+            ("velocity", format!("speed {:.3} m/s above the bound {bound:.3} m/s", fluid.velocity[offender].length()))
         };
         let cause = format!(
             "the time step is too large for the forces (Δt = {dt:.3e} s, CFL bound {:.3e} s): raise \
@@ -674,11 +613,7 @@ impl Simulation {
             iterations += s.iterations as u64;
             max_err = max_err.max(s.max_density_error);
             mean_err += s.mean_density_error as f64;
-            let done = if fixed {
-                steps >= substeps
-            } else {
-                self.time >= frame_end - 1e-9
-            };
+            let done = if fixed { steps >= substeps } else { self.time >= frame_end - 1e-9 };
             if done {
                 break;
             }
@@ -703,12 +638,7 @@ impl Simulation {
     /// `include_boundary`).
     pub fn snapshot(&self, include_boundary: bool) -> Snapshot {
         let nf = self.fluid.len();
-        let n = nf
-            + if include_boundary {
-                self.boundary.len()
-            } else {
-                0
-            };
+        let n = nf + if include_boundary { self.boundary.len() } else { 0 };
         let mut s = Snapshot {
             time: self.time,
             position: vec![[0.0; 3]; n],

@@ -43,8 +43,7 @@ impl NonPressureForce for Viscosity {
                 let xij = xi - fluid.position[j];
                 let vij = vi - fluid.velocity[j];
                 let w = 2.0 * pj.mass / (pi.mass + pj.mass);
-                sum += list.gradient[k]
-                    * (nu * w * inv_n0 * vij.dot(xij) / (xij.length_squared() + eps));
+                sum += list.gradient[k] * (nu * w * inv_n0 * vij.dot(xij) / (xij.length_squared() + eps));
             }
             let list = ctx.boundary_neighbours;
             for k in list.range(i) {
@@ -54,8 +53,7 @@ impl NonPressureForce for Viscosity {
                     continue;
                 }
                 let xib = xi - ctx.boundary.position[b];
-                sum += list.gradient[k]
-                    * (nu * ctx.boundary.volume[b] * vi.dot(xib) / (xib.length_squared() + eps));
+                sum += list.gradient[k] * (nu * ctx.boundary.volume[b] * vi.dot(xib) / (xib.length_squared() + eps));
             }
             *a += 10.0 * sum;
         });

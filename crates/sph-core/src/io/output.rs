@@ -18,29 +18,18 @@ pub struct FrameWriter {
 }
 
 fn io_error(path: &Path, e: std::io::Error) -> SimulationError {
-    SimulationError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
+    SimulationError::Io { path: path.display().to_string(), message: e.to_string() }
 }
 
 impl FrameWriter {
     /// Creates `dir/frames/` and `dir/stats.jsonl` (replacing an earlier run's log).
-    pub fn create(
-        dir: impl Into<PathBuf>,
-        formats: &[FrameFormat],
-    ) -> Result<Self, SimulationError> {
+    pub fn create(dir: impl Into<PathBuf>, formats: &[FrameFormat]) -> Result<Self, SimulationError> {
         let dir = dir.into();
         let frames = dir.join("frames");
         std::fs::create_dir_all(&frames).map_err(|e| io_error(&frames, e))?;
         let stats_path = dir.join("stats.jsonl");
         let stats = File::create(&stats_path).map_err(|e| io_error(&stats_path, e))?;
-        Ok(Self {
-            dir,
-            formats: formats.to_vec(),
-            pvd: vtk::PvdWriter::new(),
-            stats: BufWriter::new(stats),
-        })
+        Ok(Self { dir, formats: formats.to_vec(), pvd: vtk::PvdWriter::new(), stats: BufWriter::new(stats) })
     }
 
     /// The output directory.
@@ -73,8 +62,6 @@ impl FrameWriter {
     pub fn write_stats(&mut self, stats: &FrameStats) -> Result<(), SimulationError> {
         let path = self.dir.join("stats.jsonl");
         let line = serde_json::to_string(stats).expect("stats serialize");
-        writeln!(self.stats, "{line}")
-            .and_then(|_| self.stats.flush())
-            .map_err(|e| io_error(&path, e))
+        writeln!(self.stats, "{line}").and_then(|_| self.stats.flush()).map_err(|e| io_error(&path, e))
     }
 }

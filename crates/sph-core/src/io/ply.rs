@@ -264,28 +264,19 @@ fn parse_header(bytes: &[u8]) -> Result<Header, String> {
                 let text = line.trim_start()["comment".len()..].trim();
                 if let Some(t) = text.strip_prefix(TIME_COMMENT) {
                     let t = t.trim();
-                    time = Some(
-                        t.parse::<f64>()
-                            .map_err(|_| format!("bad time in PLY comment: \"{t}\""))?,
-                    );
+                    time = Some(t.parse::<f64>().map_err(|_| format!("bad time in PLY comment: \"{t}\""))?);
                 }
             }
             Some("obj_info") => {}
             Some("element") => {
-                let (Some(name), Some(count), None) = (words.next(), words.next(), words.next())
-                else {
+                let (Some(name), Some(count), None) = (words.next(), words.next(), words.next()) else {
                     return Err(format!("malformed PLY element line: \"{line}\""));
                 };
-                let count = count
-                    .parse::<usize>()
-                    .map_err(|_| format!("bad count in PLY element line: \"{line}\""))?;
+                let count = count.parse::<usize>().map_err(|_| format!("bad count in PLY element line: \"{line}\""))?;
                 if name == "vertex" && elements.iter().any(|e| e.name == "vertex") {
                     return Err("PLY header declares element vertex twice".into());
                 }
-                elements.push(Element {
-                    name: name.to_string(),
-                    count,
-                });
+                elements.push(Element { name: name.to_string(), count });
             }
             Some("property") => {
                 let Some(element) = elements.last() else {
@@ -316,17 +307,11 @@ fn parse_header(bytes: &[u8]) -> Result<Header, String> {
                 if props.iter().any(|p| p.name == name) {
                     return Err(format!("vertex property \"{name}\" declared twice"));
                 }
-                props.push(Prop {
-                    name: name.to_string(),
-                    ty,
-                    offset: stride,
-                });
+                props.push(Prop { name: name.to_string(), ty, offset: stride });
                 stride += ty.size();
             }
             Some(other) => {
-                return Err(format!(
-                    "unexpected PLY header keyword \"{other}\" on line {line_no}"
-                ));
+                return Err(format!("unexpected PLY header keyword \"{other}\" on line {line_no}"));
             }
         }
     };
@@ -338,27 +323,17 @@ fn parse_header(bytes: &[u8]) -> Result<Header, String> {
         if e.name == "vertex" {
             count = Some(e.count);
         } else if e.count > 0 {
-            return Err(format!(
-                "PLY element \"{}\" has {} entries; only vertex data is read",
-                e.name, e.count
-            ));
+            return Err(format!("PLY element \"{}\" has {} entries; only vertex data is read", e.name, e.count));
         }
     }
     let count = count.ok_or("PLY file has no vertex element")?;
-    Ok(Header {
-        time,
-        count,
-        props,
-        stride,
-        body_start,
-    })
+    Ok(Header { time, count, props, stride, body_start })
 }
 
 /// The values of property `p` across all records of `body`.
 fn column<'a>(body: &'a [u8], stride: usize, p: &'a Prop) -> impl Iterator<Item = Raw> + 'a {
     // stride is 0 only without properties, and then x is missing and reported instead.
-    body.chunks_exact(stride.max(1))
-        .map(move |r| Raw::decode(p.ty, &r[p.offset..]))
+    body.chunks_exact(stride.max(1)).map(move |r| Raw::decode(p.ty, &r[p.offset..]))
 }
 
 /// Parses a binary little-endian PLY file into a [`Snapshot`].
@@ -372,55 +347,36 @@ fn column<'a>(body: &'a [u8], stride: usize, p: &'a Prop) -> impl Iterator<Item 
 pub fn read_ply(bytes: &[u8]) -> Result<Snapshot, String> {
     let h = parse_header(bytes)?;
     let body = &bytes[h.body_start..];
-    let need = h
-        .count
-        .checked_mul(h.stride)
-        .ok_or("PLY vertex count is too large")?;
+    let need = h.count.checked_mul(h.stride).ok_or("PLY vertex count is too large")?;
     if body.len() < need {
-        return Err(format!(
-            "PLY vertex data truncated: {} vertices need {need} bytes, found {}",
-            h.count,
-            body.len()
-        ));
+        return Err(format!("PLY vertex data truncated: {} vertices need {need} bytes, found {}", h.count, body.len()));
     }
     if body.len() > need {
-        return Err(format!(
-            "{} unexpected bytes after the PLY vertex data",
-            body.len() - need
-        ));
+        return Err(format!("{} unexpected bytes after the PLY vertex data", body.len() - need));
     }
     let prop = |name: &str| h.props.iter().find(|p| p.name == name);
     for name in ["id", "phase", "kind"] {
         if let Some(p) = prop(name)
             && p.ty == Scalar::Float
         {
-            return Err(format!(
-                "vertex property \"{name}\" is float; an integer type is required"
-            ));
+            return Err(format!("vertex property \"{name}\" is float; an integer type is required"));
         }
     }
-    let floats = |name: &str| -> Option<Vec<f32>> {
-        prop(name).map(|p| column(body, h.stride, p).map(Raw::to_f32).collect())
-    };
-    let required = |name: &str| {
-        floats(name).ok_or_else(|| format!("PLY vertex element has no \"{name}\" property"))
-    };
+    let floats =
+        |name: &str| -> Option<Vec<f32>> { prop(name).map(|p| column(body, h.stride, p).map(Raw::to_f32).collect()) };
+    let required = |name: &str| floats(name).ok_or_else(|| format!("PLY vertex element has no \"{name}\" property"));
     let optional = |name: &str| floats(name).unwrap_or_else(|| vec![0.0; h.count]);
     let zip3 = |a: Vec<f32>, b: Vec<f32>, c: Vec<f32>| -> Vec<[f32; 3]> {
-        a.into_iter()
-            .zip(b)
-            .zip(c)
-            .map(|((a, b), c)| [a, b, c])
-            .collect()
+        a.into_iter().zip(b).zip(c).map(|((a, b), c)| [a, b, c]).collect()
     };
     let ints = |name: &str, max: u32| -> Result<Option<Vec<u32>>, String> {
         let Some(p) = prop(name) else { return Ok(None) };
         column(body, h.stride, p)
             .enumerate()
             .map(|(i, v)| {
-                v.to_u32().filter(|&v| v <= max).ok_or_else(|| {
-                    format!("vertex {i}: property \"{name}\" is out of range (0..={max})")
-                })
+                v.to_u32()
+                    .filter(|&v| v <= max)
+                    .ok_or_else(|| format!("vertex {i}: property \"{name}\" is out of range (0..={max})"))
             })
             .collect::<Result<Vec<u32>, String>>()
             .map(Some)
@@ -468,24 +424,12 @@ mod tests {
                 [f32::MIN_POSITIVE, f32::MAX, -3.25],
                 [0.1, 0.2, 0.3],
             ],
-            velocity: vec![
-                [1.0, 0.0, -1.0],
-                [0.25, -0.5, 0.75],
-                [0.0, 0.0, 0.0],
-                [9.5, -9.5, 1e3],
-                [-0.1, -0.2, -0.3],
-            ],
+            velocity: vec![[1.0, 0.0, -1.0], [0.25, -0.5, 0.75], [0.0, 0.0, 0.0], [9.5, -9.5, 1e3], [-0.1, -0.2, -0.3]],
             density: vec![1000.0, 998.5, 1002.25, 2500.0, 999.0],
             pressure: vec![0.0, 12.5, -3.0, 0.0, 1e5],
             id: vec![0, 1, 2, 7, u32::MAX],
             phase: vec![0, 0, 1, 2, 1],
-            kind: vec![
-                KIND_FLUID,
-                KIND_FLUID,
-                KIND_FLUID,
-                KIND_BOUNDARY,
-                KIND_BOUNDARY,
-            ],
+            kind: vec![KIND_FLUID, KIND_FLUID, KIND_FLUID, KIND_BOUNDARY, KIND_BOUNDARY],
         }
     }
 
@@ -554,19 +498,12 @@ mod tests {
         let body = &bytes[expected.len()..];
         assert_eq!(&body[4..8], &0.5f32.to_le_bytes());
         assert_eq!(body[RECORD_SIZE - 1], KIND_FLUID);
-        println!(
-            "PLY header: {} bytes match exactly, {} bytes per vertex",
-            expected.len(),
-            RECORD_SIZE
-        );
+        println!("PLY header: {} bytes match exactly, {} bytes per vertex", expected.len(), RECORD_SIZE);
     }
 
     #[test]
     fn empty_snapshot_is_valid() {
-        let snap = Snapshot {
-            time: 2.5,
-            ..Snapshot::default()
-        };
+        let snap = Snapshot { time: 2.5, ..Snapshot::default() };
         let bytes = encode_ply(&snap);
         let text = std::str::from_utf8(&bytes).expect("header-only file is ASCII");
         assert!(text.contains("element vertex 0\n"));
@@ -585,10 +522,7 @@ mod tests {
         let on_disk = std::fs::read(&path).unwrap();
         assert_eq!(on_disk, encode_ply(&snap));
         std::fs::remove_dir_all(&dir).unwrap();
-        println!(
-            "PLY write_ply: {} bytes on disk equal encode_ply",
-            on_disk.len()
-        );
+        println!("PLY write_ply: {} bytes on disk equal encode_ply", on_disk.len());
     }
 
     #[test]
@@ -644,12 +578,7 @@ mod tests {
 
     #[test]
     fn reader_errors_are_clear() {
-        let xyz = [
-            "element vertex 1",
-            "property float x",
-            "property float y",
-            "property float z",
-        ];
+        let xyz = ["element vertex 1", "property float x", "property float y", "property float z"];
         let with = |format: &str, extra: &[&str], body: &[u8]| {
             let mut lines = vec![format];
             lines.extend_from_slice(&xyz);
@@ -658,35 +587,17 @@ mod tests {
         };
         let le = "format binary_little_endian 1.0";
         let cases = [
-            (
-                with("format ascii 1.0", &[], &[0; 12]),
-                "only binary_little_endian",
-            ),
-            (
-                with("format binary_big_endian 1.0", &[], &[0; 12]),
-                "only binary_little_endian",
-            ),
-            (
-                with(le, &["property double w"], &[0; 20]),
-                "unsupported type \"double\"",
-            ),
-            (
-                with(le, &["property list uchar int idx"], &[0; 13]),
-                "list property",
-            ),
+            (with("format ascii 1.0", &[], &[0; 12]), "only binary_little_endian"),
+            (with("format binary_big_endian 1.0", &[], &[0; 12]), "only binary_little_endian"),
+            (with(le, &["property double w"], &[0; 20]), "unsupported type \"double\""),
+            (with(le, &["property list uchar int idx"], &[0; 13]), "list property"),
             (with(le, &[], &[0; 11]), "truncated"),
             (with(le, &[], &[0; 13]), "unexpected bytes"),
-            (
-                with(le, &["property float id"], &[0; 16]),
-                "integer type is required",
-            ),
+            (with(le, &["property float id"], &[0; 16]), "integer type is required"),
             (with(le, &["element face 1"], &[0; 12]), "only vertex data"),
         ];
         for (err, needle) in &cases {
-            assert!(
-                err.contains(needle),
-                "error {err:?} should mention {needle:?}"
-            );
+            assert!(err.contains(needle), "error {err:?} should mention {needle:?}");
         }
         // kind must fit a u8: an int kind of -1 or 256 is rejected, not wrapped.
         for bad in [-1i32, 256] {
@@ -695,18 +606,11 @@ mod tests {
             let err = with(le, &["property int kind"], &body);
             assert!(err.contains("out of range"), "{err}");
         }
-        let no_x = read_ply(&ply_bytes(
-            &[le, "element vertex 0", "property float y"],
-            &[],
-        ))
-        .expect_err("x is required");
+        let no_x = read_ply(&ply_bytes(&[le, "element vertex 0", "property float y"], &[])).expect_err("x is required");
         assert!(no_x.contains("\"x\""), "{no_x}");
         assert!(read_ply(b"solid ascii stl").is_err());
         assert!(read_ply(b"ply\nformat binary_little_endian 1.0\n").is_err());
-        println!(
-            "PLY reader: {} malformed inputs rejected with clear errors",
-            cases.len() + 5
-        );
+        println!("PLY reader: {} malformed inputs rejected with clear errors", cases.len() + 5);
         for (err, _) in &cases {
             println!("  {err}");
         }

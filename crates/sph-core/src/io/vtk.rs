@@ -97,11 +97,7 @@ struct Array<'a> {
 
 /// Every array of a frame, in both XML order and appended-block order.
 fn arrays(snap: &Snapshot, n: usize) -> [Array<'_>; 9] {
-    let a = |section, name, payload| Array {
-        section,
-        name,
-        payload,
-    };
+    let a = |section, name, payload| Array { section, name, payload };
     [
         a("PointData", "velocity", Payload::F32x3(&snap.velocity)),
         a("PointData", "density", Payload::F32(&snap.density)),
@@ -111,11 +107,7 @@ fn arrays(snap: &Snapshot, n: usize) -> [Array<'_>; 9] {
         a("PointData", "kind", Payload::U8(&snap.kind)),
         a("Points", "Points", Payload::F32x3(&snap.position)),
         // One single-point vertex cell per particle.
-        a(
-            "Verts",
-            "connectivity",
-            Payload::Int64Seq { start: 0, len: n },
-        ),
+        a("Verts", "connectivity", Payload::Int64Seq { start: 0, len: n }),
         a("Verts", "offsets", Payload::Int64Seq { start: 1, len: n }),
     ]
 }
@@ -172,10 +164,7 @@ fn write_vtp_to<W: Write>(w: &mut W, snap: &Snapshot) -> io::Result<()> {
             }
             if a.section == "PointData" {
                 // Marks the default arrays ParaView colours and glyphs by.
-                writeln!(
-                    w,
-                    "      <PointData Scalars=\"density\" Vectors=\"velocity\">"
-                )?;
+                writeln!(w, "      <PointData Scalars=\"density\" Vectors=\"velocity\">")?;
             } else {
                 writeln!(w, "      <{}>", a.section)?;
             }
@@ -274,10 +263,7 @@ impl PvdWriter {
 /// which is what makes it atomic.
 fn temp_sibling(path: &Path) -> io::Result<PathBuf> {
     let name = path.file_name().ok_or_else(|| {
-        io::Error::new(
-            io::ErrorKind::InvalidInput,
-            format!("pvd path {} has no file name", path.display()),
-        )
+        io::Error::new(io::ErrorKind::InvalidInput, format!("pvd path {} has no file name", path.display()))
     })?;
     Ok(path.with_file_name(format!(".{}.tmp", name.to_string_lossy())))
 }
@@ -299,11 +285,7 @@ fn xml_escape(s: &str) -> String {
 }
 
 fn xml_unescape(s: &str) -> String {
-    s.replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&quot;", "\"")
-        .replace("&apos;", "'")
-        .replace("&amp;", "&")
+    s.replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", "\"").replace("&apos;", "'").replace("&amp;", "&")
 }
 
 /// One XML tag found by the scanner.
@@ -316,10 +298,7 @@ struct Tag<'a> {
 
 impl Tag<'_> {
     fn attr(&self, key: &str) -> Option<&str> {
-        self.attrs
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, v)| v.as_str())
+        self.attrs.iter().find(|(k, _)| *k == key).map(|(_, v)| v.as_str())
     }
 }
 
@@ -331,9 +310,7 @@ fn parse_attrs(mut s: &str) -> Result<Vec<(&str, String)>, String> {
         if s.is_empty() {
             return Ok(out);
         }
-        let eq = s
-            .find('=')
-            .ok_or_else(|| format!("attribute without value near \"{s}\""))?;
+        let eq = s.find('=').ok_or_else(|| format!("attribute without value near \"{s}\""))?;
         let key = s[..eq].trim();
         let rest = s[eq + 1..].trim_start();
         let quote = rest
@@ -341,9 +318,7 @@ fn parse_attrs(mut s: &str) -> Result<Vec<(&str, String)>, String> {
             .next()
             .filter(|&q| q == '"' || q == '\'')
             .ok_or_else(|| format!("unquoted value for attribute \"{key}\""))?;
-        let end = rest[1..]
-            .find(quote)
-            .ok_or_else(|| format!("unterminated value for attribute \"{key}\""))?;
+        let end = rest[1..].find(quote).ok_or_else(|| format!("unterminated value for attribute \"{key}\""))?;
         out.push((key, xml_unescape(&rest[1..1 + end])));
         s = &rest[end + 2..];
     }
@@ -356,9 +331,7 @@ fn scan_tags(xml: &str) -> Result<Vec<Tag<'_>>, String> {
     while let Some(lt) = xml[i..].find('<').map(|p| p + i) {
         let rest = &xml[lt..];
         let skip_to = |end: &str| {
-            rest.find(end)
-                .map(|p| lt + p + end.len())
-                .ok_or_else(|| format!("unterminated markup at byte {lt}"))
+            rest.find(end).map(|p| lt + p + end.len()).ok_or_else(|| format!("unterminated markup at byte {lt}"))
         };
         if rest.starts_with("<?") {
             i = skip_to("?>")?;
@@ -396,15 +369,8 @@ fn scan_tags(xml: &str) -> Result<Vec<Tag<'_>>, String> {
         if self_closing {
             inner = &inner[..inner.len() - 1];
         }
-        let name_end = inner
-            .find(|c: char| c.is_whitespace())
-            .unwrap_or(inner.len());
-        tags.push(Tag {
-            name: &inner[..name_end],
-            closing,
-            self_closing,
-            attrs: parse_attrs(&inner[name_end..])?,
-        });
+        let name_end = inner.find(|c: char| c.is_whitespace()).unwrap_or(inner.len());
+        tags.push(Tag { name: &inner[..name_end], closing, self_closing, attrs: parse_attrs(&inner[name_end..])? });
     }
     Ok(tags)
 }
@@ -427,17 +393,10 @@ fn read_vtp_arrays(bytes: &[u8]) -> Result<(usize, Vec<Decoded>), String> {
         .windows(MARKER.len())
         .position(|w| w == MARKER)
         .ok_or("no <AppendedData> element (only appended raw files are read)")?;
-    let gt = bytes[at..]
-        .iter()
-        .position(|&b| b == b'>')
-        .map(|p| at + p)
-        .ok_or("unterminated <AppendedData> tag")?;
+    let gt = bytes[at..].iter().position(|&b| b == b'>').map(|p| at + p).ok_or("unterminated <AppendedData> tag")?;
     let xml = std::str::from_utf8(&bytes[..=gt]).map_err(|_| "XML header is not UTF-8")?;
     let mut data_start = gt + 1;
-    while bytes
-        .get(data_start)
-        .is_some_and(|b| b.is_ascii_whitespace())
-    {
+    while bytes.get(data_start).is_some_and(|b| b.is_ascii_whitespace()) {
         data_start += 1;
     }
     if bytes.get(data_start) != Some(&b'_') {
@@ -454,28 +413,17 @@ fn read_vtp_arrays(bytes: &[u8]) -> Result<(usize, Vec<Decoded>), String> {
             match stack.pop() {
                 Some(open) if open == tag.name => {}
                 other => {
-                    return Err(format!(
-                        "</{}> closes <{}>",
-                        tag.name,
-                        other.unwrap_or("nothing")
-                    ));
+                    return Err(format!("</{}> closes <{}>", tag.name, other.unwrap_or("nothing")));
                 }
             }
             continue;
         }
         match tag.name {
             "VTKFile" => {
-                let want = [
-                    ("type", "PolyData"),
-                    ("byte_order", "LittleEndian"),
-                    ("header_type", "UInt64"),
-                ];
+                let want = [("type", "PolyData"), ("byte_order", "LittleEndian"), ("header_type", "UInt64")];
                 for (k, v) in want {
                     if tag.attr(k) != Some(v) {
-                        return Err(format!(
-                            "VTKFile {k} is {:?}; only {v} is read",
-                            tag.attr(k)
-                        ));
+                        return Err(format!("VTKFile {k} is {:?}; only {v} is read", tag.attr(k)));
                     }
                 }
                 if tag.attr("compressor").is_some() {
@@ -500,13 +448,14 @@ fn read_vtp_arrays(bytes: &[u8]) -> Result<(usize, Vec<Decoded>), String> {
                 if tag.attr("format") != Some("appended") {
                     return Err(format!("DataArray \"{name}\" is not format=\"appended\""));
                 }
-                let components =
-                    match tag.attr("NumberOfComponents") {
-                        None => 1,
-                        Some(c) => c.parse::<usize>().ok().filter(|&c| c > 0).ok_or_else(|| {
-                            format!("DataArray \"{name}\": bad NumberOfComponents")
-                        })?,
-                    };
+                let components = match tag.attr("NumberOfComponents") {
+                    None => 1,
+                    Some(c) => c
+                        .parse::<usize>()
+                        .ok()
+                        .filter(|&c| c > 0)
+                        .ok_or_else(|| format!("DataArray \"{name}\": bad NumberOfComponents"))?,
+                };
                 let offset = tag
                     .attr("offset")
                     .and_then(|o| o.parse::<usize>().ok())
@@ -532,12 +481,7 @@ fn read_vtp_arrays(bytes: &[u8]) -> Result<(usize, Vec<Decoded>), String> {
         decode_into(data, offset, &ty, &mut d)?;
         let per_point = d.section == "Points" || d.section == "PointData";
         if per_point && d.values.len() != n * d.components {
-            return Err(format!(
-                "array \"{}\" has {} values, expected {n} x {}",
-                d.name,
-                d.values.len(),
-                d.components
-            ));
+            return Err(format!("array \"{}\" has {} values, expected {n} x {}", d.name, d.values.len(), d.components));
         }
         arrays.push(d);
     }
@@ -557,9 +501,7 @@ fn decode_into(data: &[u8], offset: usize, ty: &str, d: &mut Decoded) -> Result<
         .get(start..start.saturating_add(count))
         .ok_or_else(|| format!("array \"{name}\": {count} bytes run past the data"))?;
     fn conv<const K: usize>(p: &[u8], f: impl Fn([u8; K]) -> f64) -> Vec<f64> {
-        p.chunks_exact(K)
-            .map(|c| f(c.try_into().expect("chunk of K")))
-            .collect()
+        p.chunks_exact(K).map(|c| f(c.try_into().expect("chunk of K"))).collect()
     }
     let size = match ty {
         "Int8" | "UInt8" => 1,
@@ -569,10 +511,7 @@ fn decode_into(data: &[u8], offset: usize, ty: &str, d: &mut Decoded) -> Result<
         _ => return Err(format!("array \"{name}\": unsupported type \"{ty}\"")),
     };
     if count % (size * d.components) != 0 {
-        return Err(format!(
-            "array \"{name}\": {count} bytes is not a whole number of {ty} x {} tuples",
-            d.components
-        ));
+        return Err(format!("array \"{name}\": {count} bytes is not a whole number of {ty} x {} tuples", d.components));
     }
     d.values = match ty {
         "Int8" => conv(payload, |b: [u8; 1]| f64::from(i8::from_le_bytes(b))),
@@ -597,9 +536,7 @@ fn decode_into(data: &[u8], offset: usize, ty: &str, d: &mut Decoded) -> Result<
 /// of components and values (interleaved by component, widened to f64). Cell arrays
 /// (`Verts`) are checked for consistency but not returned.
 #[allow(clippy::type_complexity)]
-pub fn read_vtp_points(
-    bytes: &[u8],
-) -> Result<(Vec<[f32; 3]>, Vec<(String, usize, Vec<f64>)>), String> {
+pub fn read_vtp_points(bytes: &[u8]) -> Result<(Vec<[f32; 3]>, Vec<(String, usize, Vec<f64>)>), String> {
     let (_, arrays) = read_vtp_arrays(bytes)?;
     let mut points = None;
     let mut point_data = Vec::new();
@@ -613,11 +550,8 @@ pub fn read_vtp_points(
                     return Err(format!("Points has {} components, not 3", a.components));
                 }
                 // Exact for the Float32 points this writer produces.
-                let p: Vec<[f32; 3]> = a
-                    .values
-                    .chunks_exact(3)
-                    .map(|c| [c[0] as f32, c[1] as f32, c[2] as f32])
-                    .collect();
+                let p: Vec<[f32; 3]> =
+                    a.values.chunks_exact(3).map(|c| [c[0] as f32, c[1] as f32, c[2] as f32]).collect();
                 points = Some(p);
             }
             "PointData" => point_data.push((a.name, a.components, a.values)),
@@ -642,24 +576,12 @@ mod tests {
                 [f32::MIN_POSITIVE, f32::MAX, -3.25],
                 [0.1, 0.2, 0.3],
             ],
-            velocity: vec![
-                [1.0, 0.0, -1.0],
-                [0.25, -0.5, 0.75],
-                [0.0, 0.0, 0.0],
-                [9.5, -9.5, 1e3],
-                [-0.1, -0.2, -0.3],
-            ],
+            velocity: vec![[1.0, 0.0, -1.0], [0.25, -0.5, 0.75], [0.0, 0.0, 0.0], [9.5, -9.5, 1e3], [-0.1, -0.2, -0.3]],
             density: vec![1000.0, 998.5, 1002.25, 2500.0, 999.0],
             pressure: vec![0.0, 12.5, -3.0, 0.0, 1e5],
             id: vec![0, 1, 2, 7, u32::MAX],
             phase: vec![0, 0, 1, 2, 1],
-            kind: vec![
-                KIND_FLUID,
-                KIND_FLUID,
-                KIND_FLUID,
-                KIND_BOUNDARY,
-                KIND_BOUNDARY,
-            ],
+            kind: vec![KIND_FLUID, KIND_FLUID, KIND_FLUID, KIND_BOUNDARY, KIND_BOUNDARY],
         }
     }
 
@@ -680,8 +602,7 @@ mod tests {
     fn assert_round_trip(snap: &Snapshot, bytes: &[u8]) {
         let (points, arrays) = read_vtp_points(bytes).expect("read back");
         assert_eq!(points, snap.position);
-        let flat3 =
-            |v: &[[f32; 3]]| -> Vec<f64> { v.iter().flatten().map(|&c| c.into()).collect() };
+        let flat3 = |v: &[[f32; 3]]| -> Vec<f64> { v.iter().flatten().map(|&c| c.into()).collect() };
         let f = |v: &[f32]| -> Vec<f64> { v.iter().map(|&c| c.into()).collect() };
         let u = |v: &[u32]| -> Vec<f64> { v.iter().map(|&c| c.into()).collect() };
         let expected = vec![
@@ -690,22 +611,15 @@ mod tests {
             ("pressure".to_string(), 1, f(&snap.pressure)),
             ("id".to_string(), 1, u(&snap.id)),
             ("phase".to_string(), 1, u(&snap.phase)),
-            (
-                "kind".to_string(),
-                1,
-                snap.kind.iter().map(|&k| k.into()).collect(),
-            ),
+            ("kind".to_string(), 1, snap.kind.iter().map(|&k| k.into()).collect()),
         ];
         assert_eq!(arrays, expected);
 
         let n = snap.len();
         let (n_read, all) = read_vtp_arrays(bytes).unwrap();
         assert_eq!(n_read, n);
-        let verts: Vec<(&str, &[f64])> = all
-            .iter()
-            .filter(|a| a.section == "Verts")
-            .map(|a| (a.name.as_str(), a.values.as_slice()))
-            .collect();
+        let verts: Vec<(&str, &[f64])> =
+            all.iter().filter(|a| a.section == "Verts").map(|a| (a.name.as_str(), a.values.as_slice())).collect();
         let conn: Vec<f64> = (0..n).map(|i| i as f64).collect();
         let offs: Vec<f64> = (1..=n).map(|i| i as f64).collect();
         assert_eq!(verts, [("connectivity", &conn[..]), ("offsets", &offs[..])]);
@@ -749,10 +663,7 @@ mod tests {
         }
         // The first block's count header sits right after '_'.
         assert_eq!(&bytes[xml_end + 1..xml_end + 9], &60u64.to_le_bytes());
-        println!(
-            "VTP header: {} bytes of XML declare the expected arrays and offsets",
-            xml_end
-        );
+        println!("VTP header: {} bytes of XML declare the expected arrays and offsets", xml_end);
     }
 
     #[test]
@@ -762,10 +673,7 @@ mod tests {
         let text = String::from_utf8_lossy(&bytes);
         assert!(text.contains("NumberOfPoints=\"0\" NumberOfVerts=\"0\""));
         assert_round_trip(&snap, &bytes);
-        println!(
-            "VTP empty snapshot: {} bytes, 9 zero-length blocks",
-            bytes.len()
-        );
+        println!("VTP empty snapshot: {} bytes, 9 zero-length blocks", bytes.len());
     }
 
     #[test]
@@ -782,10 +690,7 @@ mod tests {
         assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
         assert!(!dir.join("bad.vtp").exists());
         fs::remove_dir_all(&dir).unwrap();
-        println!(
-            "VTP write_vtp: {} bytes on disk equal encode_vtp; bad snapshot rejected: {err}",
-            on_disk.len()
-        );
+        println!("VTP write_vtp: {} bytes on disk equal encode_vtp; bad snapshot rejected: {err}", on_disk.len());
     }
 
     #[test]
@@ -794,11 +699,7 @@ mod tests {
         let split = data_marker(&good);
         let xml = std::str::from_utf8(&good[..split]).unwrap();
         let cases = [
-            (
-                "header_type=\"UInt64\"",
-                "header_type=\"UInt32\"",
-                "header_type",
-            ),
+            ("header_type=\"UInt64\"", "header_type=\"UInt32\"", "header_type"),
             ("encoding=\"raw\"", "encoding=\"base64\"", "raw"),
             ("type=\"UInt8\"", "type=\"Bit\"", "unsupported type"),
             ("offset=\"0\"", "offset=\"999999\"", "past the data"),
@@ -810,10 +711,7 @@ mod tests {
             assert!(err.contains(needle), "{to}: {err}");
         }
         assert!(read_vtp_points(b"<VTKFile/>").is_err());
-        println!(
-            "VTP reader: {} unsupported variants rejected",
-            cases.len() + 1
-        );
+        println!("VTP reader: {} unsupported variants rejected", cases.len() + 1);
     }
 
     #[test]
@@ -829,11 +727,7 @@ mod tests {
         }
         let text = fs::read_to_string(&path).unwrap();
         assert!(text.starts_with("<?xml version=\"1.0\"?>\n"));
-        assert!(
-            text.contains(
-                "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">"
-            )
-        );
+        assert!(text.contains("<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">"));
         assert!(text.ends_with("  </Collection>\n</VTKFile>\n"));
         let lines: Vec<&str> = text.lines().filter(|l| l.contains("<DataSet")).collect();
         assert_eq!(
@@ -856,17 +750,11 @@ mod tests {
             assert!(depth >= 0);
         }
         assert_eq!(depth, 0);
-        let steps: Vec<f64> = tags
-            .iter()
-            .filter(|t| t.name == "DataSet")
-            .map(|t| t.attr("timestep").unwrap().parse().unwrap())
-            .collect();
+        let steps: Vec<f64> =
+            tags.iter().filter(|t| t.name == "DataSet").map(|t| t.attr("timestep").unwrap().parse().unwrap()).collect();
         assert_eq!(steps, times);
         // The temp file is renamed away, not left behind.
-        let names: Vec<_> = fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names: Vec<_> = fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names, ["series.pvd"]);
         fs::remove_dir_all(&dir).unwrap();
         println!("PVD: 3 DataSet entries, timesteps {steps:?}, tags balanced, no temp file left");

@@ -45,40 +45,19 @@ impl SceneSource {
                 ));
             }
         };
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            SceneError::single(
-                origin.clone(),
-                "",
-                None,
-                format!("cannot read the file: {e}"),
-            )
-        })?;
-        Ok(Self {
-            origin,
-            format,
-            text,
-        })
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::single(origin.clone(), "", None, format!("cannot read the file: {e}")))?;
+        Ok(Self { origin, format, text })
     }
 
     /// Scene text held in memory.
-    pub fn from_text(
-        origin: impl Into<String>,
-        format: SourceFormat,
-        text: impl Into<String>,
-    ) -> Self {
-        Self {
-            origin: origin.into(),
-            format,
-            text: text.into(),
-        }
+    pub fn from_text(origin: impl Into<String>, format: SourceFormat, text: impl Into<String>) -> Self {
+        Self { origin: origin.into(), format, text: text.into() }
     }
 
     /// Parses, applies overrides, deserializes and validates. Returns the scene and the
     /// validation warnings.
-    pub fn load(
-        &self,
-        overrides: &[Override],
-    ) -> Result<(Scene, Vec<validate::Warning>), SceneError> {
+    pub fn load(&self, overrides: &[Override]) -> Result<(Scene, Vec<validate::Warning>), SceneError> {
         let mut doc = self.parse_document()?;
         for o in overrides {
             o.apply(&mut doc)?;
@@ -86,20 +65,13 @@ impl SceneSource {
         let locate = |path: &[Segment]| self.locate(path);
         let mut scene = deserialize(doc, &self.origin, &locate)?;
         if scene.name.is_none() {
-            scene.name = Path::new(&self.origin)
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .map(str::to_owned);
+            scene.name = Path::new(&self.origin).file_stem().and_then(|s| s.to_str()).map(str::to_owned);
         }
         let warnings = validate::validate(&scene).map_err(|issues| SceneError {
             origin: self.origin.clone(),
             problems: issues
                 .into_iter()
-                .map(|i| Problem {
-                    line: self.locate(&i.path),
-                    key: display_path(&i.path),
-                    message: i.message,
-                })
+                .map(|i| Problem { line: self.locate(&i.path), key: display_path(&i.path), message: i.message })
                 .collect(),
         })?;
         Ok((scene, warnings))
@@ -109,21 +81,10 @@ impl SceneSource {
         match self.format {
             SourceFormat::Toml => toml::from_str::<Value>(&self.text).map_err(|e| {
                 let line = e.span().map(|s| line_of(&self.text, s.start));
-                SceneError::single(
-                    &self.origin,
-                    "",
-                    line,
-                    format!("not valid TOML: {}", e.message().trim()),
-                )
+                SceneError::single(&self.origin, "", line, format!("not valid TOML: {}", e.message().trim()))
             }),
-            SourceFormat::Json => serde_json::from_str::<Value>(&self.text).map_err(|e| {
-                SceneError::single(
-                    &self.origin,
-                    "",
-                    Some(e.line()),
-                    format!("not valid JSON: {e}"),
-                )
-            }),
+            SourceFormat::Json => serde_json::from_str::<Value>(&self.text)
+                .map_err(|e| SceneError::single(&self.origin, "", Some(e.line()), format!("not valid JSON: {e}"))),
         }
     }
 
@@ -172,11 +133,7 @@ pub fn scene_from_value(doc: Value, origin: &str) -> Result<Scene, SceneError> {
     deserialize(doc, origin, &|_| None)
 }
 
-fn deserialize(
-    doc: Value,
-    origin: &str,
-    locate: &dyn Fn(&[Segment]) -> Option<usize>,
-) -> Result<Scene, SceneError> {
+fn deserialize(doc: Value, origin: &str, locate: &dyn Fn(&[Segment]) -> Option<usize>) -> Result<Scene, SceneError> {
     serde_path_to_error::deserialize::<_, Scene>(doc).map_err(|e| {
         let mut path: Vec<Segment> = e
             .path()
@@ -199,16 +156,15 @@ fn deserialize(
         } else {
             message
         };
-        SceneError { origin: origin.to_owned(), problems: vec![Problem { line: locate(&path), key: display_path(&path), message }] }
+        SceneError {
+            origin: origin.to_owned(),
+            problems: vec![Problem { line: locate(&path), key: display_path(&path), message }],
+        }
     })
 }
 
 fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())]
-        .bytes()
-        .filter(|&b| b == b'\n')
-        .count()
-        + 1
+    text[..offset.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
 }
 
 /// One step of a key path.
@@ -254,9 +210,9 @@ pub struct Override {
 impl FromStr for Override {
     type Err = String;
     fn from_str(raw: &str) -> Result<Self, String> {
-        let (key, value) = raw.split_once('=').ok_or_else(|| {
-            format!("`{raw}`: expected key.path=value, e.g. simulation.particle_spacing=0.02")
-        })?;
+        let (key, value) = raw
+            .split_once('=')
+            .ok_or_else(|| format!("`{raw}`: expected key.path=value, e.g. simulation.particle_spacing=0.02"))?;
         let mut path = Vec::new();
         for part in key.trim().split('.') {
             let (name, indices) = match part.find('[') {
@@ -274,9 +230,7 @@ impl FromStr for Override {
                 let i = idx
                     .strip_suffix(']')
                     .and_then(|n| n.parse::<usize>().ok())
-                    .ok_or_else(|| {
-                        format!("`{raw}`: bad index `[{idx}` in `{key}`: expected e.g. phase[0]")
-                    })?;
+                    .ok_or_else(|| format!("`{raw}`: bad index `[{idx}` in `{key}`: expected e.g. phase[0]"))?;
                 path.push(Segment::Index(i));
             }
         }
@@ -286,25 +240,14 @@ impl FromStr for Override {
             .and_then(|t| t.get("v").cloned())
             .and_then(|v| serde_json::to_value(v).ok())
             .unwrap_or_else(|| Value::String(text.to_owned()));
-        Ok(Self {
-            path,
-            value,
-            raw: raw.to_owned(),
-        })
+        Ok(Self { path, value, raw: raw.to_owned() })
     }
 }
 
 impl Override {
     /// Writes the value into a generic document, creating missing tables.
     pub fn apply(&self, doc: &mut Value) -> Result<(), SceneError> {
-        let err = |msg: String| {
-            SceneError::single(
-                format!("--set {}", self.raw),
-                display_path(&self.path),
-                None,
-                msg,
-            )
-        };
+        let err = |msg: String| SceneError::single(format!("--set {}", self.raw), display_path(&self.path), None, msg);
         // Scene arrays are spelled `phase`, `fluid`, `solid` both in files and here.
         let mut node = doc;
         for (depth, seg) in self.path.iter().enumerate() {
@@ -312,25 +255,18 @@ impl Override {
             node = match seg {
                 Segment::Key(k) => {
                     if !node.is_object() {
-                        return Err(err(format!(
-                            "`{}` is not a table",
-                            display_path(&self.path[..depth])
-                        )));
+                        return Err(err(format!("`{}` is not a table", display_path(&self.path[..depth]))));
                     }
                     let map = node.as_object_mut().expect("checked object");
                     if last {
                         map.insert(k.clone(), self.value.clone());
                         return Ok(());
                     }
-                    map.entry(k.clone())
-                        .or_insert_with(|| Value::Object(Default::default()))
+                    map.entry(k.clone()).or_insert_with(|| Value::Object(Default::default()))
                 }
                 Segment::Index(i) => {
                     let Some(items) = node.as_array_mut() else {
-                        return Err(err(format!(
-                            "`{}` is not an array",
-                            display_path(&self.path[..depth])
-                        )));
+                        return Err(err(format!("`{}` is not an array", display_path(&self.path[..depth]))));
                     };
                     let len = items.len();
                     let Some(item) = items.get_mut(*i) else {

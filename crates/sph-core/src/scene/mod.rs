@@ -249,11 +249,7 @@ pub struct OutputSettings {
 
 impl Default for OutputSettings {
     fn default() -> Self {
-        Self {
-            directory: None,
-            formats: default_formats(),
-            include_boundary: true,
-        }
+        Self { directory: None, formats: default_formats(), include_boundary: true }
     }
 }
 

@@ -65,43 +65,23 @@ pub fn time_step_bounds(scene: &Scene) -> TimeStepBounds {
     } else {
         0.0
     };
-    let initial = scene
-        .fluids
-        .iter()
-        .map(|f| glam::Vec3::from(f.velocity).length())
-        .fold(0.0f32, f32::max);
+    let initial = scene.fluids.iter().map(|f| glam::Vec3::from(f.velocity).length()).fold(0.0f32, f32::max);
     let speed = initial + (2.0 * g.length() * height).sqrt();
-    let cfl_dt = if speed > 0.0 {
-        sim.cfl_number * sim.particle_spacing / speed
-    } else {
-        f32::INFINITY
-    };
-    TimeStepBounds {
-        dt,
-        speed_estimate: speed,
-        cfl_dt,
-    }
+    let cfl_dt = if speed > 0.0 { sim.cfl_number * sim.particle_spacing / speed } else { f32::INFINITY };
+    TimeStepBounds { dt, speed_estimate: speed, cfl_dt }
 }
 
 /// Axis-aligned bounds of every shape in the scene (planes by their sampled rectangle).
 pub fn scene_bounds(scene: &Scene) -> (glam::Vec3, glam::Vec3) {
     let mut lo = glam::Vec3::splat(f32::MAX);
     let mut hi = glam::Vec3::splat(f32::MIN);
-    let shapes = scene
-        .fluids
-        .iter()
-        .map(|f| &f.shape)
-        .chain(scene.solids.iter().map(|s| &s.shape));
+    let shapes = scene.fluids.iter().map(|f| &f.shape).chain(scene.solids.iter().map(|s| &s.shape));
     for shape in shapes {
         let (a, b) = shape_bounds(shape);
         lo = lo.min(a);
         hi = hi.max(b);
     }
-    if lo.x > hi.x {
-        (glam::Vec3::ZERO, glam::Vec3::ZERO)
-    } else {
-        (lo, hi)
-    }
+    if lo.x > hi.x { (glam::Vec3::ZERO, glam::Vec3::ZERO) } else { (lo, hi) }
 }
 
 /// Axis-aligned bounds of one shape.
@@ -110,10 +90,7 @@ pub fn shape_bounds(shape: &Shape) -> (glam::Vec3, glam::Vec3) {
         Shape::Box { min, max } => (glam::Vec3::from(*min), glam::Vec3::from(*max)),
         Shape::Sphere { centre, radius } => {
             let c = glam::Vec3::from(*centre);
-            (
-                c - glam::Vec3::splat(*radius),
-                c + glam::Vec3::splat(*radius),
-            )
+            (c - glam::Vec3::splat(*radius), c + glam::Vec3::splat(*radius))
         }
         Shape::Plane { point, size, .. } => {
             let c = glam::Vec3::from(*point);
@@ -149,13 +126,7 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     let mut bad = |path: Vec<Segment>, message: String| issues.push(Issue { path, message });
 
     if scene.format != FORMAT {
-        bad(
-            vec![key("format")],
-            format!(
-                "unsupported format \"{}\": this version reads \"{FORMAT}\"",
-                scene.format
-            ),
-        );
+        bad(vec![key("format")], format!("unsupported format \"{}\": this version reads \"{FORMAT}\"", scene.format));
     }
     let sim = &scene.simulation;
     let at = |k: &str| vec![key("simulation"), key(k)];
@@ -163,19 +134,13 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     if !positive(sim.particle_spacing) {
         bad(
             at("particle_spacing"),
-            format!(
-                "must be a positive length in m (e.g. 0.02), got {}",
-                sim.particle_spacing
-            ),
+            format!("must be a positive length in m (e.g. 0.02), got {}", sim.particle_spacing),
         );
     }
     if !(sim.support_ratio.is_finite() && (1.0..=5.0).contains(&sim.support_ratio)) {
         bad(
             at("support_ratio"),
-            format!(
-                "h/Δx must be within [1, 5] (2.0 gives ~30 neighbours), got {}",
-                sim.support_ratio
-            ),
+            format!("h/Δx must be within [1, 5] (2.0 gives ~30 neighbours), got {}", sim.support_ratio),
         );
     }
     if !positive(sim.fps) {
@@ -185,58 +150,31 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         bad(at("substeps"), "must be at least 1".into());
     }
     if !positive(sim.duration) {
-        bad(
-            at("duration"),
-            format!("must be a positive time in s, got {}", sim.duration),
-        );
+        bad(at("duration"), format!("must be a positive time in s, got {}", sim.duration));
     }
     if !(sim.cfl_number.is_finite() && sim.cfl_number > 0.0 && sim.cfl_number <= 1.0) {
-        bad(
-            at("cfl_number"),
-            format!(
-                "must be within (0, 1] (0.4 is usual), got {}",
-                sim.cfl_number
-            ),
-        );
+        bad(at("cfl_number"), format!("must be within (0, 1] (0.4 is usual), got {}", sim.cfl_number));
     }
     if sim.gravity.iter().any(|g| !g.is_finite()) {
         bad(at("gravity"), "must be three finite numbers in m/s²".into());
     }
     if let Some(v) = sim.max_speed {
         if !positive(v) {
-            bad(
-                at("max_speed"),
-                format!("must be a positive speed in m/s, got {v}"),
-            );
+            bad(at("max_speed"), format!("must be a positive speed in m/s, got {v}"));
         }
     }
     if !(sim.xsph.is_finite() && (0.0..=1.0).contains(&sim.xsph)) {
-        bad(
-            at("xsph"),
-            format!(
-                "must be within [0, 1] (0 = off, 0.01–0.1 typical), got {}",
-                sim.xsph
-            ),
-        );
+        bad(at("xsph"), format!("must be within [0, 1] (0 = off, 0.01–0.1 typical), got {}", sim.xsph));
     }
     let solver = &sim.solver;
     let at_solver = |k: &str| vec![key("simulation"), key("solver"), key(k)];
-    if !(solver.max_density_error.is_finite()
-        && solver.max_density_error > 0.0
-        && solver.max_density_error < 0.5)
-    {
+    if !(solver.max_density_error.is_finite() && solver.max_density_error > 0.0 && solver.max_density_error < 0.5) {
         bad(
             at_solver("max_density_error"),
-            format!(
-                "must be a fraction within (0, 0.5) (0.01 = 1 %), got {}",
-                solver.max_density_error
-            ),
+            format!("must be a fraction within (0, 0.5) (0.01 = 1 %), got {}", solver.max_density_error),
         );
     }
-    if solver.min_iterations == 0
-        || solver.min_iterations > solver.max_iterations
-        || solver.max_iterations > 1000
-    {
+    if solver.min_iterations == 0 || solver.min_iterations > solver.max_iterations || solver.max_iterations > 1000 {
         bad(
             at_solver("min_iterations"),
             format!(
@@ -252,68 +190,39 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         if p.name.is_empty() {
             bad(at("name"), "must not be empty".into());
         } else if phase_kinds.insert(&p.name, p.kind).is_some() {
-            bad(
-                at("name"),
-                format!(
-                    "phase \"{}\" is defined twice; names must be unique",
-                    p.name
-                ),
-            );
+            bad(at("name"), format!("phase \"{}\" is defined twice; names must be unique", p.name));
         }
         if !positive(p.rest_density) {
-            bad(
-                at("rest_density"),
-                format!(
-                    "must be a positive density in kg/m³, got {}",
-                    p.rest_density
-                ),
-            );
+            bad(at("rest_density"), format!("must be a positive density in kg/m³, got {}", p.rest_density));
         }
         if !(p.viscosity.is_finite() && p.viscosity >= 0.0) {
-            bad(
-                at("viscosity"),
-                format!(
-                    "must be a kinematic viscosity ≥ 0 in m²/s, got {}",
-                    p.viscosity
-                ),
-            );
+            bad(at("viscosity"), format!("must be a kinematic viscosity ≥ 0 in m²/s, got {}", p.viscosity));
         }
         if p.color.iter().any(|c| !(0.0..=1.0).contains(c)) {
             bad(at("color"), "must be three numbers within [0, 1]".into());
         }
     }
     let names: Vec<&str> = scene.phases.iter().map(|p| p.name.as_str()).collect();
-    let check_phase = |path: Vec<Segment>, name: &str, want: PhaseKind, issues: &mut Vec<Issue>| {
-        match phase_kinds.get(name) {
-            None => issues.push(Issue {
-                path,
-                message: format!("unknown phase \"{name}\"; the scene defines {names:?}"),
-            }),
-            Some(k) if *k != want => issues.push(Issue {
-                path,
-                message: format!(
-                    "phase \"{name}\" is a {k:?} phase; a {want:?} phase is needed here"
-                ),
-            }),
-            _ => {}
-        }
+    let check_phase = |path: Vec<Segment>, name: &str, want: PhaseKind, issues: &mut Vec<Issue>| match phase_kinds
+        .get(name)
+    {
+        None => issues.push(Issue { path, message: format!("unknown phase \"{name}\"; the scene defines {names:?}") }),
+        Some(k) if *k != want => issues.push(Issue {
+            path,
+            message: format!("phase \"{name}\" is a {k:?} phase; a {want:?} phase is needed here"),
+        }),
+        _ => {}
     };
     let mut estimated = 0.0f64;
     let dx = sim.particle_spacing.max(1e-9) as f64;
     if scene.fluids.is_empty() {
-        bad(
-            vec![key("fluid")],
-            "the scene has no [[fluid]] entry: nothing to simulate".into(),
-        );
+        bad(vec![key("fluid")], "the scene has no [[fluid]] entry: nothing to simulate".into());
     }
     for (i, f) in scene.fluids.iter().enumerate() {
         let at = |k: &str| vec![key("fluid"), Segment::Index(i), key(k)];
         check_phase(at("phase"), &f.phase, PhaseKind::Fluid, &mut issues);
         if let Err(m) = check_shape(&f.shape, false) {
-            issues.push(Issue {
-                path: at("shape"),
-                message: m,
-            });
+            issues.push(Issue { path: at("shape"), message: m });
         }
         if !(f.jitter.is_finite() && (0.0..0.5).contains(&f.jitter)) {
             issues.push(Issue {
@@ -322,10 +231,7 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
             });
         }
         if f.velocity.iter().any(|v| !v.is_finite()) {
-            issues.push(Issue {
-                path: at("velocity"),
-                message: "must be three finite numbers in m/s".into(),
-            });
+            issues.push(Issue { path: at("velocity"), message: "must be three finite numbers in m/s".into() });
         }
         estimated += approx_volume(&f.shape) / dx.powi(3);
     }
@@ -333,22 +239,13 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         let at = |k: &str| vec![key("solid"), Segment::Index(i), key(k)];
         check_phase(at("phase"), &s.phase, PhaseKind::Solid, &mut issues);
         if let Err(m) = check_shape(&s.shape, true) {
-            issues.push(Issue {
-                path: at("shape"),
-                message: m,
-            });
+            issues.push(Issue { path: at("shape"), message: m });
         }
         if !(1..=8).contains(&s.layers) {
-            issues.push(Issue {
-                path: at("layers"),
-                message: format!("must be within 1..=8, got {}", s.layers),
-            });
+            issues.push(Issue { path: at("layers"), message: format!("must be within 1..=8, got {}", s.layers) });
         }
         if matches!(s.shape, Shape::Plane { .. }) && s.inside {
-            issues.push(Issue {
-                path: at("inside"),
-                message: "a plane has no inside; remove `inside`".into(),
-            });
+            issues.push(Issue { path: at("inside"), message: "a plane has no inside; remove `inside`".into() });
         }
         estimated += approx_area(&s.shape) * s.layers as f64 / dx.powi(2);
     }
@@ -376,16 +273,10 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
             });
         }
         if scene.solids.is_empty() && glam::Vec3::from(sim.gravity).length() > 0.0 {
-            warnings.push(Warning(
-                "the scene has gravity but no solids: the fluid falls forever".into(),
-            ));
+            warnings.push(Warning("the scene has gravity but no solids: the fluid falls forever".into()));
         }
     }
-    if issues.is_empty() {
-        Ok(warnings)
-    } else {
-        Err(issues)
-    }
+    if issues.is_empty() { Ok(warnings) } else { Err(issues) }
 }
 
 fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {
@@ -393,23 +284,15 @@ fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {
     match shape {
         Shape::Box { min, max } => {
             if !finite(min) || !finite(max) || (0..3).any(|a| max[a] <= min[a]) {
-                return Err(format!(
-                    "box needs finite min < max on every axis, got min {min:?} max {max:?}"
-                ));
+                return Err(format!("box needs finite min < max on every axis, got min {min:?} max {max:?}"));
             }
         }
         Shape::Sphere { centre, radius } => {
             if !finite(centre) || !(radius.is_finite() && *radius > 0.0) {
-                return Err(format!(
-                    "sphere needs a finite centre and a positive radius, got radius {radius}"
-                ));
+                return Err(format!("sphere needs a finite centre and a positive radius, got radius {radius}"));
             }
         }
-        Shape::Plane {
-            point,
-            normal,
-            size,
-        } => {
+        Shape::Plane { point, normal, size } => {
             if !solid {
                 return Err("a fluid cannot be a plane; use a box or a sphere".into());
             }
@@ -417,9 +300,7 @@ fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {
                 return Err("plane needs a finite point and a non-zero normal".into());
             }
             if !(size.iter().all(|s| s.is_finite() && *s > 0.0)) {
-                return Err(format!(
-                    "plane size must be two positive lengths in m, got {size:?}"
-                ));
+                return Err(format!("plane size must be two positive lengths in m, got {size:?}"));
             }
         }
     }

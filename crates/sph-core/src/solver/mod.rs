@@ -21,13 +21,7 @@ pub struct SolveStats {
 pub trait PressureSolver: Send {
     /// Solves for this step. `ctx.fluid` is read for x(t), v(t); `density` and `pressure`
     /// are written through `out`.
-    fn solve(
-        &mut self,
-        ctx: &FluidContext<'_>,
-        nonpressure: &[Vec3],
-        dt: f32,
-        out: PressureOutput<'_>,
-    ) -> SolveStats;
+    fn solve(&mut self, ctx: &FluidContext<'_>, nonpressure: &[Vec3], dt: f32, out: PressureOutput<'_>) -> SolveStats;
     /// Acceleration from pressure found by the last solve, per fluid particle.
     fn pressure_acceleration(&self) -> &[Vec3];
 }

@@ -86,20 +86,12 @@ impl<K: Kernel> Pcisph<K> {
 
     /// Bytes held by the solver's buffers.
     pub fn memory_bytes(&self) -> usize {
-        self.predicted.capacity() * 12
-            + self.pressure_accel.capacity() * 12
-            + self.error.capacity() * 4
+        self.predicted.capacity() * 12 + self.pressure_accel.capacity() * 12 + self.error.capacity() * 4
     }
 }
 
 impl<K: Kernel> PressureSolver for Pcisph<K> {
-    fn solve(
-        &mut self,
-        ctx: &FluidContext<'_>,
-        nonpressure: &[Vec3],
-        dt: f32,
-        out: PressureOutput<'_>,
-    ) -> SolveStats {
+    fn solve(&mut self, ctx: &FluidContext<'_>, nonpressure: &[Vec3], dt: f32, out: PressureOutput<'_>) -> SolveStats {
         let fluid = ctx.fluid;
         let n = fluid.len();
         let s = self.settings;
@@ -118,9 +110,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
         out.pressure.fill(0.0);
         self.predicted.clear();
         self.predicted.par_extend(
-            (0..n)
-                .into_par_iter()
-                .map(|i| fluid.position[i] + dt * (fluid.velocity[i] + dt * nonpressure[i])),
+            (0..n).into_par_iter().map(|i| fluid.position[i] + dt * (fluid.velocity[i] + dt * nonpressure[i])),
         );
 
         let mut stats = SolveStats::default();
@@ -146,8 +136,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                     for &b in &list.index[list.range(i)] {
                         let d2 = (xi - ctx.boundary.position[b as usize]).length_squared();
                         if d2 < h2 {
-                            number +=
-                                n0 * ctx.boundary.volume[b as usize] * kernel.value(d2.sqrt());
+                            number += n0 * ctx.boundary.volume[b as usize] * kernel.value(d2.sqrt());
                         }
                     }
                     let phase = phases.get(fluid.phase[i] as usize);
@@ -158,24 +147,14 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                 });
             let max_error = self.error.par_iter().copied().reduce(|| 0.0, f32::max);
             self.chunk_sums.clear();
-            self.chunk_sums.par_extend(
-                self.error
-                    .par_chunks(SUM_CHUNK)
-                    .map(|c| c.iter().map(|&e| e as f64).sum::<f64>()),
-            );
-            let mean_error = if n > 0 {
-                self.chunk_sums.iter().sum::<f64>() / n as f64
-            } else {
-                0.0
-            };
+            self.chunk_sums
+                .par_extend(self.error.par_chunks(SUM_CHUNK).map(|c| c.iter().map(|&e| e as f64).sum::<f64>()));
+            let mean_error = if n > 0 { self.chunk_sums.iter().sum::<f64>() / n as f64 } else { 0.0 };
 
             // Pressure acceleration and the next prediction.
             let pressure = &*out.pressure;
-            self.pressure_accel
-                .par_iter_mut()
-                .zip(self.predicted.par_iter_mut())
-                .enumerate()
-                .for_each(|(i, (a, x_pred))| {
+            self.pressure_accel.par_iter_mut().zip(self.predicted.par_iter_mut()).enumerate().for_each(
+                |(i, (a, x_pred))| {
                     let pi = pressure[i];
                     let xi = fluid.position[i];
                     let walls = ctx.boundary_neighbours.range(i);
@@ -205,9 +184,9 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                         }
                     }
                     *a = force * (force_scale / phases.get(fluid.phase[i] as usize).mass);
-                    *x_pred =
-                        fluid.position[i] + dt * (fluid.velocity[i] + dt * (nonpressure[i] + *a));
-                });
+                    *x_pred = fluid.position[i] + dt * (fluid.velocity[i] + dt * (nonpressure[i] + *a));
+                },
+            );
 
             stats = SolveStats {
                 iterations: iteration,

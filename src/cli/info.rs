@@ -28,7 +28,7 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
         );
     }
     if i.removed_overlapping > 0 {
-        println!("  ({} fluid particles inside solids were removed)", i.removed_overlapping);
+        println!("  ({} fluid particles within 0.5Δx of a boundary particle were removed)", i.removed_overlapping);
     }
     println!("spacing Δx       {} m", i.particle_spacing);
     println!("support h        {} m ({:?} kernels)", i.support_radius, i.kernel);

@@ -43,12 +43,9 @@ impl fmt::Display for SceneError {
             }
             write!(f, "{}", self.origin)?;
             if let Some(line) = p.line {
-                write!(f, ":{line}")?;
+                write!(f, ", line {line}")?;
             }
             write!(f, ": ")?;
-            if let Some(line) = p.line {
-                write!(f, "line {line}: ")?;
-            }
             if !p.key.is_empty() {
                 write!(f, "`{}`: ", p.key)?;
             }

@@ -135,13 +135,14 @@ pub struct SimulationInfo {
     pub cfl_dt: f32,
     /// The speed v the CFL bound assumes (m/s).
     pub speed_estimate: f32,
-    /// Speed that stops the run (m/s).
+    /// Speed that stops the run (m/s), at Δt (adaptive steps use h/Δt of each step unless
+    /// the scene sets `max_speed`).
     pub max_speed: f32,
     /// Steps per frame (fixed step) or the minimum (adaptive).
     pub substeps: u32,
     /// Frames in `duration`.
     pub frames: u64,
-    /// Fluid particles dropped because they overlapped a solid.
+    /// Fluid particles dropped because they lay within 0.5Δx of a boundary particle.
     pub removed_overlapping: usize,
 }
 
@@ -539,8 +540,13 @@ impl Simulation {
             max_speed,
             times,
         };
-        self.time += dt as f64;
         self.steps += 1;
+        let sim = &self.scene.simulation;
+        self.time = match sim.time_step {
+            // Counting steps keeps frame times exact (Δt itself is f32, like the state).
+            TimeStepMode::Fixed => self.steps as f64 / (sim.fps as f64 * sim.substeps as f64),
+            TimeStepMode::Adaptive => self.time + dt as f64,
+        };
         Ok(&self.last)
     }
 

@@ -62,18 +62,30 @@ impl SceneSource {
         for o in overrides {
             o.apply(&mut doc)?;
         }
-        let locate = |path: &[Segment]| self.locate(path);
-        let mut scene = deserialize(doc, &self.origin, &locate)?;
+        // A problem in a value an override wrote is reported against the override.
+        let overridden = |path: &[Segment]| overrides.iter().find(|o| path.starts_with(&o.path));
+        let locate = |path: &[Segment]| if overridden(path).is_some() { None } else { self.locate(path) };
+        let attribute = |mut e: SceneError| {
+            for p in &mut e.problems {
+                if let Some(o) = overrides.iter().find(|o| p.key.starts_with(&display_path(&o.path))) {
+                    p.message = format!("{} (set by --set {})", p.message, o.raw);
+                }
+            }
+            e
+        };
+        let mut scene = deserialize(doc, &self.origin, &locate).map_err(attribute)?;
         if scene.name.is_none() {
             scene.name = Path::new(&self.origin).file_stem().and_then(|s| s.to_str()).map(str::to_owned);
         }
-        let warnings = validate::validate(&scene).map_err(|issues| SceneError {
-            origin: self.origin.clone(),
-            problems: issues
-                .into_iter()
-                .map(|i| Problem { line: self.locate(&i.path), key: display_path(&i.path), message: i.message })
-                .collect(),
-        })?;
+        let warnings = validate::validate(&scene)
+            .map_err(|issues| SceneError {
+                origin: self.origin.clone(),
+                problems: issues
+                    .into_iter()
+                    .map(|i| Problem { line: locate(&i.path), key: display_path(&i.path), message: i.message })
+                    .collect(),
+            })
+            .map_err(attribute)?;
         Ok((scene, warnings))
     }
 
@@ -89,7 +101,8 @@ impl SceneSource {
     }
 
     /// The line of the deepest key of `path` present in the text (TOML only: the parser keeps
-    /// spans; JSON errors name the key path).
+    /// spans; JSON errors name the key path). A problem with a value an override wrote has
+    /// no line in the file.
     fn locate(&self, path: &[Segment]) -> Option<usize> {
         if self.format != SourceFormat::Toml {
             return None;
@@ -101,19 +114,16 @@ impl SceneSource {
         let mut best = None;
         for seg in path {
             match (seg, value) {
-                (Segment::Key(k), None) => {
-                    let (key, v) = table.get_key_value(k.as_str())?;
-                    best = Some(key.span().start);
-                    value = Some(v.get_ref());
-                }
-                (Segment::Key(k), Some(DeValue::Table(t))) => {
-                    table = t;
-                    let (key, v) = table.get_key_value(k.as_str())?;
+                (Segment::Key(k), None | Some(DeValue::Table(_))) => {
+                    if let Some(DeValue::Table(t)) = value {
+                        table = t;
+                    }
+                    let Some((key, v)) = table.get_key_value(k.as_str()) else { break };
                     best = Some(key.span().start);
                     value = Some(v.get_ref());
                 }
                 (Segment::Index(i), Some(DeValue::Array(a))) => {
-                    let item = a.get(*i)?;
+                    let Some(item) = a.get(*i) else { break };
                     best = Some(item.span().start);
                     value = Some(item.get_ref());
                 }
@@ -145,10 +155,13 @@ fn deserialize(doc: Value, origin: &str, locate: &dyn Fn(&[Segment]) -> Option<u
             })
             .collect();
         let message = e.inner().to_string();
-        // For an unknown key serde reports the enclosing table; point at the key itself.
+        // For an unknown key serde may report the enclosing table; point at the key itself.
         if let Some(rest) = message.strip_prefix("unknown field `") {
             if let Some(end) = rest.find('`') {
-                path.push(Segment::Key(rest[..end].to_owned()));
+                let key = Segment::Key(rest[..end].to_owned());
+                if path.last() != Some(&key) {
+                    path.push(key);
+                }
             }
         }
         let message = if message.starts_with("unknown field") {

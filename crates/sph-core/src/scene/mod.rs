@@ -227,7 +227,8 @@ pub struct SolidSpec {
     /// For boxes and spheres: true = a container (fluid inside), false = an obstacle.
     #[serde(default)]
     pub inside: bool,
-    /// Number of particle layers, growing away from the fluid side.
+    /// Number of particle layers, growing away from the fluid side. Two by default: through
+    /// one layer, fluid under pressure squeezes between the particles.
     #[serde(default = "default_layers")]
     pub layers: u32,
 }
@@ -300,7 +301,7 @@ fn default_color() -> [f32; 3] {
     [0.3, 0.5, 0.9]
 }
 fn default_layers() -> u32 {
-    1
+    2
 }
 fn default_formats() -> Vec<FrameFormat> {
     vec![FrameFormat::Ply, FrameFormat::Vtk]

@@ -140,7 +140,7 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     if !(sim.support_ratio.is_finite() && (1.0..=5.0).contains(&sim.support_ratio)) {
         bad(
             at("support_ratio"),
-            format!("h/Δx must be within [1, 5] (2.0 gives ~30 neighbours), got {}", sim.support_ratio),
+            format!("h/Δx must be within [1, 5] (2.0 gives 26 neighbours on a cubic lattice), got {}", sim.support_ratio),
         );
     }
     if !positive(sim.fps) {
@@ -174,13 +174,12 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
             format!("must be a fraction within (0, 0.5) (0.01 = 1 %), got {}", solver.max_density_error),
         );
     }
-    if solver.min_iterations == 0 || solver.min_iterations > solver.max_iterations || solver.max_iterations > 1000 {
+    if !(1..=1000).contains(&solver.max_iterations) {
+        bad(at_solver("max_iterations"), format!("must be within 1..=1000, got {}", solver.max_iterations));
+    } else if solver.min_iterations == 0 || solver.min_iterations > solver.max_iterations {
         bad(
             at_solver("min_iterations"),
-            format!(
-                "need 1 ≤ min_iterations ≤ max_iterations ≤ 1000, got {} and {}",
-                solver.min_iterations, solver.max_iterations
-            ),
+            format!("must be within 1..=max_iterations ({}), got {}", solver.max_iterations, solver.min_iterations),
         );
     }
 
@@ -249,7 +248,7 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         }
         estimated += approx_area(&s.shape) * s.layers as f64 / dx.powi(2);
     }
-    if estimated > MAX_PARTICLES {
+    if positive(sim.particle_spacing) && estimated > MAX_PARTICLES {
         issues.push(Issue {
             path: vec![key("simulation"), key("particle_spacing")],
             message: format!(

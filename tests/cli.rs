@@ -1,0 +1,85 @@
+//! The `sphrs` binary end to end: run writes frames, the series and the stats log; info and
+//! bench print what they promise; bad flags and scenes fail with a message, not a panic.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn sphrs(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sphrs")).args(args).output().expect("sphrs runs")
+}
+
+fn scene() -> String {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/dam_break.toml").to_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sphrs-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn run_writes_frames_series_and_stats() {
+    let out = temp_dir("run");
+    let o = sphrs(&["run", &scene(), "--out", out.to_str().unwrap(), "--frames", "3", "--quiet", "--set", "simulation.particle_spacing=0.12"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for k in 0..=3 {
+        for ext in ["ply", "vtp"] {
+            let f = out.join(format!("frames/frame_{k:05}.{ext}"));
+            assert!(f.is_file(), "{} missing", f.display());
+        }
+    }
+    let ply = std::fs::read(out.join("frames/frame_00003.ply")).unwrap();
+    let snap = sph_core::io::ply::read_ply(&ply).unwrap();
+    assert!(snap.kind.iter().any(|&k| k == 0), "fluid particles in the frame");
+    assert!((snap.time - 0.06).abs() < 1e-9, "frame 3 at 50 fps is t = 0.06 s, got {}", snap.time);
+    let stats = std::fs::read_to_string(out.join("stats.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = stats.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 3);
+    for key in ["frame", "time", "steps", "particles", "avg_iterations", "max_density_error", "mean_density_error", "ms_per_step"] {
+        assert!(lines[2].get(key).is_some(), "stats.jsonl lacks {key}");
+    }
+    assert_eq!(lines[2]["steps"], 20);
+    let pvd = std::fs::read_to_string(out.join("frames.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 4);
+    println!("run: 4 frames, stats {}", lines[2]);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn info_and_bench_print_json() {
+    let o = sphrs(&["info", &scene(), "--json"]);
+    assert!(o.status.success());
+    let info: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(info["n_fluid"], 48778);
+    assert_eq!(info["prototype_neighbours"], 26);
+    println!("info: {} fluid, δ·Δt²/Δx² = {}", info["n_fluid"], info["delta_dt2_over_dx2"]);
+    let o = sphrs(&["bench", &scene(), "--steps", "3", "--warmup", "1", "--json", "--set", "simulation.particle_spacing=0.12"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let b: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in ["n_fluid", "n_boundary", "steps", "dt", "ms_per_step", "ns_per_particle_step", "avg_iterations", "threads"] {
+        assert!(b.get(key).is_some(), "bench JSON lacks {key}");
+    }
+    assert_eq!(b["steps"], 3);
+    println!("bench: {b}");
+}
+
+#[test]
+fn bad_flags_and_scenes_fail_cleanly() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["run", "/nonexistent/scene.toml"], "cannot read"),
+        (&["run", "scene.yaml"], "expected .toml or .json"),
+        (&["info", &scene(), "--set", "simulation.particle_spacing"], "key.path=value"),
+        (&["info", &scene(), "--set", "simulation.particle_spacing=abc"], "particle_spacing"),
+        (&["run", &scene(), "--frames", "0"], "at least 1"),
+        (&["bench", &scene(), "--steps", "0"], "at least 1"),
+    ];
+    for (args, expected) in cases {
+        let o = sphrs(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        println!("sphrs {}: {}", args.join(" "), err.trim());
+        assert!(!o.status.success());
+        assert!(err.contains(expected), "expected `{expected}` in: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

@@ -10,7 +10,8 @@ use std::time::Duration;
 
 fn dam_break(spacing: f32) -> Simulation {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/dam_break.toml");
-    let overrides: Vec<Override> = [format!("simulation.particle_spacing={spacing}")].iter().map(|s| s.parse().unwrap()).collect();
+    let overrides: Vec<Override> =
+        [format!("simulation.particle_spacing={spacing}")].iter().map(|s| s.parse().unwrap()).collect();
     let mut sim = Simulation::from_file(path, &overrides).expect("dam break scene loads");
     for _ in 0..10 {
         sim.step().expect("warm-up step");

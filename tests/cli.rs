@@ -21,7 +21,17 @@ fn temp_dir(name: &str) -> PathBuf {
 #[test]
 fn run_writes_frames_series_and_stats() {
     let out = temp_dir("run");
-    let o = sphrs(&["run", &scene(), "--out", out.to_str().unwrap(), "--frames", "3", "--quiet", "--set", "simulation.particle_spacing=0.12"]);
+    let o = sphrs(&[
+        "run",
+        &scene(),
+        "--out",
+        out.to_str().unwrap(),
+        "--frames",
+        "3",
+        "--quiet",
+        "--set",
+        "simulation.particle_spacing=0.12",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for k in 0..=3 {
         for ext in ["ply", "vtp"] {
@@ -36,7 +46,16 @@ fn run_writes_frames_series_and_stats() {
     let stats = std::fs::read_to_string(out.join("stats.jsonl")).unwrap();
     let lines: Vec<serde_json::Value> = stats.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(lines.len(), 3);
-    for key in ["frame", "time", "steps", "particles", "avg_iterations", "max_density_error", "mean_density_error", "ms_per_step"] {
+    for key in [
+        "frame",
+        "time",
+        "steps",
+        "particles",
+        "avg_iterations",
+        "max_density_error",
+        "mean_density_error",
+        "ms_per_step",
+    ] {
         assert!(lines[2].get(key).is_some(), "stats.jsonl lacks {key}");
     }
     assert_eq!(lines[2]["steps"], 20);
@@ -54,10 +73,22 @@ fn info_and_bench_print_json() {
     assert_eq!(info["n_fluid"], 48778);
     assert_eq!(info["prototype_neighbours"], 26);
     println!("info: {} fluid, δ·Δt²/Δx² = {}", info["n_fluid"], info["delta_dt2_over_dx2"]);
-    let o = sphrs(&["bench", &scene(), "--steps", "3", "--warmup", "1", "--json", "--set", "simulation.particle_spacing=0.12"]);
+    let o = sphrs(&[
+        "bench",
+        &scene(),
+        "--steps",
+        "3",
+        "--warmup",
+        "1",
+        "--json",
+        "--set",
+        "simulation.particle_spacing=0.12",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let b: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    for key in ["n_fluid", "n_boundary", "steps", "dt", "ms_per_step", "ns_per_particle_step", "avg_iterations", "threads"] {
+    for key in
+        ["n_fluid", "n_boundary", "steps", "dt", "ms_per_step", "ns_per_particle_step", "avg_iterations", "threads"]
+    {
         assert!(b.get(key).is_some(), "bench JSON lacks {key}");
     }
     assert_eq!(b["steps"], 3);

@@ -8,8 +8,10 @@ fn run(threads: usize) -> Vec<Vec<u8>> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/dam_break.toml");
-        let overrides: Vec<Override> =
-            ["simulation.particle_spacing=0.12", "simulation.duration=0.4"].iter().map(|s| s.parse().unwrap()).collect();
+        let overrides: Vec<Override> = ["simulation.particle_spacing=0.12", "simulation.duration=0.4"]
+            .iter()
+            .map(|s| s.parse().unwrap())
+            .collect();
         let mut sim = Simulation::from_file(path, &overrides).unwrap();
         let mut frames = vec![encode_ply(&sim.snapshot(true))];
         for _ in 0..sim.frame_count() {

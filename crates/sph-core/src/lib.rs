@@ -5,11 +5,12 @@
 //!
 //! Modules follow the method: [`kernels`], [`grid`] and [`neighbours`] (neighbour search),
 //! [`solver`] (PCISPH), [`forces`] (non-pressure forces), [`boundary`] (solid sampling and
-//! Akinci 2012 volumes), [`fill`] (fluid volumes), [`scene`] (the serde model and its
+//! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`scene`] (the serde model and its
 //! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), and [`simulation`], which
 //! runs Algorithm 1.
 
 pub mod boundary;
+pub mod collide;
 pub mod error;
 pub mod fill;
 pub mod forces;

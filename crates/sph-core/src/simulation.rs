@@ -2,6 +2,7 @@
 //! Algorithm 1 (neighbour search, non-pressure forces, pressure loop, integration).
 
 use crate::boundary::{akinci_volumes, sample_solid};
+use crate::collide::Collider;
 use crate::error::{SceneError, SimulationError};
 use crate::fill::fill_fluid;
 use crate::forces::viscosity::Viscosity;
@@ -59,6 +60,8 @@ pub struct StepStats {
     pub mean_density_error: f32,
     /// Largest fluid speed after the step (m/s).
     pub max_speed: f32,
+    /// Fluid particles the wall guard put back on a solid's surface in this step.
+    pub wall_corrections: u32,
     /// Stage timings.
     pub times: StageTimes,
 }
@@ -82,6 +85,8 @@ pub struct FrameStats {
     pub mean_density_error: f32,
     /// Wall-clock ms per step.
     pub ms_per_step: f64,
+    /// Wall-guard interventions in this frame (particle-steps).
+    pub wall_corrections: u64,
 }
 
 /// Per-phase figures for `sphrs info`.
@@ -163,6 +168,7 @@ pub struct Simulation {
     boundary_neighbours: NeighbourList,
     solver: Box<dyn PressureSolver>,
     forces: Vec<Box<dyn NonPressureForce>>,
+    colliders: Vec<Collider>,
     accel: Vec<Vec3>,
     permute_scratch: PermuteScratch,
     xsph_scratch: Vec<Vec3>,
@@ -319,6 +325,11 @@ impl Simulation {
             boundary_neighbours: NeighbourList::default(),
             solver,
             forces: vec![Box::new(Viscosity)],
+            colliders: if scene.simulation.wall_guard {
+                scene.solids.iter().map(Collider::of).collect()
+            } else {
+                Vec::new()
+            },
             accel: Vec::with_capacity(n),
             permute_scratch,
             xsph_scratch: Vec::with_capacity(n),
@@ -516,6 +527,17 @@ impl Simulation {
                 *x += dt * *v;
             },
         );
+        let colliders = &self.colliders;
+        let wall_corrections: u32 = if colliders.is_empty() {
+            0
+        } else {
+            self.fluid
+                .position
+                .par_iter_mut()
+                .zip(self.fluid.velocity.par_iter_mut())
+                .map(|(x, v)| colliders.iter().map(|c| c.resolve(x, v) as u32).sum::<u32>())
+                .sum()
+        };
         let xsph_eps = self.scene.simulation.xsph;
         if xsph_eps > 0.0 {
             let (pos, vel) = (&self.fluid.position, &mut self.fluid.velocity);
@@ -538,6 +560,7 @@ impl Simulation {
             max_density_error: solve.max_density_error,
             mean_density_error: solve.mean_density_error,
             max_speed,
+            wall_corrections,
             times,
         };
         self.steps += 1;
@@ -612,13 +635,15 @@ impl Simulation {
         let fixed = self.scene.simulation.time_step == TimeStepMode::Fixed;
         let substeps = self.scene.simulation.substeps;
         let start = Instant::now();
-        let (mut steps, mut iterations, mut max_err, mut mean_err) = (0u32, 0u64, 0.0f32, 0.0f64);
+        let (mut steps, mut iterations, mut max_err, mut mean_err, mut corrections) =
+            (0u32, 0u64, 0.0f32, 0.0f64, 0u64);
         loop {
             let s = *self.step()?;
             steps += 1;
             iterations += s.iterations as u64;
             max_err = max_err.max(s.max_density_error);
             mean_err += s.mean_density_error as f64;
+            corrections += s.wall_corrections as u64;
             let done = if fixed { steps >= substeps } else { self.time >= frame_end - 1e-9 };
             if done {
                 break;
@@ -637,6 +662,7 @@ impl Simulation {
             max_density_error: max_err,
             mean_density_error: (mean_err / steps as f64) as f32,
             ms_per_step: start.elapsed().as_secs_f64() * 1e3 / steps as f64,
+            wall_corrections: corrections,
         })
     }
 

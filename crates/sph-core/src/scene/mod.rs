@@ -76,6 +76,9 @@ pub struct SimulationSettings {
     /// XSPH velocity smoothing ε (0 = off).
     #[serde(default)]
     pub xsph: f32,
+    /// Put fluid particles that crossed a solid's surface back on it (see `collide`).
+    #[serde(default = "default_true")]
+    pub wall_guard: bool,
     /// Seed for jittered placements.
     #[serde(default = "default_seed")]
     pub seed: u64,

@@ -140,7 +140,10 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     if !(sim.support_ratio.is_finite() && (1.0..=5.0).contains(&sim.support_ratio)) {
         bad(
             at("support_ratio"),
-            format!("h/Δx must be within [1, 5] (2.0 gives 26 neighbours on a cubic lattice), got {}", sim.support_ratio),
+            format!(
+                "h/Δx must be within [1, 5] (2.0 gives 26 neighbours on a cubic lattice), got {}",
+                sim.support_ratio
+            ),
         );
     }
     if !positive(sim.fps) {

@@ -41,7 +41,7 @@ fn run_writes_frames_series_and_stats() {
     }
     let ply = std::fs::read(out.join("frames/frame_00003.ply")).unwrap();
     let snap = sph_core::io::ply::read_ply(&ply).unwrap();
-    assert!(snap.kind.iter().any(|&k| k == 0), "fluid particles in the frame");
+    assert!(snap.kind.contains(&0), "fluid particles in the frame");
     assert!((snap.time - 0.06).abs() < 1e-9, "frame 3 at 50 fps is t = 0.06 s, got {}", snap.time);
     let stats = std::fs::read_to_string(out.join("stats.jsonl")).unwrap();
     let lines: Vec<serde_json::Value> = stats.lines().map(|l| serde_json::from_str(l).unwrap()).collect();

@@ -221,8 +221,11 @@ mod tests {
 
     const H: f32 = 0.1;
 
-    fn all_kernels() -> Vec<(&'static str, Box<dyn Fn(f32) -> f32>, Box<dyn Fn(Vec3) -> Vec3>)> {
-        fn boxed<K: Kernel + 'static>(k: K) -> (Box<dyn Fn(f32) -> f32>, Box<dyn Fn(Vec3) -> Vec3>) {
+    type Value = Box<dyn Fn(f32) -> f32>;
+    type Gradient = Box<dyn Fn(Vec3) -> Vec3>;
+
+    fn all_kernels() -> Vec<(&'static str, Value, Gradient)> {
+        fn boxed<K: Kernel + 'static>(k: K) -> (Value, Gradient) {
             (Box::new(move |r| k.value(r)), Box::new(move |x: Vec3| k.gradient(x, x.length())))
         }
         let (p, pg) = boxed(Poly6::new(H));

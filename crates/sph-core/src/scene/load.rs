@@ -156,12 +156,12 @@ fn deserialize(doc: Value, origin: &str, locate: &dyn Fn(&[Segment]) -> Option<u
             .collect();
         let message = e.inner().to_string();
         // For an unknown key serde may report the enclosing table; point at the key itself.
-        if let Some(rest) = message.strip_prefix("unknown field `") {
-            if let Some(end) = rest.find('`') {
-                let key = Segment::Key(rest[..end].to_owned());
-                if path.last() != Some(&key) {
-                    path.push(key);
-                }
+        if let Some(rest) = message.strip_prefix("unknown field `")
+            && let Some(end) = rest.find('`')
+        {
+            let key = Segment::Key(rest[..end].to_owned());
+            if path.last() != Some(&key) {
+                path.push(key);
             }
         }
         let message = if message.starts_with("unknown field") {

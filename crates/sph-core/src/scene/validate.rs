@@ -161,10 +161,10 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     if sim.gravity.iter().any(|g| !g.is_finite()) {
         bad(at("gravity"), "must be three finite numbers in m/s²".into());
     }
-    if let Some(v) = sim.max_speed {
-        if !positive(v) {
-            bad(at("max_speed"), format!("must be a positive speed in m/s, got {v}"));
-        }
+    if let Some(v) = sim.max_speed
+        && !positive(v)
+    {
+        bad(at("max_speed"), format!("must be a positive speed in m/s, got {v}"));
     }
     if !(sim.xsph.is_finite() && (0.0..=1.0).contains(&sim.xsph)) {
         bad(at("xsph"), format!("must be within [0, 1] (0 = off, 0.01–0.1 typical), got {}", sim.xsph));
@@ -290,7 +290,7 @@ fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {
             }
         }
         Shape::Sphere { centre, radius } => {
-            if !finite(centre) || !(radius.is_finite() && *radius > 0.0) {
+            if !(finite(centre) && radius.is_finite() && *radius > 0.0) {
                 return Err(format!("sphere needs a finite centre and a positive radius, got radius {radius}"));
             }
         }

@@ -74,7 +74,8 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         );
         bar.set_message(format!("{:.1} ms/step", stats.ms_per_step));
         if !args.quiet {
-            bar.println(line);
+            // A hidden bar (stderr not a terminal, e.g. a CI log) drops println; print plainly.
+            if bar.is_hidden() { eprintln!("{line}") } else { bar.println(line) }
         }
         bar.inc(1);
     }

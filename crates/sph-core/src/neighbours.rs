@@ -124,6 +124,24 @@ mod tests {
     use crate::kernels::Spiky;
     use proptest::prelude::*;
 
+    /// Sorts `positions` on a unit-cube grid and lists their neighbours within `radius`.
+    fn sorted_with_lists(positions: &[Vec3], radius: f32) -> (Vec<Vec3>, NeighbourList) {
+        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, radius);
+        let mut cells = CellSort::default();
+        cells.sort(&grid, positions);
+        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
+        let mut list = NeighbourList::default();
+        list.build(&sorted, &sorted, &cells, &grid, radius, &Spiky::new(radius), true);
+        (sorted, list)
+    }
+
+    /// The listed neighbours of i, ascending.
+    fn listed(list: &NeighbourList, i: usize) -> Vec<usize> {
+        let mut got: Vec<usize> = list.index[list.range(i)].iter().map(|&j| j as usize).collect();
+        got.sort_unstable();
+        got
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
         /// Grid neighbour sets equal brute force on random clouds, including points outside
@@ -134,16 +152,9 @@ mod tests {
             radius in 0.02f32..0.3,
         ) {
             let positions: Vec<Vec3> = points.iter().map(|&(x, y, z)| Vec3::new(x, y, z)).collect();
-            let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, radius);
-            let mut cells = CellSort::default();
-            cells.sort(&grid, &positions);
-            let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
-            let mut list = NeighbourList::default();
-            list.build(&sorted, &sorted, &cells, &grid, radius, &Spiky::new(radius), true);
+            let (sorted, list) = sorted_with_lists(&positions, radius);
             for i in 0..sorted.len() {
-                let mut got: Vec<usize> = list.index[list.range(i)].iter().map(|&j| j as usize).collect();
-                got.sort_unstable();
-                prop_assert_eq!(got, brute_force_neighbours(&sorted, i, radius), "particle {}", i);
+                prop_assert_eq!(listed(&list, i), brute_force_neighbours(&sorted, i, radius), "particle {}", i);
             }
         }
     }
@@ -158,18 +169,11 @@ mod tests {
             })
             .collect();
         let radius = 0.05;
-        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, radius);
-        let mut cells = CellSort::default();
-        cells.sort(&grid, &positions);
-        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
-        let mut list = NeighbourList::default();
-        list.build(&sorted, &sorted, &cells, &grid, radius, &Spiky::new(radius), true);
-        let mut mismatches = 0;
-        for i in (0..sorted.len()).step_by(97) {
-            let mut got: Vec<usize> = list.index[list.range(i)].iter().map(|&j| j as usize).collect();
-            got.sort_unstable();
-            mismatches += (got != brute_force_neighbours(&sorted, i, radius)) as usize;
-        }
+        let (sorted, list) = sorted_with_lists(&positions, radius);
+        let mismatches = (0..sorted.len())
+            .step_by(97)
+            .filter(|&i| listed(&list, i) != brute_force_neighbours(&sorted, i, radius))
+            .count();
         println!(
             "{} pairs, {mismatches} mismatching particles of {} checked",
             list.pair_count(),

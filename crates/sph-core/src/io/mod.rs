@@ -42,4 +42,48 @@ impl Snapshot {
     pub fn is_empty(&self) -> bool {
         self.position.is_empty()
     }
+
+    /// The particle count, or an `InvalidInput` error naming the first array whose length
+    /// differs from the positions' (writers check before creating a file).
+    pub fn checked_len(&self) -> std::io::Result<usize> {
+        let n = self.position.len();
+        let lens = [
+            ("velocity", self.velocity.len()),
+            ("density", self.density.len()),
+            ("pressure", self.pressure.len()),
+            ("id", self.id.len()),
+            ("phase", self.phase.len()),
+            ("kind", self.kind.len()),
+        ];
+        for (name, len) in lens {
+            if len != n {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    format!("snapshot has {n} positions but {len} {name} values"),
+                ));
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// Five particles with awkward values (extremes, negative zero, both kinds) for writer tests.
+#[cfg(test)]
+pub(crate) fn test_snapshot(time: f64) -> Snapshot {
+    Snapshot {
+        time,
+        position: vec![
+            [0.0, 0.5, 1.0],
+            [-1.25, 2.0, 3.5],
+            [1e-7, -0.0, 42.0],
+            [f32::MIN_POSITIVE, f32::MAX, -3.25],
+            [0.1, 0.2, 0.3],
+        ],
+        velocity: vec![[1.0, 0.0, -1.0], [0.25, -0.5, 0.75], [0.0, 0.0, 0.0], [9.5, -9.5, 1e3], [-0.1, -0.2, -0.3]],
+        density: vec![1000.0, 998.5, 1002.25, 2500.0, 999.0],
+        pressure: vec![0.0, 12.5, -3.0, 0.0, 1e5],
+        id: vec![0, 1, 2, 7, u32::MAX],
+        phase: vec![0, 0, 1, 2, 1],
+        kind: vec![KIND_FLUID, KIND_FLUID, KIND_FLUID, KIND_BOUNDARY, KIND_BOUNDARY],
+    }
 }

@@ -47,7 +47,7 @@ const TIME_COMMENT: &str = "sphrs time ";
 /// Fails with [`io::ErrorKind::InvalidInput`], before creating the file, when the
 /// snapshot's arrays do not all have the same length.
 pub fn write_ply(path: &Path, snap: &Snapshot) -> io::Result<()> {
-    snapshot_len(snap)?;
+    snap.checked_len()?;
     let mut w = BufWriter::new(File::create(path)?);
     write_ply_to(&mut w, snap)?;
     // An explicit flush, because dropping a BufWriter swallows the final write's error.
@@ -68,30 +68,6 @@ pub fn encode_ply(snap: &Snapshot) -> Vec<u8> {
     out
 }
 
-/// The particle count of `snap`, or an `InvalidInput` error when its arrays disagree.
-///
-/// Shared with the VTK writer so both formats reject the same malformed snapshots.
-pub(super) fn snapshot_len(snap: &Snapshot) -> io::Result<usize> {
-    let n = snap.position.len();
-    let lens = [
-        ("velocity", snap.velocity.len()),
-        ("density", snap.density.len()),
-        ("pressure", snap.pressure.len()),
-        ("id", snap.id.len()),
-        ("phase", snap.phase.len()),
-        ("kind", snap.kind.len()),
-    ];
-    for (name, len) in lens {
-        if len != n {
-            return Err(io::Error::new(
-                io::ErrorKind::InvalidInput,
-                format!("snapshot has {n} positions but {len} {name} values"),
-            ));
-        }
-    }
-    Ok(n)
-}
-
 /// The ASCII header for `n` vertices, `end_header` line included.
 fn header(n: usize, time: f64) -> String {
     let mut h = String::from("ply\nformat binary_little_endian 1.0\n");
@@ -106,7 +82,7 @@ fn header(n: usize, time: f64) -> String {
 }
 
 fn write_ply_to<W: Write>(w: &mut W, snap: &Snapshot) -> io::Result<()> {
-    let n = snapshot_len(snap)?;
+    let n = snap.checked_len()?;
     w.write_all(header(n, snap.time).as_bytes())?;
     // One write per particle rather than per value keeps the BufWriter overhead low.
     let mut rec = [0u8; RECORD_SIZE];
@@ -415,22 +391,7 @@ mod tests {
     use crate::io::KIND_BOUNDARY;
 
     fn sample() -> Snapshot {
-        Snapshot {
-            time: 0.125,
-            position: vec![
-                [0.0, 0.5, 1.0],
-                [-1.25, 2.0, 3.5],
-                [1e-7, -0.0, 42.0],
-                [f32::MIN_POSITIVE, f32::MAX, -3.25],
-                [0.1, 0.2, 0.3],
-            ],
-            velocity: vec![[1.0, 0.0, -1.0], [0.25, -0.5, 0.75], [0.0, 0.0, 0.0], [9.5, -9.5, 1e3], [-0.1, -0.2, -0.3]],
-            density: vec![1000.0, 998.5, 1002.25, 2500.0, 999.0],
-            pressure: vec![0.0, 12.5, -3.0, 0.0, 1e5],
-            id: vec![0, 1, 2, 7, u32::MAX],
-            phase: vec![0, 0, 1, 2, 1],
-            kind: vec![KIND_FLUID, KIND_FLUID, KIND_FLUID, KIND_BOUNDARY, KIND_BOUNDARY],
-        }
+        crate::io::test_snapshot(0.125)
     }
 
     /// Builds a PLY file from header lines (without `ply`/`end_header`) and a body.

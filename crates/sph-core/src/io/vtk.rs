@@ -15,7 +15,6 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use super::Snapshot;
-use super::ply::snapshot_len;
 
 /// The payload of one appended array, borrowed from the snapshot where possible.
 enum Payload<'a> {
@@ -117,7 +116,7 @@ fn arrays(snap: &Snapshot, n: usize) -> [Array<'_>; 9] {
 /// Fails with [`io::ErrorKind::InvalidInput`], before creating the file, when the
 /// snapshot's arrays do not all have the same length.
 pub fn write_vtp(path: &Path, snap: &Snapshot) -> io::Result<()> {
-    snapshot_len(snap)?;
+    snap.checked_len()?;
     let mut w = BufWriter::new(File::create(path)?);
     write_vtp_to(&mut w, snap)?;
     // An explicit flush, because dropping a BufWriter swallows the final write's error.
@@ -139,7 +138,7 @@ pub fn encode_vtp(snap: &Snapshot) -> Vec<u8> {
 }
 
 fn write_vtp_to<W: Write>(w: &mut W, snap: &Snapshot) -> io::Result<()> {
-    let n = snapshot_len(snap)?;
+    let n = snap.checked_len()?;
     let arrays = arrays(snap, n);
     writeln!(w, "<?xml version=\"1.0\"?>")?;
     writeln!(
@@ -564,25 +563,9 @@ pub fn read_vtp_points(bytes: &[u8]) -> Result<(Vec<[f32; 3]>, Vec<(String, usiz
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::{KIND_BOUNDARY, KIND_FLUID};
 
     fn sample() -> Snapshot {
-        Snapshot {
-            time: 0.375,
-            position: vec![
-                [0.0, 0.5, 1.0],
-                [-1.25, 2.0, 3.5],
-                [1e-7, -0.0, 42.0],
-                [f32::MIN_POSITIVE, f32::MAX, -3.25],
-                [0.1, 0.2, 0.3],
-            ],
-            velocity: vec![[1.0, 0.0, -1.0], [0.25, -0.5, 0.75], [0.0, 0.0, 0.0], [9.5, -9.5, 1e3], [-0.1, -0.2, -0.3]],
-            density: vec![1000.0, 998.5, 1002.25, 2500.0, 999.0],
-            pressure: vec![0.0, 12.5, -3.0, 0.0, 1e5],
-            id: vec![0, 1, 2, 7, u32::MAX],
-            phase: vec![0, 0, 1, 2, 1],
-            kind: vec![KIND_FLUID, KIND_FLUID, KIND_FLUID, KIND_BOUNDARY, KIND_BOUNDARY],
-        }
+        crate::io::test_snapshot(0.375)
     }
 
     fn temp_dir(tag: &str) -> PathBuf {

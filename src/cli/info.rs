@@ -28,7 +28,10 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
         );
     }
     if i.removed_overlapping > 0 {
-        println!("  ({} fluid particles within 0.5Δx of a boundary particle were removed)", i.removed_overlapping);
+        println!(
+            "  ({} fluid particles inside solids or within 0.5Δx of a boundary particle were removed)",
+            i.removed_overlapping
+        );
     }
     println!("spacing Δx       {} m", i.particle_spacing);
     println!("support h        {} m ({:?} kernels)", i.support_radius, i.kernel);
@@ -45,5 +48,6 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
     );
     println!("CFL bound        {:.4e} s (v ≈ {:.3} m/s)", i.cfl_dt, i.speed_estimate);
     println!("speed bound      {:.3} m/s", i.max_speed);
+    println!("wall guard       {}", if i.wall_guard { "on" } else { "off" });
     Ok(())
 }

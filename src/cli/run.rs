@@ -47,6 +47,12 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             out.display()
         );
     }
+    if info.removed_overlapping > 0 {
+        eprintln!(
+            "warning: {} fluid particles inside solids or within 0.5Δx of a boundary particle were removed",
+            info.removed_overlapping
+        );
+    }
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(frames) };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {elapsed_precise} (eta {eta})  {msg}")

@@ -48,6 +48,12 @@ impl Collider {
         }
     }
 
+    /// True when `x` lies behind the surface, inside the solid.
+    pub fn is_behind(&self, x: Vec3) -> bool {
+        let (mut x, mut v) = (x, Vec3::ZERO);
+        self.resolve(&mut x, &mut v)
+    }
+
     /// Puts a particle that crossed the surface back on it and removes its velocity component
     /// into the solid. Returns whether it had crossed.
     #[inline]

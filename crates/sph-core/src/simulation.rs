@@ -145,9 +145,12 @@ pub struct SimulationInfo {
     pub max_speed: f32,
     /// Steps per frame (fixed step) or the minimum (adaptive).
     pub substeps: u32,
+    /// Whether the wall guard is on.
+    pub wall_guard: bool,
     /// Frames in `duration`.
     pub frames: u64,
-    /// Fluid particles dropped because they lay within 0.5Δx of a boundary particle.
+    /// Fluid particles dropped because they lay inside a solid or within 0.5Δx of a boundary
+    /// particle.
     pub removed_overlapping: usize,
 }
 
@@ -258,6 +261,7 @@ impl Simulation {
         let mut fluid = FluidParticles::default();
         let mut removed_overlapping = 0;
         let min_gap2 = (0.5 * dx) * (0.5 * dx);
+        let colliders: Vec<Collider> = scene.solids.iter().map(Collider::of).collect();
         for (f, spec) in scene.fluids.iter().enumerate() {
             let mut positions = Vec::new();
             fill_fluid(spec, dx, sim.seed.wrapping_add(f as u64), &mut positions);
@@ -268,6 +272,8 @@ impl Simulation {
                 boundary_cells.for_each_candidate(&grid, x, |b| {
                     overlaps |= (x - boundary.position[b]).length_squared() < min_gap2;
                 });
+                // Inside a solid (behind its surface) is as wrong as on top of its particles.
+                overlaps |= colliders.iter().any(|c| c.is_behind(x));
                 if overlaps {
                     removed_overlapping += 1;
                     continue;
@@ -325,11 +331,7 @@ impl Simulation {
             boundary_neighbours: NeighbourList::default(),
             solver,
             forces: vec![Box::new(Viscosity)],
-            colliders: if scene.simulation.wall_guard {
-                scene.solids.iter().map(Collider::of).collect()
-            } else {
-                Vec::new()
-            },
+            colliders: if scene.simulation.wall_guard { colliders } else { Vec::new() },
             accel: Vec::with_capacity(n),
             permute_scratch,
             xsph_scratch: Vec::with_capacity(n),
@@ -441,6 +443,7 @@ impl Simulation {
             speed_estimate: self.bounds.speed_estimate,
             max_speed: self.max_speed_bound(dt),
             substeps: sim.substeps,
+            wall_guard: sim.wall_guard,
             frames: self.frame_count(),
             removed_overlapping: self.removed_overlapping,
         }
@@ -470,7 +473,9 @@ impl Simulation {
                 let v = self.last.max_speed.max(if self.steps == 0 { self.bounds.speed_estimate } else { 0.0 });
                 let cfl = if v > 0.0 { sim.cfl_number as f64 * self.dx as f64 / v as f64 } else { f64::INFINITY };
                 let largest = cfl.min(frame_dt / sim.substeps as f64);
-                (remaining / (remaining / largest).ceil()) as f32
+                // The tolerance (f32 precision: Δt is f32) keeps rounding from adding a step when `largest` divides the
+                // frame exactly.
+                (remaining / (remaining / largest * (1.0 - 1e-6)).ceil().max(1.0)) as f32
             }
         }
     }
@@ -527,17 +532,6 @@ impl Simulation {
                 *x += dt * *v;
             },
         );
-        let colliders = &self.colliders;
-        let wall_corrections: u32 = if colliders.is_empty() {
-            0
-        } else {
-            self.fluid
-                .position
-                .par_iter_mut()
-                .zip(self.fluid.velocity.par_iter_mut())
-                .map(|(x, v)| colliders.iter().map(|c| c.resolve(x, v) as u32).sum::<u32>())
-                .sum()
-        };
         let xsph_eps = self.scene.simulation.xsph;
         if xsph_eps > 0.0 {
             let (pos, vel) = (&self.fluid.position, &mut self.fluid.velocity);
@@ -550,6 +544,18 @@ impl Simulation {
                 }
             }
         }
+        // After XSPH, so no smoothing gives a corrected particle velocity into a wall again.
+        let colliders = &self.colliders;
+        let wall_corrections: u32 = if colliders.is_empty() {
+            0
+        } else {
+            self.fluid
+                .position
+                .par_iter_mut()
+                .zip(self.fluid.velocity.par_iter_mut())
+                .map(|(x, v)| colliders.iter().fold(false, |crossed, c| c.resolve(x, v) | crossed) as u32)
+                .sum()
+        };
         let max_speed = self.check_stability(dt)?;
         times.integrate_ms = ms_since(t);
 

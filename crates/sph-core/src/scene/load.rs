@@ -67,7 +67,7 @@ impl SceneSource {
         let locate = |path: &[Segment]| if overridden(path).is_some() { None } else { self.locate(path) };
         let attribute = |mut e: SceneError| {
             for p in &mut e.problems {
-                if let Some(o) = overrides.iter().find(|o| p.key.starts_with(&display_path(&o.path))) {
+                if let Some(o) = overrides.iter().find(|o| related(&p.key, &display_path(&o.path))) {
                     p.message = format!("{} (set by --set {})", p.message, o.raw);
                 }
             }
@@ -95,8 +95,13 @@ impl SceneSource {
                 let line = e.span().map(|s| line_of(&self.text, s.start));
                 SceneError::single(&self.origin, "", line, format!("not valid TOML: {}", e.message().trim()))
             }),
-            SourceFormat::Json => serde_json::from_str::<Value>(&self.text)
-                .map_err(|e| SceneError::single(&self.origin, "", Some(e.line()), format!("not valid JSON: {e}"))),
+            SourceFormat::Json => serde_json::from_str::<Value>(&self.text).map_err(|e| {
+                // serde_json's message ends with " at line L column C"; give the line once.
+                let message = e.to_string();
+                let message = message.rfind(" at line ").map_or(message.as_str(), |at| &message[..at]).to_owned();
+                let message = format!("not valid JSON (column {}): {message}", e.column());
+                SceneError::single(&self.origin, "", Some(e.line()), message)
+            }),
         }
     }
 
@@ -174,6 +179,15 @@ fn deserialize(doc: Value, origin: &str, locate: &dyn Fn(&[Segment]) -> Option<u
             problems: vec![Problem { line: locate(&path), key: display_path(&path), message }],
         }
     })
+}
+
+/// True when one key path is the other or lies inside it (`phase[1]` and `phase[1].name`,
+/// not `phase[10]`).
+fn related(a: &str, b: &str) -> bool {
+    let inside = |long: &str, short: &str| {
+        long.strip_prefix(short).is_some_and(|rest| rest.is_empty() || rest.starts_with('.') || rest.starts_with('['))
+    };
+    inside(a, b) || inside(b, a)
 }
 
 fn line_of(text: &str, offset: usize) -> usize {

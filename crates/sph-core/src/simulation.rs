@@ -62,6 +62,8 @@ pub struct StepStats {
     pub max_speed: f32,
     /// Fluid particles the wall guard put back on a solid's surface in this step.
     pub wall_corrections: u32,
+    /// Total pressure force of the boundary on the fluid in this step (N).
+    pub wall_force: [f64; 3],
     /// Stage timings.
     pub times: StageTimes,
 }
@@ -567,6 +569,7 @@ impl Simulation {
             mean_density_error: solve.mean_density_error,
             max_speed,
             wall_corrections,
+            wall_force: solve.wall_force,
             times,
         };
         self.steps += 1;

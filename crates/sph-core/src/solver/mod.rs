@@ -14,6 +14,9 @@ pub struct SolveStats {
     pub max_density_error: f32,
     /// Mean of the same over fluid particles.
     pub mean_density_error: f32,
+    /// Total pressure force the boundary particles exert on the fluid (N); the solids feel
+    /// its opposite.
+    pub wall_force: [f64; 3],
 }
 
 /// A pressure solver: given the non-pressure acceleration, finds the pressure acceleration

@@ -32,7 +32,7 @@
 use super::{PressureOutput, PressureSolver, SolveStats};
 use crate::forces::FluidContext;
 use crate::kernels::Kernel;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 
 /// Particles per chunk of the mean-error sum: fixed chunks keep the f64 sum deterministic.
@@ -59,8 +59,10 @@ pub struct Pcisph<K: Kernel> {
     density_kernel: K,
     predicted: Vec<Vec3>,
     pressure_accel: Vec<Vec3>,
+    wall_force: Vec<Vec3>,
     error: Vec<f32>,
     chunk_sums: Vec<f64>,
+    wall_chunks: Vec<DVec3>,
 }
 
 impl<K: Kernel> Pcisph<K> {
@@ -71,8 +73,10 @@ impl<K: Kernel> Pcisph<K> {
             density_kernel,
             predicted: Vec::new(),
             pressure_accel: Vec::new(),
+            wall_force: Vec::new(),
             error: Vec::new(),
             chunk_sums: Vec::new(),
+            wall_chunks: Vec::new(),
         }
     }
 
@@ -80,13 +84,16 @@ impl<K: Kernel> Pcisph<K> {
     pub fn reserve(&mut self, n: usize) {
         self.predicted.reserve(n);
         self.pressure_accel.reserve(n);
+        self.wall_force.reserve(n);
         self.error.reserve(n);
         self.chunk_sums.reserve(n.div_ceil(SUM_CHUNK));
+        self.wall_chunks.reserve(n.div_ceil(SUM_CHUNK));
     }
 
     /// Bytes held by the solver's buffers.
     pub fn memory_bytes(&self) -> usize {
-        self.predicted.capacity() * 12 + self.pressure_accel.capacity() * 12 + self.error.capacity() * 4
+        (self.predicted.capacity() + self.pressure_accel.capacity() + self.wall_force.capacity()) * 12
+            + self.error.capacity() * 4
     }
 }
 
@@ -105,6 +112,8 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
 
         self.pressure_accel.clear();
         self.pressure_accel.resize(n, Vec3::ZERO);
+        self.wall_force.clear();
+        self.wall_force.resize(n, Vec3::ZERO);
         self.error.clear();
         self.error.resize(n, 0.0);
         out.pressure.fill(0.0);
@@ -153,8 +162,12 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
 
             // Pressure acceleration and the next prediction.
             let pressure = &*out.pressure;
-            self.pressure_accel.par_iter_mut().zip(self.predicted.par_iter_mut()).enumerate().for_each(
-                |(i, (a, x_pred))| {
+            self.pressure_accel
+                .par_iter_mut()
+                .zip(self.predicted.par_iter_mut())
+                .zip(self.wall_force.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, ((a, x_pred), wall_force))| {
                     let pi = pressure[i];
                     let xi = fluid.position[i];
                     let walls = ctx.boundary_neighbours.range(i);
@@ -173,6 +186,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                             weight += w;
                         }
                     }
+                    let mut wall = Vec3::ZERO;
                     if near_wall {
                         let mean_p = weighted_p / weight;
                         let rho0_g = phases.get(fluid.phase[i] as usize).rest_density * ctx.gravity;
@@ -180,23 +194,29 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                         for k in walls {
                             let b = list.index[k] as usize;
                             let pb = (mean_p + rho0_g.dot(ctx.boundary.position[b] - xi)).max(0.0);
-                            force -= list.gradient[k] * ((pi + pb) * n0 * ctx.boundary.volume[b]);
+                            wall -= list.gradient[k] * ((pi + pb) * n0 * ctx.boundary.volume[b]);
                         }
                     }
-                    *a = force * (force_scale / phases.get(fluid.phase[i] as usize).mass);
+                    *wall_force = wall * force_scale;
+                    *a = (force + wall) * (force_scale / phases.get(fluid.phase[i] as usize).mass);
                     *x_pred = fluid.position[i] + dt * (fluid.velocity[i] + dt * (nonpressure[i] + *a));
-                },
-            );
+                });
 
             stats = SolveStats {
                 iterations: iteration,
                 max_density_error: max_error,
                 mean_density_error: mean_error as f32,
+                wall_force: [0.0; 3],
             };
             if iteration >= s.min_iterations && max_error <= s.max_density_error {
                 break;
             }
         }
+        // Fixed chunks keep the f64 sum deterministic.
+        self.wall_chunks.clear();
+        self.wall_chunks
+            .par_extend(self.wall_force.par_chunks(SUM_CHUNK).map(|c| c.iter().map(|f| f.as_dvec3()).sum::<DVec3>()));
+        stats.wall_force = self.wall_chunks.iter().sum::<DVec3>().into();
         stats
     }
 

@@ -1,29 +1,36 @@
-//! Neighbour lists in compressed-row form, built from a [`CellSort`] in two parallel passes
-//! (count, then fill), with the kernel gradient of each pair stored beside its index: the
-//! PCISPH pressure loop runs several times per step on positions x(t) and reuses them.
+//! Neighbour lists, built in one parallel pass: each block of query particles writes its
+//! own compressed rows (target index and ∇W(x_i − x_j) at x(t) for every pair), so no
+//! counting pass has to find the pairs twice. The PCISPH pressure loop runs several times per
+//! step on positions x(t) and reuses the stored gradients. Block buffers are kept between
+//! steps and only grow when a configuration has more pairs than any before it.
 
 use crate::grid::{CellSort, UniformGrid};
 use crate::kernels::Kernel;
 use glam::Vec3;
 use rayon::prelude::*;
-use std::ops::Range;
+
+/// Query particles per block (one parallel task each).
+const BLOCK: usize = 256;
+
+/// The rows of one block of query particles.
+#[derive(Clone, Debug, Default)]
+struct Block {
+    /// start[k]..start[k + 1] are the pairs of the block's k-th query particle.
+    start: Vec<u32>,
+    index: Vec<u32>,
+    gradient: Vec<Vec3>,
+}
 
 /// Neighbours of each query particle among a target set, within a radius.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
-    start: Vec<u32>,
-    /// Target indices, grouped by query particle, ascending within a group.
-    pub index: Vec<u32>,
-    /// ∇_i W(x_i − x_j) for each stored pair.
-    pub gradient: Vec<Vec3>,
+    blocks: Vec<Block>,
+    len: usize,
 }
-
-/// Query particles per parallel task when filling.
-const FILL_GRAIN: usize = 512;
 
 impl NeighbourList {
     /// Lists, for every `queries[i]`, the `targets[j]` with |x_i − x_j| < `radius` (j ≠ i when
-    /// `same_set`), using the cell sort of `targets`.
+    /// `same_set`), using the cell sort of `targets`. Within a row, targets are in sorted order.
     #[allow(clippy::too_many_arguments)]
     pub fn build<G: Kernel>(
         &mut self,
@@ -36,84 +43,56 @@ impl NeighbourList {
         same_set: bool,
     ) {
         let r2 = radius * radius;
-        let n = queries.len();
-        self.start.clear();
-        self.start.resize(n + 1, 0);
-        self.start[1..].par_iter_mut().enumerate().for_each(|(i, count)| {
-            let xi = queries[i];
-            let mut c = 0u32;
-            cells.for_each_candidate(grid, xi, |j| {
-                if (xi - targets[j]).length_squared() < r2 && !(same_set && j == i) {
-                    c += 1;
-                }
-            });
-            *count = c;
-        });
-        for i in 0..n {
-            self.start[i + 1] += self.start[i];
+        self.len = queries.len();
+        let n_blocks = queries.len().div_ceil(BLOCK);
+        if self.blocks.len() < n_blocks {
+            self.blocks.resize_with(n_blocks, Block::default);
         }
-        let total = self.start[n] as usize;
-        // Grows only when a configuration has more pairs than any before it.
-        self.index.resize(total, 0);
-        self.gradient.resize(total, Vec3::ZERO);
-        let ctx = Fill { queries, targets, cells, grid, r2, kernel, same_set, start: &self.start };
-        ctx.fill(0..n, &mut self.index, &mut self.gradient);
+        self.blocks[..n_blocks].par_iter_mut().enumerate().for_each(|(b, block)| {
+            block.start.clear();
+            block.index.clear();
+            block.gradient.clear();
+            block.start.push(0);
+            let first = b * BLOCK;
+            for (i, &xi) in queries.iter().enumerate().skip(first).take(BLOCK) {
+                cells.for_each_candidate(grid, xi, |j| {
+                    let d = xi - targets[j];
+                    let d2 = d.length_squared();
+                    if d2 < r2 && !(same_set && j == i) {
+                        block.index.push(j as u32);
+                        block.gradient.push(kernel.gradient(d, d2.sqrt()));
+                    }
+                });
+                block.start.push(block.index.len() as u32);
+            }
+        });
     }
 
-    /// Index range into [`NeighbourList::index`] / [`NeighbourList::gradient`] of query i.
+    /// Target indices and kernel gradients ∇_i W(x_i − x_j) of query i's pairs.
     #[inline]
-    pub fn range(&self, i: usize) -> Range<usize> {
-        self.start[i] as usize..self.start[i + 1] as usize
+    pub fn pairs(&self, i: usize) -> (&[u32], &[Vec3]) {
+        let block = &self.blocks[i / BLOCK];
+        let k = i % BLOCK;
+        let range = block.start[k] as usize..block.start[k + 1] as usize;
+        (&block.index[range.clone()], &block.gradient[range])
+    }
+
+    /// True when query i has no pair.
+    #[inline]
+    pub fn is_empty_for(&self, i: usize) -> bool {
+        let block = &self.blocks[i / BLOCK];
+        let k = i % BLOCK;
+        block.start[k] == block.start[k + 1]
     }
 
     /// Total number of stored pairs.
     pub fn pair_count(&self) -> usize {
-        self.index.len()
+        self.blocks[..self.len.div_ceil(BLOCK)].iter().map(|b| b.index.len()).sum()
     }
 
     /// Bytes held by the lists.
     pub fn memory_bytes(&self) -> usize {
-        self.start.capacity() * 4 + self.index.capacity() * 4 + self.gradient.capacity() * 12
-    }
-}
-
-struct Fill<'a, G> {
-    queries: &'a [Vec3],
-    targets: &'a [Vec3],
-    cells: &'a CellSort,
-    grid: &'a UniformGrid,
-    r2: f32,
-    kernel: &'a G,
-    same_set: bool,
-    start: &'a [u32],
-}
-
-impl<G: Kernel> Fill<'_, G> {
-    /// Fills the rows of `queries[range]` into `index`/`gradient`, which hold exactly those
-    /// rows; splits in halves so each task owns a disjoint slice.
-    fn fill(&self, range: Range<usize>, index: &mut [u32], gradient: &mut [Vec3]) {
-        if range.len() > FILL_GRAIN {
-            let mid = range.start + range.len() / 2;
-            let split = (self.start[mid] - self.start[range.start]) as usize;
-            let (il, ir) = index.split_at_mut(split);
-            let (gl, gr) = gradient.split_at_mut(split);
-            rayon::join(|| self.fill(range.start..mid, il, gl), || self.fill(mid..range.end, ir, gr));
-            return;
-        }
-        let base = self.start[range.start] as usize;
-        for i in range {
-            let xi = self.queries[i];
-            let mut k = self.start[i] as usize - base;
-            self.cells.for_each_candidate(self.grid, xi, |j| {
-                let d = xi - self.targets[j];
-                let d2 = d.length_squared();
-                if d2 < self.r2 && !(self.same_set && j == i) {
-                    index[k] = j as u32;
-                    gradient[k] = self.kernel.gradient(d, d2.sqrt());
-                    k += 1;
-                }
-            });
-        }
+        self.blocks.iter().map(|b| b.start.capacity() * 4 + b.index.capacity() * 4 + b.gradient.capacity() * 12).sum()
     }
 }
 
@@ -137,7 +116,7 @@ mod tests {
 
     /// The listed neighbours of i, ascending.
     fn listed(list: &NeighbourList, i: usize) -> Vec<usize> {
-        let mut got: Vec<usize> = list.index[list.range(i)].iter().map(|&j| j as usize).collect();
+        let mut got: Vec<usize> = list.pairs(i).0.iter().map(|&j| j as usize).collect();
         got.sort_unstable();
         got
     }
@@ -161,7 +140,7 @@ mod tests {
 
     #[test]
     fn neighbour_search_on_a_large_random_cloud() {
-        // 20k points: exercises the parallel split of the fill pass.
+        // 20k points: many blocks.
         let mut state = 7u64;
         let positions: Vec<Vec3> = (0..20_000)
             .map(|_| {

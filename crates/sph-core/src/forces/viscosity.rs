@@ -32,9 +32,9 @@ impl NonPressureForce for Viscosity {
             let pi = phases.get(fluid.phase[i] as usize);
             let (xi, vi) = (fluid.position[i], fluid.velocity[i]);
             let mut sum = Vec3::ZERO;
-            let list = ctx.fluid_neighbours;
-            for k in list.range(i) {
-                let j = list.index[k] as usize;
+            let (neighbours, gradients) = ctx.fluid_neighbours.pairs(i);
+            for (&j, &gradient) in neighbours.iter().zip(gradients) {
+                let j = j as usize;
                 let pj = phases.get(fluid.phase[j] as usize);
                 let nu = 0.5 * (pi.viscosity + pj.viscosity);
                 if nu == 0.0 {
@@ -43,17 +43,17 @@ impl NonPressureForce for Viscosity {
                 let xij = xi - fluid.position[j];
                 let vij = vi - fluid.velocity[j];
                 let w = 2.0 * pj.mass / (pi.mass + pj.mass);
-                sum += list.gradient[k] * (nu * w * inv_n0 * vij.dot(xij) / (xij.length_squared() + eps));
+                sum += gradient * (nu * w * inv_n0 * vij.dot(xij) / (xij.length_squared() + eps));
             }
-            let list = ctx.boundary_neighbours;
-            for k in list.range(i) {
-                let b = list.index[k] as usize;
+            let (walls, gradients) = ctx.boundary_neighbours.pairs(i);
+            for (&b, &gradient) in walls.iter().zip(gradients) {
+                let b = b as usize;
                 let nu = phases.get(ctx.boundary.phase[b] as usize).viscosity;
                 if nu == 0.0 {
                     continue;
                 }
                 let xib = xi - ctx.boundary.position[b];
-                sum += list.gradient[k] * (nu * ctx.boundary.volume[b] * vi.dot(xib) / (xib.length_squared() + eps));
+                sum += gradient * (nu * ctx.boundary.volume[b] * vi.dot(xib) / (xib.length_squared() + eps));
             }
             *a += 10.0 * sum;
         });

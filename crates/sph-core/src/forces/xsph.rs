@@ -25,8 +25,8 @@ pub fn apply<K: Kernel>(
     let scale = epsilon / rest_number_density;
     velocity.par_iter_mut().enumerate().for_each(|(i, v)| {
         let mut dv = Vec3::ZERO;
-        for k in neighbours.range(i) {
-            let j = neighbours.index[k] as usize;
+        for &j in neighbours.pairs(i).0 {
+            let j = j as usize;
             dv += (old[j] - old[i]) * kernel.value((position[i] - position[j]).length());
         }
         *v = old[i] + dv * scale;

@@ -134,15 +134,13 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                 .for_each(|(i, ((rho, p), err))| {
                     let xi = predicted[i];
                     let mut number = w0;
-                    let list = ctx.fluid_neighbours;
-                    for &j in &list.index[list.range(i)] {
+                    for &j in ctx.fluid_neighbours.pairs(i).0 {
                         let d2 = (xi - predicted[j as usize]).length_squared();
                         if d2 < h2 {
                             number += kernel.value(d2.sqrt());
                         }
                     }
-                    let list = ctx.boundary_neighbours;
-                    for &b in &list.index[list.range(i)] {
+                    for &b in ctx.boundary_neighbours.pairs(i).0 {
                         let d2 = (xi - ctx.boundary.position[b as usize]).length_squared();
                         if d2 < h2 {
                             number += n0 * ctx.boundary.volume[b as usize] * kernel.value(d2.sqrt());
@@ -170,16 +168,15 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                 .for_each(|(i, ((a, x_pred), wall_force))| {
                     let pi = pressure[i];
                     let xi = fluid.position[i];
-                    let walls = ctx.boundary_neighbours.range(i);
-                    let near_wall = !walls.is_empty();
+                    let near_wall = !ctx.boundary_neighbours.is_empty_for(i);
                     let mut force = Vec3::ZERO;
                     // Shepard average of the fluid pressure around i, for the wall pressure.
                     let (mut weighted_p, mut weight) = (pi * w0, w0);
-                    let list = ctx.fluid_neighbours;
-                    for k in list.range(i) {
-                        let j = list.index[k] as usize;
+                    let (neighbours, gradients) = ctx.fluid_neighbours.pairs(i);
+                    for (&j, &gradient) in neighbours.iter().zip(gradients) {
+                        let j = j as usize;
                         let pj = pressure[j];
-                        force -= list.gradient[k] * (pi + pj);
+                        force -= gradient * (pi + pj);
                         if near_wall {
                             let w = kernel.value((xi - fluid.position[j]).length());
                             weighted_p += pj * w;
@@ -190,11 +187,11 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                     if near_wall {
                         let mean_p = weighted_p / weight;
                         let rho0_g = phases.get(fluid.phase[i] as usize).rest_density * ctx.gravity;
-                        let list = ctx.boundary_neighbours;
-                        for k in walls {
-                            let b = list.index[k] as usize;
+                        let (walls, gradients) = ctx.boundary_neighbours.pairs(i);
+                        for (&b, &gradient) in walls.iter().zip(gradients) {
+                            let b = b as usize;
                             let pb = (mean_p + rho0_g.dot(ctx.boundary.position[b] - xi)).max(0.0);
-                            wall -= list.gradient[k] * ((pi + pb) * n0 * ctx.boundary.volume[b]);
+                            wall -= gradient * ((pi + pb) * n0 * ctx.boundary.volume[b]);
                         }
                     }
                     *wall_force = wall * force_scale;

@@ -118,3 +118,43 @@ fn hydrostatic_tank_with_cubic_spline_kernels() {
 fn hydrostatic_tank_with_poly6_spiky_kernels() {
     check_tank("poly6_spiky", REST_FACTOR);
 }
+
+/// Long settling (16 s): prints the largest speed of each second and the rms speed for both
+/// kernel pairs, and checks that with the cubic spline the rms speed over the last 5 s stays
+/// below 1e-3·sqrt(g·depth). Poly6/Spiky is printed for comparison: it keeps a jitter (rms
+/// about 0.0045 m/s, no decay after 5 s; docs/validation.md). Run on demand:
+/// `cargo test --release --test hydrostatic -- --ignored --nocapture` (about 2 minutes).
+#[test]
+#[ignore]
+fn hydrostatic_tank_long_settling_history() {
+    for kernel in ["cubic", "poly6_spiky"] {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hydrostatic_tank.toml");
+        let overrides = [set("simulation.duration=16"), set(&format!("simulation.kernel={kernel}"))];
+        let mut sim = Simulation::from_file(path, &overrides).unwrap();
+        let frames_per_second = sim.scene().simulation.fps as u64;
+        let (mut window_max, mut late_rms) = (0.0f32, 0.0f64);
+        let mut history = Vec::new();
+        for frame in 1..=sim.frame_count() {
+            sim.advance_frame().unwrap();
+            window_max = window_max.max(sim.last_step().max_speed);
+            let f = sim.fluid();
+            let rms = (f.velocity.iter().map(|v| v.length_squared() as f64).sum::<f64>() / f.len() as f64).sqrt();
+            if frame > sim.frame_count() - 5 * frames_per_second {
+                late_rms = late_rms.max(rms);
+            }
+            if frame % frames_per_second == 0 {
+                history.push(format!("{:.4}", window_max));
+                window_max = 0.0;
+            }
+        }
+        let depth = sim.fluid().position.iter().map(|p| p.y as f64).fold(f64::MIN, f64::max);
+        let bound = 1e-2 * (9.81 * depth).sqrt();
+        println!(
+            "{kernel}: largest speed per second (m/s) [{}]; rest bound {bound:.4}; largest rms over the last 5 s {late_rms:.5}",
+            history.join(", ")
+        );
+        if kernel == "cubic" {
+            assert!(late_rms < 0.1 * bound, "{kernel}: rms speed {late_rms} m/s");
+        }
+    }
+}

@@ -131,8 +131,18 @@ fn json_scenes_use_the_same_schema() {
     let json = serde_json::to_string(&value).unwrap();
     let (scene, _) = SceneSource::from_text("good.json", SourceFormat::Json, json.clone()).load(&[]).unwrap();
     assert_eq!(scene.fluids.len(), 1);
-    let bad = json.replace("\"fps\"", "\"fpz\"");
-    let err = SceneSource::from_text("bad.json", SourceFormat::Json, bad).load(&[]).unwrap_err().to_string();
+    // Pretty-printed, so every key has a line of its own.
+    let pretty = serde_json::to_string_pretty(&value).unwrap();
+    let bad = pretty.replace("\"fps\"", "\"fpz\"");
+    let err = SceneSource::from_text("bad.json", SourceFormat::Json, bad.clone()).load(&[]).unwrap_err().to_string();
     println!("{err}");
-    assert!(err.contains("fpz") && err.contains("simulation"), "{err}");
+    assert!(err.contains("simulation.fpz") && err.contains(&format!("line {}", line_of(&bad, "fpz"))), "{err}");
+    let bad = pretty.replace("\"particle_spacing\": 0.05", "\"particle_spacing\": -0.05");
+    let err = SceneSource::from_text("bad.json", SourceFormat::Json, bad.clone()).load(&[]).unwrap_err().to_string();
+    println!("{err}");
+    assert!(err.contains(&format!("line {}", line_of(&bad, "particle_spacing"))), "{err}");
+    let bad = pretty.replace("\"phase\": \"water\"", "\"phase\": \"milk\"");
+    let err = SceneSource::from_text("bad.json", SourceFormat::Json, bad.clone()).load(&[]).unwrap_err().to_string();
+    println!("{err}");
+    assert!(err.contains("fluid[0].phase") && err.contains(&format!("line {}", line_of(&bad, "milk"))), "{err}");
 }

@@ -105,12 +105,12 @@ impl SceneSource {
         }
     }
 
-    /// The line of the deepest key of `path` present in the text (TOML only: the parser keeps
-    /// spans; JSON errors name the key path). A problem with a value an override wrote has
-    /// no line in the file.
+    /// The line of the deepest key of `path` present in the text (TOML through the parser's
+    /// spans, JSON through [`json_locate`]). A problem with a value an override wrote has no
+    /// line in the file.
     fn locate(&self, path: &[Segment]) -> Option<usize> {
-        if self.format != SourceFormat::Toml {
-            return None;
+        if self.format == SourceFormat::Json {
+            return json_locate(&self.text, path).map(|offset| line_of(&self.text, offset));
         }
         use toml::de::{DeTable, DeValue};
         let root = DeTable::parse(&self.text).ok()?;
@@ -179,6 +179,102 @@ fn deserialize(doc: Value, origin: &str, locate: &dyn Fn(&[Segment]) -> Option<u
             problems: vec![Problem { line: locate(&path), key: display_path(&path), message }],
         }
     })
+}
+
+/// Byte offset of the deepest key (or array item) of `path` present in a JSON text. A small
+/// scanner, because serde_json keeps no positions; it assumes the text already parsed.
+pub fn json_locate(text: &str, path: &[Segment]) -> Option<usize> {
+    let b = text.as_bytes();
+    let skip_ws = |mut i: usize| {
+        while i < b.len() && b[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        i
+    };
+    // End of the string starting at b[i] == '"' (index after the closing quote).
+    let skip_string = |mut i: usize| {
+        i += 1;
+        while i < b.len() && b[i] != b'"' {
+            i += if b[i] == b'\\' { 2 } else { 1 };
+        }
+        i + 1
+    };
+    // End of the value starting at i.
+    fn skip_value(b: &[u8], i: usize, skip_string: &dyn Fn(usize) -> usize) -> usize {
+        match b.get(i) {
+            Some(b'"') => skip_string(i),
+            Some(b'{') | Some(b'[') => {
+                let mut depth = 0usize;
+                let mut j = i;
+                while j < b.len() {
+                    match b[j] {
+                        b'"' => {
+                            j = skip_string(j);
+                            continue;
+                        }
+                        b'{' | b'[' => depth += 1,
+                        b'}' | b']' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                return j + 1;
+                            }
+                        }
+                        _ => {}
+                    }
+                    j += 1;
+                }
+                j
+            }
+            _ => {
+                let mut j = i;
+                while j < b.len() && !matches!(b[j], b',' | b'}' | b']') && !b[j].is_ascii_whitespace() {
+                    j += 1;
+                }
+                j
+            }
+        }
+    }
+    let mut at = skip_ws(0);
+    let mut best = None;
+    for seg in path {
+        match (seg, b.get(at)) {
+            (Segment::Key(key), Some(b'{')) => {
+                let mut i = skip_ws(at + 1);
+                let mut found = None;
+                while i < b.len() && b[i] == b'"' {
+                    let end = skip_string(i);
+                    let name = &text[i + 1..end - 1];
+                    let colon = skip_ws(end);
+                    let value = skip_ws(colon + 1);
+                    if name == key {
+                        found = Some((i, value));
+                        break;
+                    }
+                    i = skip_ws(skip_value(b, value, &skip_string));
+                    if b.get(i) == Some(&b',') {
+                        i = skip_ws(i + 1);
+                    }
+                }
+                let Some((key_at, value)) = found else { return best };
+                best = Some(key_at);
+                at = value;
+            }
+            (Segment::Index(n), Some(b'[')) => {
+                let mut i = skip_ws(at + 1);
+                for _ in 0..*n {
+                    i = skip_ws(skip_value(b, i, &skip_string));
+                    if b.get(i) != Some(&b',') {
+                        return best;
+                    }
+                    i = skip_ws(i + 1);
+                }
+                best = Some(i);
+                at = i;
+            }
+            _ => break,
+        }
+    }
+    best
 }
 
 /// True when one key path is the other or lies inside it (`phase[1]` and `phase[1].name`,

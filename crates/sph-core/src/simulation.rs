@@ -234,17 +234,16 @@ impl Simulation {
         let delta_dt2 = raw_delta_dt2 * gradient_normalisation;
 
         let (lo, hi) = scene_bounds(&scene);
+        // Room for the deepest boundary layers (8 at most, (l + ½)Δx behind a surface) plus h.
         let pad = Vec3::splat(h + 9.0 * dx);
         let grid = UniformGrid::new(lo - pad, hi + pad, h);
 
         // Boundary particles, sorted once: they are static.
         let mut boundary = BoundaryParticles::default();
         for solid in &scene.solids {
-            let first = boundary.position.len();
             sample_solid(solid, dx, &mut boundary.position);
             let phase = phases.index_of(&solid.phase).expect("validated phase") as u16;
             boundary.phase.resize(boundary.position.len(), phase);
-            debug_assert!(boundary.position.len() >= first);
         }
         let mut boundary_cells = CellSort::default();
         boundary_cells.sort(&grid, &boundary.position);

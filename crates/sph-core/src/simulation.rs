@@ -200,17 +200,8 @@ impl Simulation {
     /// Builds the particles of a validated scene.
     pub fn new(scene: Scene) -> Result<Self, SceneError> {
         if let Err(issues) = crate::scene::validate::validate(&scene) {
-            return Err(SceneError {
-                origin: scene.name.clone().unwrap_or_else(|| "<scene>".into()),
-                problems: issues
-                    .into_iter()
-                    .map(|i| crate::error::Problem {
-                        key: crate::scene::load::display_path(&i.path),
-                        line: None,
-                        message: i.message,
-                    })
-                    .collect(),
-            });
+            let origin = scene.name.as_deref().unwrap_or("<scene>");
+            return Err(crate::scene::validate::issues_error(origin, issues, &|_| None));
         }
         let sim = &scene.simulation;
         let dx = sim.particle_spacing;

@@ -78,13 +78,7 @@ impl SceneSource {
             scene.name = Path::new(&self.origin).file_stem().and_then(|s| s.to_str()).map(str::to_owned);
         }
         let warnings = validate::validate(&scene)
-            .map_err(|issues| SceneError {
-                origin: self.origin.clone(),
-                problems: issues
-                    .into_iter()
-                    .map(|i| Problem { line: locate(&i.path), key: display_path(&i.path), message: i.message })
-                    .collect(),
-            })
+            .map_err(|issues| validate::issues_error(&self.origin, issues, &locate))
             .map_err(attribute)?;
         Ok((scene, warnings))
     }
@@ -142,12 +136,6 @@ impl SceneSource {
     }
 }
 
-/// Deserializes a generic document into a [`Scene`] without validating it (used for
-/// in-memory scenes, e.g. Python dicts, whose validation follows).
-pub fn scene_from_value(doc: Value, origin: &str) -> Result<Scene, SceneError> {
-    deserialize(doc, origin, &|_| None)
-}
-
 fn deserialize(doc: Value, origin: &str, locate: &dyn Fn(&[Segment]) -> Option<usize>) -> Result<Scene, SceneError> {
     serde_path_to_error::deserialize::<_, Scene>(doc).map_err(|e| {
         let mut path: Vec<Segment> = e
@@ -185,74 +173,23 @@ fn deserialize(doc: Value, origin: &str, locate: &dyn Fn(&[Segment]) -> Option<u
 /// scanner, because serde_json keeps no positions; it assumes the text already parsed.
 pub fn json_locate(text: &str, path: &[Segment]) -> Option<usize> {
     let b = text.as_bytes();
-    let skip_ws = |mut i: usize| {
-        while i < b.len() && b[i].is_ascii_whitespace() {
-            i += 1;
-        }
-        i
-    };
-    // End of the string starting at b[i] == '"' (index after the closing quote).
-    let skip_string = |mut i: usize| {
-        i += 1;
-        while i < b.len() && b[i] != b'"' {
-            i += if b[i] == b'\\' { 2 } else { 1 };
-        }
-        i + 1
-    };
-    // End of the value starting at i.
-    fn skip_value(b: &[u8], i: usize, skip_string: &dyn Fn(usize) -> usize) -> usize {
-        match b.get(i) {
-            Some(b'"') => skip_string(i),
-            Some(b'{') | Some(b'[') => {
-                let mut depth = 0usize;
-                let mut j = i;
-                while j < b.len() {
-                    match b[j] {
-                        b'"' => {
-                            j = skip_string(j);
-                            continue;
-                        }
-                        b'{' | b'[' => depth += 1,
-                        b'}' | b']' => {
-                            depth -= 1;
-                            if depth == 0 {
-                                return j + 1;
-                            }
-                        }
-                        _ => {}
-                    }
-                    j += 1;
-                }
-                j
-            }
-            _ => {
-                let mut j = i;
-                while j < b.len() && !matches!(b[j], b',' | b'}' | b']') && !b[j].is_ascii_whitespace() {
-                    j += 1;
-                }
-                j
-            }
-        }
-    }
-    let mut at = skip_ws(0);
+    let mut at = skip_ws(b, 0);
     let mut best = None;
     for seg in path {
         match (seg, b.get(at)) {
             (Segment::Key(key), Some(b'{')) => {
-                let mut i = skip_ws(at + 1);
+                let mut i = skip_ws(b, at + 1);
                 let mut found = None;
-                while i < b.len() && b[i] == b'"' {
-                    let end = skip_string(i);
-                    let name = &text[i + 1..end - 1];
-                    let colon = skip_ws(end);
-                    let value = skip_ws(colon + 1);
-                    if name == key {
+                while b.get(i) == Some(&b'"') {
+                    let end = skip_string(b, i);
+                    let value = skip_ws(b, skip_ws(b, end) + 1);
+                    if &text[i + 1..end - 1] == key {
                         found = Some((i, value));
                         break;
                     }
-                    i = skip_ws(skip_value(b, value, &skip_string));
+                    i = skip_ws(b, skip_value(b, value));
                     if b.get(i) == Some(&b',') {
-                        i = skip_ws(i + 1);
+                        i = skip_ws(b, i + 1);
                     }
                 }
                 let Some((key_at, value)) = found else { return best };
@@ -260,13 +197,13 @@ pub fn json_locate(text: &str, path: &[Segment]) -> Option<usize> {
                 at = value;
             }
             (Segment::Index(n), Some(b'[')) => {
-                let mut i = skip_ws(at + 1);
+                let mut i = skip_ws(b, at + 1);
                 for _ in 0..*n {
-                    i = skip_ws(skip_value(b, i, &skip_string));
+                    i = skip_ws(b, skip_value(b, i));
                     if b.get(i) != Some(&b',') {
                         return best;
                     }
-                    i = skip_ws(i + 1);
+                    i = skip_ws(b, i + 1);
                 }
                 best = Some(i);
                 at = i;
@@ -275,6 +212,57 @@ pub fn json_locate(text: &str, path: &[Segment]) -> Option<usize> {
         }
     }
     best
+}
+
+fn skip_ws(b: &[u8], mut i: usize) -> usize {
+    while b.get(i).is_some_and(u8::is_ascii_whitespace) {
+        i += 1;
+    }
+    i
+}
+
+/// Index after the closing quote of the string that starts at `b[i] == '"'`.
+fn skip_string(b: &[u8], mut i: usize) -> usize {
+    i += 1;
+    while i < b.len() && b[i] != b'"' {
+        i += if b[i] == b'\\' { 2 } else { 1 };
+    }
+    i + 1
+}
+
+/// Index after the JSON value that starts at `i`.
+fn skip_value(b: &[u8], i: usize) -> usize {
+    match b.get(i) {
+        Some(b'"') => skip_string(b, i),
+        Some(b'{' | b'[') => {
+            let (mut depth, mut j) = (0usize, i);
+            while j < b.len() {
+                match b[j] {
+                    b'"' => {
+                        j = skip_string(b, j);
+                        continue;
+                    }
+                    b'{' | b'[' => depth += 1,
+                    b'}' | b']' => {
+                        depth -= 1;
+                        if depth == 0 {
+                            return j + 1;
+                        }
+                    }
+                    _ => {}
+                }
+                j += 1;
+            }
+            j
+        }
+        _ => {
+            let mut j = i;
+            while j < b.len() && !matches!(b[j], b',' | b'}' | b']') && !b[j].is_ascii_whitespace() {
+                j += 1;
+            }
+            j
+        }
+    }
 }
 
 /// True when one key path is the other or lies inside it (`phase[1]` and `phase[1].name`,
@@ -371,7 +359,6 @@ impl Override {
     /// Writes the value into a generic document, creating missing tables.
     pub fn apply(&self, doc: &mut Value) -> Result<(), SceneError> {
         let err = |msg: String| SceneError::single(format!("--set {}", self.raw), display_path(&self.path), None, msg);
-        // Scene arrays are spelled `phase`, `fluid`, `solid` both in files and here.
         let mut node = doc;
         for (depth, seg) in self.path.iter().enumerate() {
             let last = depth + 1 == self.path.len();

@@ -1,8 +1,9 @@
 //! Validation of a deserialized scene: everything a run relies on is checked before it starts,
 //! and every problem names its key and what would be valid.
 
-use super::load::Segment;
+use super::load::{Segment, display_path};
 use super::{FORMAT, PhaseKind, Scene, Shape, TimeStepMode};
+use crate::error::{Problem, SceneError};
 use std::collections::HashMap;
 
 /// A problem found by validation, before it is given a line.
@@ -12,6 +13,17 @@ pub struct Issue {
     pub path: Vec<Segment>,
     /// What is wrong and what would be valid.
     pub message: String,
+}
+
+/// The error for validation issues, each given the line `locate` finds for its path.
+pub fn issues_error(origin: &str, issues: Vec<Issue>, locate: &dyn Fn(&[Segment]) -> Option<usize>) -> SceneError {
+    SceneError {
+        origin: origin.to_owned(),
+        problems: issues
+            .into_iter()
+            .map(|i| Problem { line: locate(&i.path), key: display_path(&i.path), message: i.message })
+            .collect(),
+    }
 }
 
 /// Something legal but probably unintended.

@@ -295,16 +295,8 @@ impl Simulation {
             gradient_scale: 1.0 / gradient_normalisation,
         };
         let solver: Box<dyn PressureSolver> = match kernels {
-            Kernels::Poly6Spiky { density, .. } => {
-                let mut s = Pcisph::new(settings, density);
-                s.reserve(fluid.len());
-                Box::new(s)
-            }
-            Kernels::Cubic(k) => {
-                let mut s = Pcisph::new(settings, k);
-                s.reserve(fluid.len());
-                Box::new(s)
-            }
+            Kernels::Poly6Spiky { density, .. } => Box::new(Pcisph::new(settings, density, fluid.len())),
+            Kernels::Cubic(k) => Box::new(Pcisph::new(settings, k, fluid.len())),
         };
         let bounds = time_step_bounds(&scene);
         let n = fluid.len();

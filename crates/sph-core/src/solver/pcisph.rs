@@ -66,28 +66,20 @@ pub struct Pcisph<K: Kernel> {
 }
 
 impl<K: Kernel> Pcisph<K> {
-    /// A solver using `density_kernel` for the predicted density.
-    pub fn new(settings: PcisphSettings, density_kernel: K) -> Self {
+    /// A solver using `density_kernel` for the predicted density, with buffers for
+    /// `capacity` fluid particles so that stepping allocates nothing.
+    pub fn new(settings: PcisphSettings, density_kernel: K, capacity: usize) -> Self {
+        let chunks = capacity.div_ceil(SUM_CHUNK);
         Self {
             settings,
             density_kernel,
-            predicted: Vec::new(),
-            pressure_accel: Vec::new(),
-            wall_force: Vec::new(),
-            error: Vec::new(),
-            chunk_sums: Vec::new(),
-            wall_chunks: Vec::new(),
+            predicted: Vec::with_capacity(capacity),
+            pressure_accel: Vec::with_capacity(capacity),
+            wall_force: Vec::with_capacity(capacity),
+            error: Vec::with_capacity(capacity),
+            chunk_sums: Vec::with_capacity(chunks),
+            wall_chunks: Vec::with_capacity(chunks),
         }
-    }
-
-    /// Preallocates buffers for `n` fluid particles.
-    pub fn reserve(&mut self, n: usize) {
-        self.predicted.reserve(n);
-        self.pressure_accel.reserve(n);
-        self.wall_force.reserve(n);
-        self.error.reserve(n);
-        self.chunk_sums.reserve(n.div_ceil(SUM_CHUNK));
-        self.wall_chunks.reserve(n.div_ceil(SUM_CHUNK));
     }
 
     /// Bytes held by the solver's buffers.

@@ -19,9 +19,10 @@ fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
     (slope, my - slope * mx, sxy * sxy / (sxx * syy))
 }
 
-/// Runs the tank with one kernel pair and checks it; `rest_factor` scales the rest bound.
+/// Runs the tank with one kernel pair and checks it. "At rest" means the largest particle speed
+/// of every step in the last second stays below 1e-2·sqrt(g·depth).
 /// Also checks that the walls' pressure force carries the water's weight within 1 % (SPEC §10).
-fn check_tank(kernel: &str, rest_factor: f64) {
+fn check_tank(kernel: &str) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hydrostatic_tank.toml");
     let settle_s = 6.0;
     let overrides = [set(&format!("simulation.duration={settle_s}")), set(&format!("simulation.kernel={kernel}"))];
@@ -30,6 +31,7 @@ fn check_tank(kernel: &str, rest_factor: f64) {
     let (mut max_iterations_late, mut iterations_late, mut steps_late) = (0u32, 0u64, 0u64);
     let mut worst_mean_error_late = 0.0f32;
     let mut kinetic = Vec::new();
+    let mut max_speed_late = 0.0f32;
     // Pressure per particle id, averaged over the last second: one step's PCISPH pressure is
     // noisy particle by particle, the time average is the hydrostatic field.
     let averaged_frames = 50;
@@ -47,6 +49,7 @@ fn check_tank(kernel: &str, rest_factor: f64) {
         let rms = (f.velocity.iter().map(|v| v.length_squared() as f64).sum::<f64>() / f.len() as f64).sqrt();
         kinetic.push((stats.time, rms, sim.last_step().max_speed));
         if frame >= frames - 50 {
+            max_speed_late = max_speed_late.max(sim.last_step().max_speed);
             max_iterations_late = max_iterations_late.max(sim.last_step().iterations);
             iterations_late += (stats.avg_iterations * stats.steps as f64).round() as u64;
             steps_late += stats.steps as u64;
@@ -81,13 +84,13 @@ fn check_tank(kernel: &str, rest_factor: f64) {
     let residual = (pressures.iter().zip(&depths).map(|(p, d)| (p - slope * d - intercept).powi(2)).sum::<f64>()
         / pressures.len() as f64)
         .sqrt();
-    let rest_bound = rest_factor * 1e-2 * (g * depth_total).sqrt();
-    let max_speed = sim.last_step().max_speed as f64;
+    let rest_bound = 1e-2 * (g * depth_total).sqrt();
+    let max_speed = max_speed_late as f64;
     let avg_iterations = iterations_late as f64 / steps_late as f64;
     let weight = f.len() as f64 * sim.phases().get(0).mass as f64 * g;
     let support = wall_force_y / weight;
     println!(
-        "hydrostatic tank ({kernel} kernels) after {settle_s} s, {} fluid particles, {} in the fit:\n  dp/dd = {slope:.1} Pa/m = {ratio:.4}·ρ0·g (R² = {r2:.4}, intercept {intercept:.1} Pa, residual {:.3}·ρ0·g·Δx)\n  mean density error (worst of the last second) {:.4} % (threshold {:.2} %)\n  iterations/step over the last second: mean {avg_iterations:.2}, max {max_iterations_late}\n  max speed {max_speed:.5} m/s (bound {rest_factor}·1e-2·sqrt(g·depth) = {rest_bound:.5} m/s)\n  upward pressure force of the walls (mean over the last second) = {support:.4} × the water's weight",
+        "hydrostatic tank ({kernel} kernels) after {settle_s} s, {} fluid particles, {} in the fit:\n  dp/dd = {slope:.1} Pa/m = {ratio:.4}·ρ0·g (R² = {r2:.4}, intercept {intercept:.1} Pa, residual {:.3}·ρ0·g·Δx)\n  mean density error (worst of the last second) {:.4} % (threshold {:.2} %)\n  iterations/step over the last second: mean {avg_iterations:.2}, max {max_iterations_late}\n  largest speed over the last second {max_speed:.5} m/s (bound 1e-2·sqrt(g·depth) = {rest_bound:.5} m/s)\n  upward pressure force of the walls (mean over the last second) = {support:.4} × the water's weight",
         f.len(),
         depths.len(),
         residual / (rho0 * g * dx),
@@ -102,27 +105,19 @@ fn check_tank(kernel: &str, rest_factor: f64) {
     assert!((support - 1.0).abs() < 0.01, "the walls carry {support:.4} of the water's weight");
 }
 
-/// The rest bound is max speed < 1e-2·sqrt(g·depth) = 0.0197 m/s. Neither kernel pair
-/// meets it reliably: after 6 s the largest single-particle speed wanders between 0.015 and
-/// 0.034 m/s (rms 0.002–0.005 m/s), and a change of float rounding anywhere moves it across
-/// the bound (docs/validation.md). The tests hold the maximum to twice the bound, which still
-/// catches a wall-driven circulation (0.08 m/s rms before the hydrostatic wall pressure).
-const REST_FACTOR: f64 = 2.0;
-
 #[test]
 fn hydrostatic_tank_with_cubic_spline_kernels() {
-    check_tank("cubic", REST_FACTOR);
+    check_tank("cubic");
 }
 
 #[test]
 fn hydrostatic_tank_with_poly6_spiky_kernels() {
-    check_tank("poly6_spiky", REST_FACTOR);
+    check_tank("poly6_spiky");
 }
 
 /// Long settling (16 s): prints the largest speed of each second and the rms speed for both
-/// kernel pairs, and checks that with the cubic spline the rms speed over the last 5 s stays
-/// below 1e-3·sqrt(g·depth). Poly6/Spiky is printed for comparison: it keeps a jitter (rms
-/// about 0.0045 m/s, no decay after 5 s; docs/validation.md). Run on demand:
+/// kernel pairs, and checks that over the last 5 s every second's largest speed stays below
+/// the rest bound and the rms speed below a tenth of it. Run on demand:
 /// `cargo test --release --test hydrostatic -- --ignored --nocapture` (about 2 minutes).
 #[test]
 #[ignore]
@@ -132,7 +127,7 @@ fn hydrostatic_tank_long_settling_history() {
         let overrides = [set("simulation.duration=16"), set(&format!("simulation.kernel={kernel}"))];
         let mut sim = Simulation::from_file(path, &overrides).unwrap();
         let frames_per_second = sim.scene().simulation.fps as u64;
-        let (mut window_max, mut late_rms) = (0.0f32, 0.0f64);
+        let (mut window_max, mut late_rms, mut late_max) = (0.0f32, 0.0f64, 0.0f32);
         let mut history = Vec::new();
         for frame in 1..=sim.frame_count() {
             sim.advance_frame().unwrap();
@@ -141,6 +136,7 @@ fn hydrostatic_tank_long_settling_history() {
             let rms = (f.velocity.iter().map(|v| v.length_squared() as f64).sum::<f64>() / f.len() as f64).sqrt();
             if frame > sim.frame_count() - 5 * frames_per_second {
                 late_rms = late_rms.max(rms);
+                late_max = late_max.max(sim.last_step().max_speed);
             }
             if frame % frames_per_second == 0 {
                 history.push(format!("{:.4}", window_max));
@@ -153,8 +149,7 @@ fn hydrostatic_tank_long_settling_history() {
             "{kernel}: largest speed per second (m/s) [{}]; rest bound {bound:.4}; largest rms over the last 5 s {late_rms:.5}",
             history.join(", ")
         );
-        if kernel == "cubic" {
-            assert!(late_rms < 0.1 * bound, "{kernel}: rms speed {late_rms} m/s");
-        }
+        assert!((late_max as f64) < bound, "{kernel}: largest speed {late_max} m/s over the last 5 s");
+        assert!(late_rms < 0.1 * bound, "{kernel}: rms speed {late_rms} m/s");
     }
 }

@@ -76,6 +76,14 @@ pub enum SimulationError {
         /// A likely cause and what to change.
         cause: String,
     },
+    /// State handed in from outside (Python, a tool) does not fit the simulation.
+    #[error("invalid {field}: {message}")]
+    InvalidState {
+        /// `positions` or `velocities`.
+        field: &'static str,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
     /// An output file could not be written.
     #[error("cannot write {path}: {message}")]
     Io {

@@ -5,10 +5,11 @@
 //!
 //! Modules follow the method: [`kernels`], [`grid`] and [`neighbours`] (neighbour search),
 //! [`solver`] (PCISPH), [`forces`] (non-pressure forces), [`boundary`] (solid sampling and
-//! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`scene`] (the serde model and its
+//! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
 //! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), and [`simulation`], which
 //! runs Algorithm 1.
 
+pub mod analysis;
 pub mod boundary;
 pub mod collide;
 pub mod error;
@@ -24,6 +25,9 @@ pub mod rng;
 pub mod scene;
 pub mod simulation;
 pub mod solver;
+
+/// The vector types of the public API.
+pub use glam;
 
 pub use error::{SceneError, SimulationError};
 pub use scene::Scene;

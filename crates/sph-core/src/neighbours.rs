@@ -2,7 +2,8 @@
 //! own compressed rows (target index and ∇W(x_i − x_j) at x(t) for every pair), so no
 //! counting pass has to find the pairs twice. The PCISPH pressure loop runs several times per
 //! step on positions x(t) and reuses the stored gradients. Block buffers are kept between
-//! steps and only grow when a configuration has more pairs than any before it.
+//! steps and only grow when a configuration has more pairs than any before it. Lists for the
+//! enlarged interaction radius store indices only ([`NeighbourList::build_indices`]).
 
 use crate::grid::{CellSort, UniformGrid};
 use crate::kernels::Kernel;
@@ -42,6 +43,72 @@ impl NeighbourList {
         kernel: &G,
         same_set: bool,
     ) {
+        self.fill(queries, targets, cells, grid, radius, same_set, |d, r| Some(kernel.gradient(d, r)));
+    }
+
+    /// Like [`NeighbourList::build`] without storing gradients: read it with
+    /// [`NeighbourList::neighbours`].
+    pub fn build_indices(
+        &mut self,
+        queries: &[Vec3],
+        targets: &[Vec3],
+        cells: &CellSort,
+        grid: &UniformGrid,
+        radius: f32,
+        same_set: bool,
+    ) {
+        self.fill(queries, targets, cells, grid, radius, same_set, |_, _| None);
+    }
+
+    /// Like [`NeighbourList::build`], but the candidates of query i are the pairs of row i of
+    /// `wider` (a list over the same queries and targets with a radius ≥ `radius`): with an
+    /// interaction radius R = 1.4h the grid cells are R wide, and filtering the R-list visits
+    /// about 92 candidates per particle where a 27-cell scan visits about 590.
+    pub fn build_from_wider<G: Kernel>(
+        &mut self,
+        wider: &NeighbourList,
+        queries: &[Vec3],
+        targets: &[Vec3],
+        radius: f32,
+        kernel: &G,
+    ) {
+        let r2 = radius * radius;
+        self.len = queries.len();
+        let n_blocks = queries.len().div_ceil(BLOCK);
+        if self.blocks.len() < n_blocks {
+            self.blocks.resize_with(n_blocks, Block::default);
+        }
+        self.blocks[..n_blocks].par_iter_mut().enumerate().for_each(|(b, block)| {
+            block.start.clear();
+            block.index.clear();
+            block.gradient.clear();
+            block.start.push(0);
+            let first = b * BLOCK;
+            for (i, &xi) in queries.iter().enumerate().skip(first).take(BLOCK) {
+                for &j in wider.neighbours(i) {
+                    let d = xi - targets[j as usize];
+                    let d2 = d.length_squared();
+                    if d2 < r2 {
+                        block.index.push(j);
+                        block.gradient.push(kernel.gradient(d, d2.sqrt()));
+                    }
+                }
+                block.start.push(block.index.len() as u32);
+            }
+        });
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn fill(
+        &mut self,
+        queries: &[Vec3],
+        targets: &[Vec3],
+        cells: &CellSort,
+        grid: &UniformGrid,
+        radius: f32,
+        same_set: bool,
+        gradient: impl Fn(Vec3, f32) -> Option<Vec3> + Sync,
+    ) {
         let r2 = radius * radius;
         self.len = queries.len();
         let n_blocks = queries.len().div_ceil(BLOCK);
@@ -60,7 +127,9 @@ impl NeighbourList {
                     let d2 = d.length_squared();
                     if d2 < r2 && !(same_set && j == i) {
                         block.index.push(j as u32);
-                        block.gradient.push(kernel.gradient(d, d2.sqrt()));
+                        if let Some(g) = gradient(d, d2.sqrt()) {
+                            block.gradient.push(g);
+                        }
                     }
                 });
                 block.start.push(block.index.len() as u32);
@@ -68,13 +137,22 @@ impl NeighbourList {
         });
     }
 
-    /// Target indices and kernel gradients ∇_i W(x_i − x_j) of query i's pairs.
+    /// Target indices and kernel gradients ∇_i W(x_i − x_j) of query i's pairs (lists made
+    /// by [`NeighbourList::build`]).
     #[inline]
     pub fn pairs(&self, i: usize) -> (&[u32], &[Vec3]) {
         let block = &self.blocks[i / BLOCK];
         let k = i % BLOCK;
         let range = block.start[k] as usize..block.start[k + 1] as usize;
         (&block.index[range.clone()], &block.gradient[range])
+    }
+
+    /// Target indices of query i's pairs.
+    #[inline]
+    pub fn neighbours(&self, i: usize) -> &[u32] {
+        let block = &self.blocks[i / BLOCK];
+        let k = i % BLOCK;
+        &block.index[block.start[k] as usize..block.start[k + 1] as usize]
     }
 
     /// True when query i has no pair.

@@ -5,8 +5,9 @@ use crate::boundary::{akinci_volumes, sample_solid};
 use crate::collide::Collider;
 use crate::error::{SceneError, SimulationError};
 use crate::fill::fill_fluid;
+use crate::forces::interaction::{InteractionShape, PairwiseForce, calibration};
 use crate::forces::viscosity::Viscosity;
-use crate::forces::{FluidContext, NonPressureForce, xsph};
+use crate::forces::{FluidContext, NonPressureForce, PredictedForce, xsph};
 use crate::grid::{CellSort, UniformGrid};
 use crate::io::{KIND_BOUNDARY, KIND_FLUID, Snapshot};
 use crate::kernels::{
@@ -16,6 +17,7 @@ use crate::kernels::{
 use crate::neighbours::NeighbourList;
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
 use crate::phase::PhaseTable;
+use crate::phase::coefficients::CoefficientTable;
 use crate::scene::validate::{TimeStepBounds, scene_bounds, time_step_bounds};
 use crate::scene::{KernelChoice, PhaseKind, Scene, TimeStepMode};
 use crate::solver::pcisph::{Pcisph, PcisphSettings};
@@ -171,6 +173,10 @@ pub struct Simulation {
     boundary_cells: CellSort,
     fluid_neighbours: NeighbourList,
     boundary_neighbours: NeighbourList,
+    fluid_interaction_neighbours: NeighbourList,
+    boundary_interaction_neighbours: NeighbourList,
+    coefficients: CoefficientTable,
+    interaction: Option<PairwiseForce>,
     solver: Box<dyn PressureSolver>,
     forces: Vec<Box<dyn NonPressureForce>>,
     colliders: Vec<Collider>,
@@ -223,11 +229,18 @@ impl Simulation {
             Kernels::Cubic(k) => (pcisph_delta(&k, dx, 1.0, 1.0 / n0, 1.0), lattice_gradient_normalisation(&k, dx, n0)),
         };
         let delta_dt2 = raw_delta_dt2 * gradient_normalisation;
+        let shape = InteractionShape::for_settings(sim, h);
+        let coefficients =
+            CoefficientTable::new(&scene, &phases, &shape, calibration::discrete_ratio(sim.interaction_model));
+        let interaction = PairwiseForce::new(shape, &coefficients, &phases);
+        // One grid serves both lists: its cell is the larger radius.
+        let reach = interaction.as_ref().map_or(h, |f| f.radius().max(h));
 
         let (lo, hi) = scene_bounds(&scene);
-        // Room for the deepest boundary layers (8 at most, (l + ½)Δx behind a surface) plus h.
-        let pad = Vec3::splat(h + 9.0 * dx);
-        let grid = UniformGrid::new(lo - pad, hi + pad, h);
+        // Room for the deepest boundary layers (8 at most, (l + ½)Δx behind a surface) plus
+        // the largest radius.
+        let pad = Vec3::splat(reach + 9.0 * dx);
+        let grid = UniformGrid::new(lo - pad, hi + pad, reach);
 
         // Boundary particles, sorted once: they are static.
         let mut boundary = BoundaryParticles::default();
@@ -313,6 +326,10 @@ impl Simulation {
             boundary_cells,
             fluid_neighbours: NeighbourList::default(),
             boundary_neighbours: NeighbourList::default(),
+            fluid_interaction_neighbours: NeighbourList::default(),
+            boundary_interaction_neighbours: NeighbourList::default(),
+            coefficients,
+            interaction,
             solver,
             forces: vec![Box::new(Viscosity)],
             colliders: if scene.simulation.wall_guard { colliders } else { Vec::new() },
@@ -374,6 +391,62 @@ impl Simulation {
     /// Support radius h.
     pub fn support_radius(&self) -> f32 {
         self.h
+    }
+
+    /// The phase-pair coefficient table.
+    pub fn coefficients(&self) -> &CoefficientTable {
+        &self.coefficients
+    }
+
+    /// The pairwise interaction force, when any coefficient involving a fluid is non-zero.
+    pub fn interaction(&self) -> Option<&PairwiseForce> {
+        self.interaction.as_ref()
+    }
+
+    /// Pressure acceleration of the last step, per fluid particle in the order of
+    /// [`Simulation::fluid`].
+    pub fn pressure_acceleration(&self) -> &[Vec3] {
+        self.solver.pressure_acceleration()
+    }
+
+    /// Pairwise interaction acceleration of the last step (zeros without interaction), in the
+    /// order of [`Simulation::fluid`].
+    pub fn interaction_acceleration(&self) -> &[Vec3] {
+        self.solver.predicted_acceleration()
+    }
+
+    /// Replaces the fluid velocities, given in stable-id order (one per fluid particle).
+    pub fn set_velocities(&mut self, velocities: &[Vec3]) -> Result<(), SimulationError> {
+        self.set_by_id("velocities", velocities, |f| &mut f.velocity)
+    }
+
+    /// Replaces the fluid positions, given in stable-id order (one per fluid particle).
+    pub fn set_positions(&mut self, positions: &[Vec3]) -> Result<(), SimulationError> {
+        self.set_by_id("positions", positions, |f| &mut f.position)
+    }
+
+    fn set_by_id(
+        &mut self,
+        field: &'static str,
+        values: &[Vec3],
+        target: impl Fn(&mut FluidParticles) -> &mut Vec<Vec3>,
+    ) -> Result<(), SimulationError> {
+        let n = self.fluid.len();
+        if values.len() != n {
+            let message = format!("{} values given, one per fluid particle ({n}) is needed", values.len());
+            return Err(SimulationError::InvalidState { field, message });
+        }
+        if let Some(id) = values.iter().position(|v| !v.is_finite()) {
+            let message = format!("the value for particle id {id} is not finite");
+            return Err(SimulationError::InvalidState { field, message });
+        }
+        let ids = std::mem::take(&mut self.fluid.id);
+        let out = target(&mut self.fluid);
+        for (k, &id) in ids.iter().enumerate() {
+            out[k] = values[id as usize];
+        }
+        self.fluid.id = ids;
+        Ok(())
     }
 
     /// Frames in the scene's duration.
@@ -441,6 +514,8 @@ impl Simulation {
             + boundary
             + self.fluid_neighbours.memory_bytes()
             + self.boundary_neighbours.memory_bytes()
+            + self.fluid_interaction_neighbours.memory_bytes()
+            + self.boundary_interaction_neighbours.memory_bytes()
             + (self.fluid_cells.cell_start.capacity() + self.boundary_cells.cell_start.capacity()) * 4
             + self.accel.capacity() * 12
     }
@@ -490,6 +565,8 @@ impl Simulation {
             boundary: &self.boundary,
             fluid_neighbours: &self.fluid_neighbours,
             boundary_neighbours: &self.boundary_neighbours,
+            fluid_interaction_neighbours: &self.fluid_interaction_neighbours,
+            boundary_interaction_neighbours: &self.boundary_interaction_neighbours,
             phases: &self.phases,
             h: self.h,
             rest_number_density: self.n0,
@@ -501,18 +578,25 @@ impl Simulation {
         times.non_pressure_ms = ms_since(t);
 
         let t = Instant::now();
-        let solve: SolveStats =
-            self.solver.solve(&ctx, &self.accel, dt, PressureOutput { density: &mut density, pressure: &mut pressure });
+        let interaction = self.interaction.as_ref().map(|f| f as &dyn PredictedForce);
+        let solve: SolveStats = self.solver.solve(
+            &ctx,
+            &self.accel,
+            interaction,
+            dt,
+            PressureOutput { density: &mut density, pressure: &mut pressure },
+        );
         self.fluid.density = density;
         self.fluid.pressure = pressure;
         times.pressure_ms = ms_since(t);
 
         let t = Instant::now();
         let pressure_accel = self.solver.pressure_acceleration();
+        let interaction_accel = self.solver.predicted_acceleration();
         let accel = &self.accel;
         self.fluid.velocity.par_iter_mut().zip(self.fluid.position.par_iter_mut()).enumerate().for_each(
             |(i, (v, x))| {
-                *v += dt * (accel[i] + pressure_accel[i]);
+                *v += dt * (accel[i] + pressure_accel[i] + interaction_accel[i]);
                 *x += dt * *v;
             },
         );
@@ -566,16 +650,35 @@ impl Simulation {
 
     fn build_neighbours<G: Kernel>(&mut self, gradient: &G) {
         let pos = &self.fluid.position;
-        self.fluid_neighbours.build(pos, pos, &self.fluid_cells, &self.grid, self.h, gradient, true);
-        self.boundary_neighbours.build(
-            pos,
-            &self.boundary.position,
-            &self.boundary_cells,
-            &self.grid,
-            self.h,
-            gradient,
-            false,
-        );
+        let boundary = &self.boundary.position;
+        let (grid, h) = (&self.grid, self.h);
+        match &self.interaction {
+            // One grid scan at R; the h-lists are filtered from the R-lists.
+            Some(force) => {
+                let radius = force.radius();
+                self.fluid_interaction_neighbours.build_indices(pos, pos, &self.fluid_cells, grid, radius, true);
+                self.boundary_interaction_neighbours.build_indices(
+                    pos,
+                    boundary,
+                    &self.boundary_cells,
+                    grid,
+                    radius,
+                    false,
+                );
+                self.fluid_neighbours.build_from_wider(&self.fluid_interaction_neighbours, pos, pos, h, gradient);
+                self.boundary_neighbours.build_from_wider(
+                    &self.boundary_interaction_neighbours,
+                    pos,
+                    boundary,
+                    h,
+                    gradient,
+                );
+            }
+            None => {
+                self.fluid_neighbours.build(pos, pos, &self.fluid_cells, grid, h, gradient, true);
+                self.boundary_neighbours.build(pos, boundary, &self.boundary_cells, grid, h, gradient, false);
+            }
+        }
     }
 
     /// Largest speed after the step, or the error for the first (lowest-id) particle with a

@@ -1,6 +1,9 @@
-//! Non-pressure forces (Algorithm 1, line 5): evaluated once per step at x(t), before the
-//! pressure loop. Gravity initialises the acceleration; each [`NonPressureForce`] adds to it.
+//! Forces besides pressure. A [`NonPressureForce`] is evaluated once per step at x(t), before
+//! the pressure loop (Algorithm 1, line 5); gravity initialises the acceleration and each adds
+//! to it. A [`PredictedForce`] is evaluated inside the pressure loop from the predicted
+//! positions (Algorithm 1, line 21): the pairwise [`interaction`] forces.
 
+pub mod interaction;
 pub mod viscosity;
 pub mod xsph;
 
@@ -19,6 +22,11 @@ pub struct FluidContext<'a> {
     pub fluid_neighbours: &'a NeighbourList,
     /// Boundary neighbours of each fluid particle, within h.
     pub boundary_neighbours: &'a NeighbourList,
+    /// Fluid neighbours within the interaction radius R (indices only; empty without
+    /// interaction forces).
+    pub fluid_interaction_neighbours: &'a NeighbourList,
+    /// Boundary neighbours within R.
+    pub boundary_interaction_neighbours: &'a NeighbourList,
     /// The phase table.
     pub phases: &'a PhaseTable,
     /// Support radius h.
@@ -35,4 +43,15 @@ pub trait NonPressureForce: Send + Sync {
     fn name(&self) -> &'static str;
     /// Adds this force divided by the particle's mass to `accel[i]` for every fluid particle.
     fn add_acceleration(&self, ctx: &FluidContext<'_>, accel: &mut [Vec3]);
+}
+
+/// A force evaluated at the predicted positions of each PCISPH iteration.
+pub trait PredictedForce: Send + Sync {
+    /// Short name for stats and logs.
+    fn name(&self) -> &'static str;
+    /// The largest distance at which it acts (m): the neighbour lists it reads reach this far.
+    fn radius(&self) -> f32;
+    /// Overwrites `accel[i]` with this force divided by the mass, for every fluid particle at
+    /// the positions `x` (in the order of `ctx.fluid`).
+    fn acceleration(&self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]);
 }

@@ -1,4 +1,9 @@
-//! The phase table: every material of a scene with its derived per-particle constants.
+//! The phase table: every material of a scene with its derived per-particle constants; the
+//! phase-pair [`coefficients`] of the interaction force and the [`wetting`] algebra that relates
+//! them to contact angles.
+
+pub mod coefficients;
+pub mod wetting;
 
 use crate::scene::{PhaseKind, Scene};
 

@@ -34,6 +34,9 @@ pub struct Scene {
     /// Solids sampled into boundary particles.
     #[serde(default, rename = "solid")]
     pub solids: Vec<SolidSpec>,
+    /// Pairwise interaction coefficients between phases (SPEC §6); missing pairs are 0.
+    #[serde(default, rename = "interaction")]
+    pub interactions: Vec<InteractionSpec>,
     /// What a run writes.
     #[serde(default)]
     pub output: OutputSettings,
@@ -82,6 +85,18 @@ pub struct SimulationSettings {
     /// Seed for jittered placements.
     #[serde(default = "default_seed")]
     pub seed: u64,
+    /// k in R = k·h, the radius of the pairwise interaction force (the paper's Eq. 3: 1.4).
+    #[serde(default = "default_interaction_ratio")]
+    pub interaction_ratio: f32,
+    /// Shape of the pairwise interaction force.
+    #[serde(default)]
+    pub interaction_model: InteractionModel,
+    /// Which contact-angle relation `contact_angle_deg` entries are converted with.
+    #[serde(default)]
+    pub wetting_relation: crate::phase::wetting::WettingRelation,
+    /// Parameters of the `dpd` interaction model.
+    #[serde(default)]
+    pub dpd: DpdSettings,
     /// PCISPH settings.
     #[serde(default)]
     pub solver: SolverSettings,
@@ -121,6 +136,71 @@ pub enum KernelChoice {
     Poly6Spiky,
     /// Cubic spline for both (SPlisHSPlasH's default).
     Cubic,
+}
+
+/// The pairwise interaction force model (SPEC §6.1), each in its own file under
+/// `forces::interaction`.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum InteractionModel {
+    /// Refined Tartakovsky–Meakin, S(r) = cos(3πr/(2R)) (the paper's Eq. 4).
+    #[default]
+    Cosine,
+    /// Refined Liu et al., S(r) = A·W6(r, k1·h) + B·W6(r, k2·h) (Eq. 5).
+    Dpd,
+    /// Akinci 2013's cohesion kernel at radius R (Fig. 2f).
+    Akinci,
+    /// The full Akinci 2013 model: cohesion kernel, curvature term and adhesion kernel
+    /// (Fig. 2g), a baseline for comparison.
+    Akinci2013,
+}
+
+impl InteractionModel {
+    /// The name used in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            InteractionModel::Cosine => "cosine",
+            InteractionModel::Dpd => "dpd",
+            InteractionModel::Akinci => "akinci",
+            InteractionModel::Akinci2013 => "akinci2013",
+        }
+    }
+}
+
+/// `[simulation.dpd]`: the two Poly6 terms of Eq. 5.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DpdSettings {
+    /// Support of the A term over h (default: `interaction_ratio`, the paper's refinement; Liu
+    /// et al. used 1.0).
+    #[serde(default)]
+    pub k1: Option<f32>,
+    /// Support of the B term over h (default 1.0; Liu et al. used 0.8).
+    #[serde(default)]
+    pub k2: Option<f32>,
+    /// Weight of the A term (default: with B, chosen so that S(0) = 1 and S(R/3) = 0).
+    #[serde(default)]
+    pub a: Option<f32>,
+    /// Weight of the B term (give both A and B or neither).
+    #[serde(default)]
+    pub b: Option<f32>,
+}
+
+/// `[[interaction]]`: the coefficient of one pair of phases, given in exactly one way.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InteractionSpec {
+    /// The two phase names (the same name twice for a phase with itself).
+    pub phases: Vec<String>,
+    /// The paper's coefficient c_ab directly (negative = cohesive).
+    #[serde(default)]
+    pub c: Option<f32>,
+    /// For a fluid–solid pair: the contact angle in degrees, through the fluid.
+    #[serde(default)]
+    pub contact_angle_deg: Option<f32>,
+    /// For a fluid with itself: the surface tension γ in N/m (SPEC §6.3).
+    #[serde(default)]
+    pub surface_tension: Option<f32>,
 }
 
 /// How Δt is chosen.
@@ -287,6 +367,9 @@ fn default_duration() -> f32 {
 }
 fn default_seed() -> u64 {
     1
+}
+fn default_interaction_ratio() -> f32 {
+    1.4
 }
 fn default_max_density_error() -> f32 {
     0.01

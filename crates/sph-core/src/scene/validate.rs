@@ -181,6 +181,36 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     if !(sim.xsph.is_finite() && (0.0..=1.0).contains(&sim.xsph)) {
         bad(at("xsph"), format!("must be within [0, 1] (0 = off, 0.01–0.1 typical), got {}", sim.xsph));
     }
+    if !(sim.interaction_ratio.is_finite() && (1.0..=3.0).contains(&sim.interaction_ratio)) {
+        bad(
+            at("interaction_ratio"),
+            format!(
+                "k = R/h must be within [1, 3] (1.4 is the paper's Eq. 3; 1.0 the original models), got {}",
+                sim.interaction_ratio
+            ),
+        );
+    }
+    let at_dpd = |k: &str| vec![key("simulation"), key("dpd"), key(k)];
+    for (name, v) in [("k1", sim.dpd.k1), ("k2", sim.dpd.k2)] {
+        if let Some(v) = v
+            && !(v.is_finite() && (0.5..=3.0).contains(&v))
+        {
+            bad(at_dpd(name), format!("must be a support over h within [0.5, 3], got {v}"));
+        }
+    }
+    if sim.dpd.k1.unwrap_or(sim.interaction_ratio).max(sim.dpd.k2.unwrap_or(1.0)) < 1.0 {
+        bad(at_dpd("k1"), "the larger of k1 and k2 must be at least 1: the interaction reaches at least h".into());
+    }
+    match (sim.dpd.a, sim.dpd.b) {
+        (Some(a), Some(b)) if !(a.is_finite() && b.is_finite() && (a + b - 1.0).abs() < 1e-3) => bad(
+            at_dpd("a"),
+            format!("A + B must be 1 so that S(0) = 1 (coefficients stay comparable across models), got {a} + {b}"),
+        ),
+        (Some(_), None) | (None, Some(_)) => {
+            bad(at_dpd(if sim.dpd.a.is_some() { "a" } else { "b" }), "give both a and b, or neither".into())
+        }
+        _ => {}
+    }
     let solver = &sim.solver;
     let at_solver = |k: &str| vec![key("simulation"), key("solver"), key(k)];
     if !(solver.max_density_error.is_finite() && solver.max_density_error > 0.0 && solver.max_density_error < 0.5) {
@@ -272,7 +302,18 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         });
     }
 
+    check_interactions(scene, &phase_kinds, &mut issues);
+
     if issues.is_empty() {
+        if !scene.interactions.is_empty() {
+            let unset = unset_fluid_pairs(scene);
+            if !unset.is_empty() {
+                warnings.push(Warning(format!(
+                    "no [[interaction]] for {}: these pairs do not interact (c = 0)",
+                    unset.join(", ")
+                )));
+            }
+        }
         let bounds = time_step_bounds(scene);
         if sim.time_step == TimeStepMode::Fixed && bounds.dt > bounds.cfl_dt {
             let needed = (1.0 / (sim.fps * bounds.cfl_dt)).ceil() as u32;
@@ -291,6 +332,111 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         }
     }
     if issues.is_empty() { Ok(warnings) } else { Err(issues) }
+}
+
+/// Pairs involving a fluid that no `[[interaction]]` names, as "a–b".
+fn unset_fluid_pairs(scene: &Scene) -> Vec<String> {
+    let named = |a: &str, b: &str| {
+        scene.interactions.iter().any(|e| {
+            e.phases.len() == 2 && ((e.phases[0] == a && e.phases[1] == b) || (e.phases[0] == b && e.phases[1] == a))
+        })
+    };
+    let phases = &scene.phases;
+    let mut unset = Vec::new();
+    for (i, p) in phases.iter().enumerate() {
+        for q in &phases[i..] {
+            let involves_fluid = p.kind == PhaseKind::Fluid || q.kind == PhaseKind::Fluid;
+            if involves_fluid && !named(&p.name, &q.name) {
+                unset.push(format!("{}–{}", p.name, q.name));
+            }
+        }
+    }
+    unset
+}
+
+/// `[[interaction]]` entries: known phases, one value of a kind that fits the pair, no pair
+/// twice, and a contact angle only where the fluid has its own cohesion to be relative to.
+fn check_interactions(scene: &Scene, kinds: &HashMap<&str, PhaseKind>, issues: &mut Vec<Issue>) {
+    let mut seen: HashMap<(String, String), usize> = HashMap::new();
+    let self_cohesive = |fluid: &str| {
+        scene.interactions.iter().any(|e| {
+            e.phases.len() == 2
+                && e.phases.iter().all(|p| p == fluid)
+                && (e.c.is_some_and(|c| c != 0.0) || e.surface_tension.is_some())
+        })
+    };
+    for (i, e) in scene.interactions.iter().enumerate() {
+        let at = |k: &str| vec![key("interaction"), Segment::Index(i), key(k)];
+        let mut bad = |k: &str, message: String| issues.push(Issue { path: at(k), message });
+        if e.phases.len() != 2 {
+            bad(
+                "phases",
+                format!(
+                    "must name exactly two phases (the same one twice for a phase with itself), got {}",
+                    e.phases.len()
+                ),
+            );
+            continue;
+        }
+        let (a, b) = (e.phases[0].as_str(), e.phases[1].as_str());
+        let (Some(&ka), Some(&kb)) = (kinds.get(a), kinds.get(b)) else {
+            let unknown = if kinds.contains_key(a) { b } else { a };
+            let names: Vec<&str> = scene.phases.iter().map(|p| p.name.as_str()).collect();
+            bad("phases", format!("unknown phase \"{unknown}\"; the scene defines {names:?}"));
+            continue;
+        };
+        let pair = if a <= b { (a.to_owned(), b.to_owned()) } else { (b.to_owned(), a.to_owned()) };
+        if let Some(first) = seen.insert(pair, i) {
+            bad("phases", format!("the pair {a}–{b} is already given by interaction[{first}]; give each pair once"));
+        }
+        if ka == PhaseKind::Solid && kb == PhaseKind::Solid {
+            bad("phases", format!("{a}–{b} are both solids: static boundary particles exert no force on each other"));
+            continue;
+        }
+        let given = [e.c.is_some(), e.contact_angle_deg.is_some(), e.surface_tension.is_some()];
+        if given.iter().filter(|g| **g).count() != 1 {
+            bad("c", "give exactly one of `c` (the coefficient), `contact_angle_deg` (fluid–solid) or `surface_tension` (N/m, a fluid with itself)".into());
+            continue;
+        }
+        if let Some(c) = e.c
+            && !c.is_finite()
+        {
+            bad("c", format!("must be a finite coefficient (negative = cohesive), got {c}"));
+        }
+        if let Some(gamma) = e.surface_tension {
+            if a != b {
+                bad(
+                    "surface_tension",
+                    format!("is for a fluid with itself; for {a}–{b} give `c` or `contact_angle_deg`"),
+                );
+            } else if !(gamma.is_finite() && gamma > 0.0) {
+                bad(
+                    "surface_tension",
+                    format!("must be a positive surface tension in N/m (water: 0.0728), got {gamma}"),
+                );
+            }
+        }
+        if let Some(theta) = e.contact_angle_deg {
+            let fluid = match (ka, kb) {
+                (PhaseKind::Fluid, PhaseKind::Solid) => Some(a),
+                (PhaseKind::Solid, PhaseKind::Fluid) => Some(b),
+                _ => None,
+            };
+            match fluid {
+                None => bad("contact_angle_deg", format!("is for a fluid–solid pair; {a}–{b} needs `c`")),
+                Some(_) if !(theta.is_finite() && (0.0..=180.0).contains(&theta)) => {
+                    bad("contact_angle_deg", format!("must be an angle within [0, 180] degrees, got {theta}"))
+                }
+                Some(f) if !self_cohesive(f) => bad(
+                    "contact_angle_deg",
+                    format!(
+                        "a contact angle is relative to the fluid's own cohesion: add an [[interaction]] for {f}–{f} with a non-zero `c` or a `surface_tension`"
+                    ),
+                ),
+                _ => {}
+            }
+        }
+    }
 }
 
 fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {

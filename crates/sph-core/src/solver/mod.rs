@@ -2,7 +2,7 @@
 
 pub mod pcisph;
 
-use crate::forces::FluidContext;
+use crate::forces::{FluidContext, PredictedForce};
 use glam::Vec3;
 
 /// Outcome of one pressure solve.
@@ -20,13 +20,24 @@ pub struct SolveStats {
 }
 
 /// A pressure solver: given the non-pressure acceleration, finds the pressure acceleration
-/// for a step of `dt` and writes density and pressure into the fluid particles.
+/// for a step of `dt` and writes density and pressure into the fluid particles. A
+/// `predicted` force (the pairwise interaction) is re-evaluated at the predicted positions of
+/// every iteration, as in Algorithm 1.
 pub trait PressureSolver: Send {
     /// Solves for this step. `ctx.fluid` is read for x(t), v(t); `density` and `pressure`
     /// are written through `out`.
-    fn solve(&mut self, ctx: &FluidContext<'_>, nonpressure: &[Vec3], dt: f32, out: PressureOutput<'_>) -> SolveStats;
+    fn solve(
+        &mut self,
+        ctx: &FluidContext<'_>,
+        nonpressure: &[Vec3],
+        predicted: Option<&dyn PredictedForce>,
+        dt: f32,
+        out: PressureOutput<'_>,
+    ) -> SolveStats;
     /// Acceleration from pressure found by the last solve, per fluid particle.
     fn pressure_acceleration(&self) -> &[Vec3];
+    /// Acceleration from the predicted force of the last solve (zeros without one).
+    fn predicted_acceleration(&self) -> &[Vec3];
 }
 
 /// Per-particle outputs a pressure solve writes.

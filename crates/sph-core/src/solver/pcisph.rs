@@ -27,10 +27,12 @@
 //! lattice and m/ρ0 = 1/n0; the factor C undoes the gradient scale in the prediction. The loop runs at least `min_iterations` and stops when the largest
 //! compression is below `max_density_error` or at `max_iterations`. The pressure gradient
 //! uses the kernel gradients at x(t) stored in the neighbour lists; densities use the
-//! predicted positions.
+//! predicted positions. A predicted force (the pairwise interaction, Algorithm 1 line 21) is
+//! evaluated at the same predicted positions as the density of each iteration and enters the
+//! next prediction and the final integration; it starts at 0 like the pressure force.
 
 use super::{PressureOutput, PressureSolver, SolveStats};
-use crate::forces::FluidContext;
+use crate::forces::{FluidContext, PredictedForce};
 use crate::kernels::Kernel;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
@@ -59,6 +61,7 @@ pub struct Pcisph<K: Kernel> {
     density_kernel: K,
     predicted: Vec<Vec3>,
     pressure_accel: Vec<Vec3>,
+    predicted_accel: Vec<Vec3>,
     wall_force: Vec<Vec3>,
     error: Vec<f32>,
     chunk_sums: Vec<f64>,
@@ -75,6 +78,7 @@ impl<K: Kernel> Pcisph<K> {
             density_kernel,
             predicted: Vec::with_capacity(capacity),
             pressure_accel: Vec::with_capacity(capacity),
+            predicted_accel: Vec::with_capacity(capacity),
             wall_force: Vec::with_capacity(capacity),
             error: Vec::with_capacity(capacity),
             chunk_sums: Vec::with_capacity(chunks),
@@ -84,13 +88,24 @@ impl<K: Kernel> Pcisph<K> {
 
     /// Bytes held by the solver's buffers.
     pub fn memory_bytes(&self) -> usize {
-        (self.predicted.capacity() + self.pressure_accel.capacity() + self.wall_force.capacity()) * 12
+        (self.predicted.capacity()
+            + self.pressure_accel.capacity()
+            + self.predicted_accel.capacity()
+            + self.wall_force.capacity())
+            * 12
             + self.error.capacity() * 4
     }
 }
 
 impl<K: Kernel> PressureSolver for Pcisph<K> {
-    fn solve(&mut self, ctx: &FluidContext<'_>, nonpressure: &[Vec3], dt: f32, out: PressureOutput<'_>) -> SolveStats {
+    fn solve(
+        &mut self,
+        ctx: &FluidContext<'_>,
+        nonpressure: &[Vec3],
+        predicted_force: Option<&dyn PredictedForce>,
+        dt: f32,
+        out: PressureOutput<'_>,
+    ) -> SolveStats {
         let fluid = ctx.fluid;
         let n = fluid.len();
         let s = self.settings;
@@ -104,6 +119,8 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
 
         self.pressure_accel.clear();
         self.pressure_accel.resize(n, Vec3::ZERO);
+        self.predicted_accel.clear();
+        self.predicted_accel.resize(n, Vec3::ZERO);
         self.wall_force.clear();
         self.wall_force.resize(n, Vec3::ZERO);
         self.error.clear();
@@ -150,8 +167,13 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                 .par_extend(self.error.par_chunks(SUM_CHUNK).map(|c| c.iter().map(|&e| e as f64).sum::<f64>()));
             let mean_error = if n > 0 { self.chunk_sums.iter().sum::<f64>() / n as f64 } else { 0.0 };
 
+            if let Some(force) = predicted_force {
+                force.acceleration(ctx, &self.predicted, &mut self.predicted_accel);
+            }
+
             // Pressure acceleration and the next prediction.
             let pressure = &*out.pressure;
+            let predicted_accel = &self.predicted_accel;
             self.pressure_accel
                 .par_iter_mut()
                 .zip(self.predicted.par_iter_mut())
@@ -188,7 +210,8 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                     }
                     *wall_force = wall * force_scale;
                     *a = (force + wall) * (force_scale / phases.get(fluid.phase[i] as usize).mass);
-                    *x_pred = fluid.position[i] + dt * (fluid.velocity[i] + dt * (nonpressure[i] + *a));
+                    *x_pred =
+                        fluid.position[i] + dt * (fluid.velocity[i] + dt * (nonpressure[i] + *a + predicted_accel[i]));
                 });
 
             stats = SolveStats {
@@ -211,5 +234,9 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
 
     fn pressure_acceleration(&self) -> &[Vec3] {
         &self.pressure_accel
+    }
+
+    fn predicted_acceleration(&self) -> &[Vec3] {
+        &self.predicted_accel
     }
 }

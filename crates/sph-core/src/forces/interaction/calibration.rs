@@ -1,0 +1,86 @@
+//! Physical calibration (SPEC §6.3): the surface tension γ (N/m) a pair coefficient c means.
+//!
+//! For a pair force c·m_i·m_j·S(r) along the pair at number density n = ρ0/m, the continuum
+//! estimate (Kirkwood–Buff with g(r) = 1) is
+//!
+//!   γ = (π/8)·ρ0²·c·I_S,   I_S = ∫₀^R r⁴ S(r) dr,
+//!
+//! and the particle mass cancels. Cohesive shapes have I_S < 0, so a positive γ needs a
+//! negative c, the paper's sign. For the cosine shape I_S = −0.107862·R⁵, i.e.
+//! γ = 0.04236·|c|·ρ0²·R⁵: at fixed γ, c scales as R⁻⁵.
+
+use super::{InteractionShape, PairShape};
+use crate::scene::InteractionModel;
+
+/// Intervals of the Simpson rule: S is continuous and piecewise smooth, so this is exact to
+/// about 1e-12 relative.
+const INTERVALS: usize = 20_000;
+
+/// I_S = ∫₀^R r⁴ S(r) dr (m⁵).
+pub fn fourth_moment(shape: &impl PairShape) -> f64 {
+    let big_r = shape.radius() as f64;
+    let step = big_r / INTERVALS as f64;
+    let f = |r: f64| r.powi(4) * shape.value(r as f32) as f64;
+    let mut sum = f(0.0) + f(big_r);
+    for k in 1..INTERVALS {
+        sum += f(k as f64 * step) * if k % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    sum * step / 3.0
+}
+
+/// The continuum estimate of γ (N/m) for coefficient `c` in a fluid of rest density `rho0`.
+pub fn continuum_surface_tension(shape: &impl PairShape, c: f64, rho0: f64) -> f64 {
+    std::f64::consts::PI / 8.0 * rho0 * rho0 * c * fourth_moment(shape)
+}
+
+/// The coefficient c whose continuum γ is `gamma`.
+pub fn continuum_coefficient(shape: &impl PairShape, gamma: f64, rho0: f64) -> f64 {
+    8.0 * gamma / (std::f64::consts::PI * rho0 * rho0 * fourth_moment(shape))
+}
+
+/// γ measured on the discrete model (Young–Laplace slope, tests/surface_tension.rs) over the
+/// continuum estimate, per model at h = 2Δx and k = 1.4. A `surface_tension` entry is
+/// divided by it so that the simulated drop has the γ asked for.
+pub fn discrete_ratio(model: InteractionModel) -> f64 {
+    match model {
+        InteractionModel::Cosine => 1.0,
+        InteractionModel::Dpd => 1.0,
+        InteractionModel::Akinci | InteractionModel::Akinci2013 => 1.0,
+    }
+}
+
+/// [`continuum_coefficient`] for the scene's shape.
+pub fn continuum_coefficient_of(shape: &InteractionShape, gamma: f64, rho0: f64) -> f64 {
+    8.0 * gamma / (std::f64::consts::PI * rho0 * rho0 * shape.fourth_moment())
+}
+
+/// [`continuum_surface_tension`] for the scene's shape.
+pub fn continuum_surface_tension_of(shape: &InteractionShape, c: f64, rho0: f64) -> f64 {
+    std::f64::consts::PI / 8.0 * rho0 * rho0 * c * shape.fourth_moment()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{AkinciCohesion, Cosine};
+    use super::*;
+
+    #[test]
+    fn cosine_and_akinci_moments_match_the_closed_forms() {
+        let big_r = 0.028f32;
+        let cosine = fourth_moment(&Cosine::new(big_r)) / (big_r as f64).powi(5);
+        println!("I_S / R⁵: cosine {cosine:.6} (closed form −0.107862)");
+        assert!((cosine + 0.107862).abs() < 1e-5);
+        // Akinci: ∫ r⁴ C dr = 0.0075960 R² (validation notes §0.2), S = −C/|C(0)| with |C(0)| = 1/(2πR³).
+        let akinci = fourth_moment(&AkinciCohesion::new(big_r));
+        let expected = -0.0075960 * (big_r as f64).powi(2) * 2.0 * std::f64::consts::PI * (big_r as f64).powi(3);
+        println!("I_S akinci {akinci:.6e} (expected {expected:.6e})");
+        assert!((akinci / expected - 1.0).abs() < 1e-4);
+        // γ = 0.04236·|c|·ρ0²·R⁵ for the cosine shape.
+        let gamma = continuum_surface_tension(&Cosine::new(big_r), -100.0, 1000.0);
+        let closed = 0.04236 * 100.0 * 1e6 * (big_r as f64).powi(5);
+        println!("γ(c = −100, R = {big_r}) = {gamma:.5} N/m (0.04236|c|ρ0²R⁵ = {closed:.5})");
+        assert!((gamma / closed - 1.0).abs() < 1e-3);
+        let c = continuum_coefficient(&Cosine::new(big_r), gamma, 1000.0);
+        assert!((c + 100.0).abs() < 1e-6);
+    }
+}

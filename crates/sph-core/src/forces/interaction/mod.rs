@@ -1,0 +1,195 @@
+//! The paper's pairwise interaction forces (§3–4.1, SPEC §6.1): surface tension, adhesion and
+//! fluid–fluid interaction in one form. For particles i, j of phases a, b at distance r ≤ R:
+//!
+//!   f_i←j = c_ab · m_i · m_j · S(r) · (x_j − x_i)/r,   f_j←i = −f_i←j exactly,
+//!
+//! with c_ab from the phase-pair table ([`crate::phase::coefficients`]) and a shape S of support
+//! R = k·h normalised to S(0) = 1. A negative c repels below the shape's zero crossing and
+//! attracts beyond it. A boundary particle b of solid phase σ takes part with pseudo-mass
+//! ρ0_a·ψ_b; its force on the fluid is not applied back to the static solid.
+//!
+//! Algorithm 1 evaluates this force from the predicted positions inside the PCISPH loop, so
+//! [`PairwiseForce`] is a [`PredictedForce`]. Each shape is one file: [`cosine`] (Eq. 4, the
+//! default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel); [`calibration`]
+//! converts a surface tension in N/m into a coefficient.
+
+pub mod akinci;
+pub mod calibration;
+pub mod cosine;
+pub mod dpd;
+
+pub use akinci::AkinciCohesion;
+pub use cosine::Cosine;
+pub use dpd::Dpd;
+
+use super::{FluidContext, PredictedForce};
+use crate::phase::PhaseTable;
+use crate::phase::coefficients::CoefficientTable;
+use crate::scene::{InteractionModel, SimulationSettings};
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// The radial shape S(r) of a pair force: S(0) = 1, S = 0 from `radius()` on.
+pub trait PairShape: Copy + Send + Sync {
+    /// S(r) for r ≥ 0.
+    fn value(&self, r: f32) -> f32;
+    /// Support R (m).
+    fn radius(&self) -> f32;
+}
+
+/// The shape a scene selects; dispatched once per force evaluation, not per pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum InteractionShape {
+    /// [`Cosine`].
+    Cosine(Cosine),
+    /// [`Dpd`].
+    Dpd(Dpd),
+    /// [`AkinciCohesion`] (also the cohesion of the `akinci2013` baseline).
+    Akinci(AkinciCohesion),
+}
+
+impl InteractionShape {
+    /// The shape of `settings.interaction_model` for support radius `h`.
+    pub fn for_settings(settings: &SimulationSettings, h: f32) -> Self {
+        let radius = settings.interaction_ratio * h;
+        match settings.interaction_model {
+            InteractionModel::Cosine => Self::Cosine(Cosine::new(radius)),
+            InteractionModel::Dpd => {
+                let d = &settings.dpd;
+                let k1 = d.k1.unwrap_or(settings.interaction_ratio);
+                let k2 = d.k2.unwrap_or(1.0);
+                Self::Dpd(Dpd::new(k1 * h, k2 * h, d.a.zip(d.b)))
+            }
+            InteractionModel::Akinci | InteractionModel::Akinci2013 => Self::Akinci(AkinciCohesion::new(radius)),
+        }
+    }
+
+    /// Support R.
+    pub fn radius(&self) -> f32 {
+        match self {
+            Self::Cosine(s) => s.radius(),
+            Self::Dpd(s) => s.radius(),
+            Self::Akinci(s) => s.radius(),
+        }
+    }
+
+    /// S(r).
+    pub fn value(&self, r: f32) -> f32 {
+        match self {
+            Self::Cosine(s) => s.value(r),
+            Self::Dpd(s) => s.value(r),
+            Self::Akinci(s) => s.value(r),
+        }
+    }
+
+    /// I_S = ∫₀^R r⁴ S(r) dr, for the calibration.
+    pub fn fourth_moment(&self) -> f64 {
+        match self {
+            Self::Cosine(s) => calibration::fourth_moment(s),
+            Self::Dpd(s) => calibration::fourth_moment(s),
+            Self::Akinci(s) => calibration::fourth_moment(s),
+        }
+    }
+}
+
+/// The pairwise force of every phase pair, ready for the solver loop.
+#[derive(Clone, Debug)]
+pub struct PairwiseForce {
+    shape: InteractionShape,
+    phases: usize,
+    /// c_ab·m_a·m_b for fluid pairs and c_aσ·m_a·ρ0_a for fluid–solid pairs (times ψ_b per
+    /// boundary particle); row a, column b. Symmetric in the fluid block, so f_j←i = −f_i←j to
+    /// the bit.
+    factor: Vec<f32>,
+    fluid_pairs: bool,
+    solid_pairs: bool,
+}
+
+impl PairwiseForce {
+    /// The force of `table` with `shape`; None when every coefficient involving a fluid is 0.
+    pub fn new(shape: InteractionShape, table: &CoefficientTable, phases: &PhaseTable) -> Option<Self> {
+        let n = phases.len();
+        let mut factor = vec![0.0f32; n * n];
+        let (mut fluid_pairs, mut solid_pairs) = (false, false);
+        for a in 0..n {
+            for b in 0..n {
+                let (pa, pb) = (phases.get(a), phases.get(b));
+                let c = table.get(a, b);
+                if c == 0.0 || pa.kind != crate::scene::PhaseKind::Fluid {
+                    continue;
+                }
+                factor[a * n + b] = match pb.kind {
+                    crate::scene::PhaseKind::Fluid => {
+                        fluid_pairs = true;
+                        c * (pa.mass * pb.mass)
+                    }
+                    crate::scene::PhaseKind::Solid => {
+                        solid_pairs = true;
+                        c * (pa.mass * pa.rest_density)
+                    }
+                };
+            }
+        }
+        (fluid_pairs || solid_pairs).then_some(Self { shape, phases: n, factor, fluid_pairs, solid_pairs })
+    }
+
+    /// The shape in use.
+    pub fn shape(&self) -> &InteractionShape {
+        &self.shape
+    }
+
+    fn accumulate<S: PairShape>(&self, shape: &S, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
+        let fluid = ctx.fluid;
+        let boundary = ctx.boundary;
+        let r2_max = shape.radius() * shape.radius();
+        let n = self.phases;
+        accel.par_iter_mut().enumerate().for_each(|(i, a)| {
+            let xi = x[i];
+            let row = fluid.phase[i] as usize * n;
+            let mut force = Vec3::ZERO;
+            if self.fluid_pairs {
+                for &j in ctx.fluid_interaction_neighbours.neighbours(i) {
+                    let j = j as usize;
+                    let factor = self.factor[row + fluid.phase[j] as usize];
+                    let d = x[j] - xi;
+                    let r2 = d.length_squared();
+                    if factor != 0.0 && r2 < r2_max && r2 > 0.0 {
+                        let r = r2.sqrt();
+                        force += d * (factor * shape.value(r) / r);
+                    }
+                }
+            }
+            if self.solid_pairs {
+                for &b in ctx.boundary_interaction_neighbours.neighbours(i) {
+                    let b = b as usize;
+                    let factor = self.factor[row + boundary.phase[b] as usize];
+                    let d = boundary.position[b] - xi;
+                    let r2 = d.length_squared();
+                    if factor != 0.0 && r2 < r2_max && r2 > 0.0 {
+                        let r = r2.sqrt();
+                        force += d * (factor * boundary.volume[b] * shape.value(r) / r);
+                    }
+                }
+            }
+            *a = force / ctx.phases.get(fluid.phase[i] as usize).mass;
+        });
+    }
+}
+
+impl PredictedForce for PairwiseForce {
+    fn name(&self) -> &'static str {
+        "pairwise interaction"
+    }
+
+    fn radius(&self) -> f32 {
+        self.shape.radius()
+    }
+
+    fn acceleration(&self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
+        match self.shape {
+            InteractionShape::Cosine(s) => self.accumulate(&s, ctx, x, accel),
+            InteractionShape::Dpd(s) => self.accumulate(&s, ctx, x, accel),
+            InteractionShape::Akinci(s) => self.accumulate(&s, ctx, x, accel),
+        }
+    }
+}

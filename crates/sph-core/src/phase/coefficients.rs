@@ -1,0 +1,102 @@
+//! The phase-pair coefficient table c_ab of the pairwise interaction force (SPEC §6): square
+//! over all phases (fluids and solids), symmetric, and complete: a pair no `[[interaction]]`
+//! entry names is 0 (no interaction; validation warns about such pairs).
+//!
+//! An entry gives c directly, or a surface tension γ for a fluid with itself (converted by the
+//! calibration of SPEC §6.3), or a contact angle for a fluid on a solid (converted by the
+//! scene's wetting relation, [`super::wetting`]). Self-pairs are resolved first, since a contact
+//! angle is relative to the fluid's own cohesion c_ββ.
+
+use super::PhaseTable;
+use super::wetting::{WettingRelation, solid_fluid_coefficient_for_angle};
+use crate::forces::interaction::InteractionShape;
+use crate::forces::interaction::calibration;
+use crate::scene::{PhaseKind, Scene};
+
+/// Where a coefficient came from, for `sphrs info` and `sphrs wetting`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CoefficientSource {
+    /// No entry: 0.
+    Unset,
+    /// `c = …`.
+    Given,
+    /// `surface_tension = γ` (N/m).
+    SurfaceTension(f64),
+    /// `contact_angle_deg = θ` under a relation.
+    ContactAngle(f64, WettingRelation),
+}
+
+/// c_ab for every ordered pair of phases (symmetric).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoefficientTable {
+    phases: usize,
+    c: Vec<f32>,
+    source: Vec<CoefficientSource>,
+}
+
+impl CoefficientTable {
+    /// Builds the table of a validated scene: `shape` is the scene's interaction shape (for
+    /// surface tensions), `calibration_ratio` the measured γ_discrete/γ_continuum of that shape.
+    pub fn new(scene: &Scene, phases: &PhaseTable, shape: &InteractionShape, calibration_ratio: f64) -> Self {
+        let n = phases.len();
+        let mut table = Self { phases: n, c: vec![0.0; n * n], source: vec![CoefficientSource::Unset; n * n] };
+        let pair = |names: &[String]| {
+            let a = phases.index_of(&names[0]).expect("validated phase");
+            let b = phases.index_of(&names[1]).expect("validated phase");
+            (a, b)
+        };
+        for entry in scene.interactions.iter().filter(|e| e.contact_angle_deg.is_none()) {
+            let (a, b) = pair(&entry.phases);
+            let (c, source) = match (entry.c, entry.surface_tension) {
+                (Some(c), _) => (c as f64, CoefficientSource::Given),
+                (None, Some(gamma)) => {
+                    let rho0 = phases.get(a).rest_density as f64;
+                    let c = calibration::continuum_coefficient_of(shape, gamma as f64, rho0) / calibration_ratio;
+                    (c, CoefficientSource::SurfaceTension(gamma as f64))
+                }
+                (None, None) => unreachable!("validated: one value per entry"),
+            };
+            table.set(a, b, c as f32, source);
+        }
+        let relation = scene.simulation.wetting_relation;
+        for entry in &scene.interactions {
+            let Some(theta) = entry.contact_angle_deg else { continue };
+            let (a, b) = pair(&entry.phases);
+            let fluid = if phases.get(a).kind == PhaseKind::Fluid { a } else { b };
+            let c_fluid = table.get(fluid, fluid) as f64;
+            let c = solid_fluid_coefficient_for_angle(relation, theta as f64, c_fluid)
+                .expect("validated: angle in range and the fluid has cohesion");
+            table.set(a, b, c as f32, CoefficientSource::ContactAngle(theta as f64, relation));
+        }
+        table
+    }
+
+    fn set(&mut self, a: usize, b: usize, c: f32, source: CoefficientSource) {
+        let n = self.phases;
+        for (i, j) in [(a, b), (b, a)] {
+            self.c[i * n + j] = c;
+            self.source[i * n + j] = source;
+        }
+    }
+
+    /// c_ab.
+    #[inline]
+    pub fn get(&self, a: usize, b: usize) -> f32 {
+        self.c[a * self.phases + b]
+    }
+
+    /// Where c_ab came from.
+    pub fn source(&self, a: usize, b: usize) -> CoefficientSource {
+        self.source[a * self.phases + b]
+    }
+
+    /// Number of phases.
+    pub fn len(&self) -> usize {
+        self.phases
+    }
+
+    /// True for a scene without phases.
+    pub fn is_empty(&self) -> bool {
+        self.phases == 0
+    }
+}

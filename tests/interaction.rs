@@ -1,0 +1,156 @@
+//! Pairwise interaction forces (SPEC §6.1, §10): momentum conservation with every pair force
+//! on, the sign convention (a cube contracts), and the coefficient table a scene resolves to.
+
+use sph_core::Simulation;
+use sph_core::glam::{DVec3, Vec3};
+use sph_core::scene::{SceneSource, load::SourceFormat};
+
+fn load(text: &str) -> Simulation {
+    let (scene, _) = SceneSource::from_text("test.toml", SourceFormat::Toml, text).load(&[]).unwrap();
+    Simulation::new(scene).unwrap()
+}
+
+/// Two immiscible fluids of different density side by side, zero gravity, no solids.
+const TWO_PHASES: &str = r#"format = "sphrs-scene/1"
+[simulation]
+particle_spacing = 0.01
+gravity = [0.0, 0.0, 0.0]
+fps = 50
+substeps = 10
+[[phase]]
+name = "a"
+kind = "fluid"
+rest_density = 1000.0
+viscosity = 0.0005
+[[phase]]
+name = "b"
+kind = "fluid"
+rest_density = 700.0
+viscosity = 0.001
+[[interaction]]
+phases = ["a", "a"]
+c = -1400.0
+[[interaction]]
+phases = ["b", "b"]
+c = -1000.0
+[[interaction]]
+phases = ["a", "b"]
+c = 300.0
+[[fluid]]
+phase = "a"
+shape = { type = "box", min = [0.0, 0.0, 0.0], max = [0.08, 0.08, 0.08] }
+[[fluid]]
+phase = "b"
+shape = { type = "box", min = [0.08, 0.0, 0.0], max = [0.16, 0.08, 0.08] }
+"#;
+
+#[test]
+fn momentum_is_conserved_with_every_pair_force_on() {
+    let mut sim = load(TWO_PHASES);
+    let n = sim.fluid().len();
+    let mut state = 12345u64;
+    let mut unit = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 40) as f32 / (1u64 << 24) as f32) - 0.5
+    };
+    let velocities: Vec<Vec3> = (0..n).map(|_| 0.1 * Vec3::new(unit(), unit(), unit())).collect();
+    sim.set_velocities(&velocities).unwrap();
+    let mass = |sim: &Simulation, k: usize| sim.phases().get(sim.fluid().phase[k] as usize).mass as f64;
+    let momentum = |sim: &Simulation| -> DVec3 {
+        (0..sim.fluid().len()).map(|k| sim.fluid().velocity[k].as_dvec3() * mass(sim, k)).sum()
+    };
+    let p0 = momentum(&sim);
+    let scale: f64 = (0..n).map(|k| sim.fluid().velocity[k].as_dvec3().length() * mass(&sim, k)).sum();
+    let steps = 10_000;
+    let (mut worst_interaction, mut worst_pressure, mut worst_drift) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..steps {
+        sim.step().unwrap();
+        let imbalance = |accel: &[Vec3]| {
+            let (mut sum, mut total) = (DVec3::ZERO, 0.0f64);
+            for (k, a) in accel.iter().enumerate() {
+                let f = a.as_dvec3() * mass(&sim, k);
+                sum += f;
+                total += f.length();
+            }
+            sum.length() / total.max(f64::MIN_POSITIVE)
+        };
+        worst_interaction = worst_interaction.max(imbalance(sim.interaction_acceleration()));
+        worst_pressure = worst_pressure.max(imbalance(sim.pressure_acceleration()));
+        worst_drift = worst_drift.max((momentum(&sim) - p0).length() / scale);
+    }
+    println!(
+        "momentum, {n} particles of two phases, {steps} steps: worst |ΣF|/Σ|F| interaction {worst_interaction:.2e}, \
+         pressure {worst_pressure:.2e}; worst momentum drift {worst_drift:.2e} of Σm|v|"
+    );
+    assert!(worst_interaction < 1e-5 && worst_pressure < 1e-5);
+    assert!(worst_drift < 1e-4);
+}
+
+#[test]
+fn negative_coefficients_pull_a_cube_together() {
+    let text = TWO_PHASES.replace("c = 300.0", "c = -1200.0");
+    let mut sim = load(&text);
+    let extent = |sim: &Simulation| {
+        let c: DVec3 = sim.fluid().position.iter().map(|p| p.as_dvec3()).sum::<DVec3>() / sim.fluid().len() as f64;
+        sim.fluid().position.iter().map(|p| (p.as_dvec3() - c).length()).fold(0.0, f64::max)
+    };
+    let before = extent(&sim);
+    for _ in 0..100 {
+        sim.step().unwrap();
+    }
+    let after = extent(&sim);
+    println!("largest distance from the centre: {before:.4} m at rest, {after:.4} m after 0.2 s of cohesion");
+    assert!(after < before);
+}
+
+#[test]
+fn coefficient_table_is_symmetric_and_resolves_surface_tension_and_contact_angles() {
+    let text = r#"format = "sphrs-scene/1"
+[simulation]
+particle_spacing = 0.01
+gravity = [0.0, 0.0, 0.0]
+[[phase]]
+name = "water"
+kind = "fluid"
+[[phase]]
+name = "oil"
+kind = "fluid"
+rest_density = 800.0
+[[phase]]
+name = "plate"
+kind = "solid"
+[[interaction]]
+phases = ["water", "water"]
+surface_tension = 0.0728
+[[interaction]]
+phases = ["plate", "water"]
+contact_angle_deg = 90.0
+[[fluid]]
+phase = "water"
+shape = { type = "box", min = [0.0, 0.0, 0.0], max = [0.05, 0.05, 0.05] }
+[[fluid]]
+phase = "oil"
+shape = { type = "box", min = [0.1, 0.0, 0.0], max = [0.15, 0.05, 0.05] }
+[[solid]]
+phase = "plate"
+shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], size = [0.3, 0.3] }
+"#;
+    let (scene, warnings) = SceneSource::from_text("t.toml", SourceFormat::Toml, text).load(&[]).unwrap();
+    let warning = warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>().join("; ");
+    println!("warnings: {warning}");
+    assert!(warning.contains("oil–oil") && warning.contains("water–oil") && warning.contains("oil–plate"));
+    let sim = Simulation::new(scene).unwrap();
+    let table = sim.coefficients();
+    for a in 0..3 {
+        for b in 0..3 {
+            assert_eq!(table.get(a, b), table.get(b, a));
+        }
+    }
+    let (water, plate) = (table.get(0, 0) as f64, table.get(0, 2) as f64);
+    // γ = 0.0728 N/m at R = 1.4·2Δx = 0.028 m: c ≈ −100 by the continuum estimate (SPEC §6.3).
+    println!("c_water,water = {water:.3} (γ = 0.0728 N/m), c_water,plate = {plate:.3} (θ = 90°, vacuum relation)");
+    assert!(water < -80.0 && water > -120.0);
+    // Vacuum relation: cos 90° = 0 = 2c̄_σβ/c̄_ββ − 1.
+    assert!((plate / water - 0.5).abs() < 1e-6);
+    assert_eq!(table.get(1, 1), 0.0);
+}

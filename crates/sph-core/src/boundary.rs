@@ -176,7 +176,7 @@ mod tests {
         let mut pts = Vec::new();
         sample_solid(&solid(Shape::Box { min: [0.0; 3], max: [1.2; 3] }, false, 8), dx, &mut pts);
         let lo = Vec3::splat(-0.5);
-        let grid = UniformGrid::new(lo, Vec3::splat(2.0), h);
+        let grid = UniformGrid::new(lo, Vec3::splat(2.0), h, 1);
         let mut cells = CellSort::default();
         cells.sort(&grid, &pts);
         let sorted: Vec<Vec3> = cells.order.iter().map(|&o| pts[o as usize]).collect();

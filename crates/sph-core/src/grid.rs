@@ -1,10 +1,12 @@
-//! Uniform neighbour grid: cells of the largest interaction radius, a counting sort of
-//! particles by cell, and a 27-cell scan done as 9 rows of 3 x-adjacent cells (contiguous in
-//! the sorted order).
+//! Uniform neighbour grid: a counting sort of particles by cell and a scan of the cells around
+//! a point, done as rows of x-adjacent cells (contiguous in the sorted order). The cell is the
+//! search radius divided by `cells_per_radius`: 1 gives the classic 27-cell scan (9 rows of 3);
+//! 2 scans 125 half-size cells (25 rows of 5), a box of (2.5R)³ instead of (3R)³, 42 % fewer
+//! candidates, which pays at the enlarged interaction radius.
 //!
 //! Particles outside the grid are clamped into its border cells. Clamping moves coordinates
-//! by at most the amount they lie outside, so two particles within one cell size of each other
-//! still land in adjacent cells and no neighbour is lost.
+//! by at most the amount they lie outside, so two particles within the radius of each other
+//! still land within `cells_per_radius` cells and no neighbour is lost.
 
 use glam::{IVec3, Vec3};
 use rayon::prelude::*;
@@ -18,12 +20,16 @@ pub struct UniformGrid {
     origin: Vec3,
     inv_cell: f32,
     cell_size: f32,
+    reach: i32,
     dims: IVec3,
 }
 
 impl UniformGrid {
-    /// A grid over [lo, hi] with cells of at least `cell_size`.
-    pub fn new(lo: Vec3, hi: Vec3, cell_size: f32) -> Self {
+    /// A grid over [lo, hi] whose scans find every particle within `radius`, with cells of
+    /// at least `radius / cells_per_radius`.
+    pub fn new(lo: Vec3, hi: Vec3, radius: f32, cells_per_radius: u32) -> Self {
+        let reach = cells_per_radius.max(1) as i32;
+        let cell_size = radius / reach as f32;
         let extent = (hi - lo).max(Vec3::splat(cell_size));
         let mut size = cell_size;
         let dims_for = |s: f32| (extent / s).ceil().as_ivec3().max(IVec3::ONE);
@@ -32,12 +38,12 @@ impl UniformGrid {
             size *= 1.25;
             dims = dims_for(size);
         }
-        Self { origin: lo, inv_cell: 1.0 / size, cell_size: size, dims }
+        Self { origin: lo, inv_cell: 1.0 / size, cell_size: size, reach, dims }
     }
 
-    /// Cell edge length (≥ the requested radius).
-    pub fn cell_size(&self) -> f32 {
-        self.cell_size
+    /// The radius a scan covers (≥ the requested one).
+    pub fn radius(&self) -> f32 {
+        self.cell_size * self.reach as f32
     }
 
     /// Cells along x, y, z.
@@ -105,16 +111,16 @@ impl CellSort {
         self.cell_start[0] = 0;
     }
 
-    /// Calls `f(j)` for every sorted particle j in the 27 cells around `p` (a superset of the
-    /// particles within one cell size; callers test the distance).
+    /// Calls `f(j)` for every sorted particle j in the cells around `p` (a superset of the
+    /// particles within the grid's radius; callers test the distance).
     #[inline]
     pub fn for_each_candidate(&self, grid: &UniformGrid, p: Vec3, mut f: impl FnMut(usize)) {
         let c = grid.coords(p);
-        let dims = grid.dims();
-        let x0 = (c.x - 1).max(0);
-        let x1 = (c.x + 1).min(dims.x - 1);
-        for z in (c.z - 1).max(0)..=(c.z + 1).min(dims.z - 1) {
-            for y in (c.y - 1).max(0)..=(c.y + 1).min(dims.y - 1) {
+        let (dims, r) = (grid.dims(), grid.reach);
+        let x0 = (c.x - r).max(0);
+        let x1 = (c.x + r).min(dims.x - 1);
+        for z in (c.z - r).max(0)..=(c.z + r).min(dims.z - 1) {
+            for y in (c.y - r).max(0)..=(c.y + r).min(dims.y - 1) {
                 let start = self.cell_start[grid.linear(IVec3::new(x0, y, z))] as usize;
                 let end = self.cell_start[grid.linear(IVec3::new(x1, y, z)) + 1] as usize;
                 for j in start..end {

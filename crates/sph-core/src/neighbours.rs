@@ -182,8 +182,8 @@ mod tests {
     use proptest::prelude::*;
 
     /// Sorts `positions` on a unit-cube grid and lists their neighbours within `radius`.
-    fn sorted_with_lists(positions: &[Vec3], radius: f32) -> (Vec<Vec3>, NeighbourList) {
-        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, radius);
+    fn sorted_with_lists(positions: &[Vec3], radius: f32, cells_per_radius: u32) -> (Vec<Vec3>, NeighbourList) {
+        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, radius, cells_per_radius);
         let mut cells = CellSort::default();
         cells.sort(&grid, positions);
         let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
@@ -207,9 +207,10 @@ mod tests {
         fn neighbour_sets_equal_brute_force(
             points in proptest::collection::vec((-0.2f32..1.2, -0.2f32..1.2, -0.2f32..1.2), 1..600),
             radius in 0.02f32..0.3,
+            cells_per_radius in 1u32..=3,
         ) {
             let positions: Vec<Vec3> = points.iter().map(|&(x, y, z)| Vec3::new(x, y, z)).collect();
-            let (sorted, list) = sorted_with_lists(&positions, radius);
+            let (sorted, list) = sorted_with_lists(&positions, radius, cells_per_radius);
             for i in 0..sorted.len() {
                 prop_assert_eq!(listed(&list, i), brute_force_neighbours(&sorted, i, radius), "particle {}", i);
             }
@@ -226,7 +227,7 @@ mod tests {
             })
             .collect();
         let radius = 0.05;
-        let (sorted, list) = sorted_with_lists(&positions, radius);
+        let (sorted, list) = sorted_with_lists(&positions, radius, 2);
         let mismatches = (0..sorted.len())
             .step_by(97)
             .filter(|&i| listed(&list, i) != brute_force_neighbours(&sorted, i, radius))
@@ -237,5 +238,29 @@ mod tests {
             sorted.len() / 97 + 1
         );
         assert_eq!(mismatches, 0);
+    }
+
+    #[test]
+    fn lists_filtered_from_a_wider_list_equal_brute_force() {
+        let mut state = 11u64;
+        let positions: Vec<Vec3> = (0..3000)
+            .map(|_| {
+                Vec3::new(crate::rng::unit(&mut state), crate::rng::unit(&mut state), crate::rng::unit(&mut state))
+            })
+            .collect();
+        let (h, big_r) = (0.06, 0.084);
+        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, big_r, 2);
+        let mut cells = CellSort::default();
+        cells.sort(&grid, &positions);
+        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
+        let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
+        wide.build_indices(&sorted, &sorted, &cells, &grid, big_r, true);
+        narrow.build_from_wider(&wide, &sorted, &sorted, h, &Spiky::new(h));
+        for i in 0..sorted.len() {
+            let mut w: Vec<usize> = wide.neighbours(i).iter().map(|&j| j as usize).collect();
+            w.sort_unstable();
+            assert_eq!(w, brute_force_neighbours(&sorted, i, big_r));
+            assert_eq!(listed(&narrow, i), brute_force_neighbours(&sorted, i, h));
+        }
     }
 }

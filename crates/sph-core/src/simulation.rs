@@ -240,7 +240,9 @@ impl Simulation {
         // Room for the deepest boundary layers (8 at most, (l + ½)Δx behind a surface) plus
         // the largest radius.
         let pad = Vec3::splat(reach + 9.0 * dx);
-        let grid = UniformGrid::new(lo - pad, hi + pad, reach);
+        // Half-size cells when the interaction radius sets the scan (see `grid`).
+        let cells_per_radius = if interaction.is_some() { 2 } else { 1 };
+        let grid = UniformGrid::new(lo - pad, hi + pad, reach, cells_per_radius);
 
         // Boundary particles, sorted once: they are static.
         let mut boundary = BoundaryParticles::default();

@@ -9,7 +9,10 @@
 //! ρ0_a·ψ_b; its force on the fluid is not applied back to the static solid.
 //!
 //! Algorithm 1 evaluates this force from the predicted positions inside the PCISPH loop, so
-//! [`PairwiseForce`] is a [`PredictedForce`]. Each shape is one file: [`cosine`] (Eq. 4, the
+//! [`PairwiseForce`] is a [`PredictedForce`]. It reads S from a [`ShapeTable`] in r²: the
+//! shapes cost a `cos` or a few powers per pair, which made the force the largest cost of a
+//! step; the table reads S to 2.5e-6 (Akinci: 2e-4 at r < 0.03R) and the same lookup serves
+//! both particles of a pair. Each shape is one file: [`cosine`] (Eq. 4, the
 //! default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel); [`calibration`]
 //! converts a surface tension in N/m into a coefficient.
 
@@ -92,10 +95,50 @@ impl InteractionShape {
     }
 }
 
+/// Intervals of the [`ShapeTable`] over r²/R² ∈ [0, 1].
+const TABLE_INTERVALS: usize = 2048;
+
+/// S sampled at equal steps of r² over [0, R²], read with linear interpolation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShapeTable {
+    radius2: f32,
+    steps_per_r2: f32,
+    values: Vec<f32>,
+}
+
+impl ShapeTable {
+    /// Samples `shape`.
+    pub fn new(shape: &InteractionShape) -> Self {
+        let radius = shape.radius();
+        let radius2 = radius * radius;
+        // One sample past the end (S(R) = 0) so that interpolation never reads out of bounds.
+        let values = (0..=TABLE_INTERVALS + 1)
+            .map(|k| {
+                let u = (k as f64 / TABLE_INTERVALS as f64).min(1.0);
+                shape.value((u.sqrt() * radius as f64) as f32)
+            })
+            .collect();
+        Self { radius2, steps_per_r2: TABLE_INTERVALS as f32 / radius2, values }
+    }
+
+    /// S at squared distance `r2` (0 beyond R²).
+    #[inline]
+    pub fn value(&self, r2: f32) -> f32 {
+        if r2 >= self.radius2 {
+            return 0.0;
+        }
+        let t = r2 * self.steps_per_r2;
+        let k = t as usize;
+        let f = t - k as f32;
+        self.values[k] + f * (self.values[k + 1] - self.values[k])
+    }
+}
+
 /// The pairwise force of every phase pair, ready for the solver loop.
 #[derive(Clone, Debug)]
 pub struct PairwiseForce {
     shape: InteractionShape,
+    table: ShapeTable,
     phases: usize,
     /// c_ab·m_a·m_b for fluid pairs and c_aσ·m_a·ρ0_a for fluid–solid pairs (times ψ_b per
     /// boundary particle); row a, column b. Symmetric in the fluid block, so f_j←i = −f_i←j to
@@ -130,49 +173,19 @@ impl PairwiseForce {
                 };
             }
         }
-        (fluid_pairs || solid_pairs).then_some(Self { shape, phases: n, factor, fluid_pairs, solid_pairs })
+        (fluid_pairs || solid_pairs).then(|| Self {
+            shape,
+            table: ShapeTable::new(&shape),
+            phases: n,
+            factor,
+            fluid_pairs,
+            solid_pairs,
+        })
     }
 
     /// The shape in use.
     pub fn shape(&self) -> &InteractionShape {
         &self.shape
-    }
-
-    fn accumulate<S: PairShape>(&self, shape: &S, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
-        let fluid = ctx.fluid;
-        let boundary = ctx.boundary;
-        let r2_max = shape.radius() * shape.radius();
-        let n = self.phases;
-        accel.par_iter_mut().enumerate().for_each(|(i, a)| {
-            let xi = x[i];
-            let row = fluid.phase[i] as usize * n;
-            let mut force = Vec3::ZERO;
-            if self.fluid_pairs {
-                for &j in ctx.fluid_interaction_neighbours.neighbours(i) {
-                    let j = j as usize;
-                    let factor = self.factor[row + fluid.phase[j] as usize];
-                    let d = x[j] - xi;
-                    let r2 = d.length_squared();
-                    if factor != 0.0 && r2 < r2_max && r2 > 0.0 {
-                        let r = r2.sqrt();
-                        force += d * (factor * shape.value(r) / r);
-                    }
-                }
-            }
-            if self.solid_pairs {
-                for &b in ctx.boundary_interaction_neighbours.neighbours(i) {
-                    let b = b as usize;
-                    let factor = self.factor[row + boundary.phase[b] as usize];
-                    let d = boundary.position[b] - xi;
-                    let r2 = d.length_squared();
-                    if factor != 0.0 && r2 < r2_max && r2 > 0.0 {
-                        let r = r2.sqrt();
-                        force += d * (factor * boundary.volume[b] * shape.value(r) / r);
-                    }
-                }
-            }
-            *a = force / ctx.phases.get(fluid.phase[i] as usize).mass;
-        });
     }
 }
 
@@ -186,10 +199,63 @@ impl PredictedForce for PairwiseForce {
     }
 
     fn acceleration(&self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
-        match self.shape {
-            InteractionShape::Cosine(s) => self.accumulate(&s, ctx, x, accel),
-            InteractionShape::Dpd(s) => self.accumulate(&s, ctx, x, accel),
-            InteractionShape::Akinci(s) => self.accumulate(&s, ctx, x, accel),
+        let fluid = ctx.fluid;
+        let boundary = ctx.boundary;
+        let table = &self.table;
+        let n = self.phases;
+        accel.par_iter_mut().enumerate().for_each(|(i, a)| {
+            let xi = x[i];
+            let row = fluid.phase[i] as usize * n;
+            let mut force = Vec3::ZERO;
+            if self.fluid_pairs {
+                for &j in ctx.fluid_interaction_neighbours.neighbours(i) {
+                    let j = j as usize;
+                    let factor = self.factor[row + fluid.phase[j] as usize];
+                    let d = x[j] - xi;
+                    let r2 = d.length_squared();
+                    if factor != 0.0 && r2 < table.radius2 && r2 > 0.0 {
+                        force += d * (factor * table.value(r2) / r2.sqrt());
+                    }
+                }
+            }
+            if self.solid_pairs {
+                for &b in ctx.boundary_interaction_neighbours.neighbours(i) {
+                    let b = b as usize;
+                    let factor = self.factor[row + boundary.phase[b] as usize];
+                    let d = boundary.position[b] - xi;
+                    let r2 = d.length_squared();
+                    if factor != 0.0 && r2 < table.radius2 && r2 > 0.0 {
+                        force += d * (factor * boundary.volume[b] * table.value(r2) / r2.sqrt());
+                    }
+                }
+            }
+            *a = force / ctx.phases.get(fluid.phase[i] as usize).mass;
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_reads_every_shape() {
+        let h = 0.02;
+        for shape in [
+            InteractionShape::Cosine(Cosine::new(1.4 * h)),
+            InteractionShape::Dpd(Dpd::new(1.4 * h, h, None)),
+            InteractionShape::Akinci(AkinciCohesion::new(1.4 * h)),
+        ] {
+            let table = ShapeTable::new(&shape);
+            let worst = (0..10_000)
+                .map(|k| {
+                    let r = k as f32 / 10_000.0 * shape.radius() * 1.01;
+                    (table.value(r * r) - shape.value(r)).abs()
+                })
+                .fold(0.0f32, f32::max);
+            println!("{shape:?}: largest table error {worst:.2e}");
+            // Akinci's r³ is not smooth in r²: 2e-4 in the first cells (r < 0.03R), 1e-6 elsewhere.
+            assert!(worst < 2e-4);
         }
     }
 }

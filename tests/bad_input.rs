@@ -146,3 +146,47 @@ fn json_scenes_use_the_same_schema() {
     println!("{err}");
     assert!(err.contains("fluid[0].phase") && err.contains(&format!("line {}", line_of(&bad, "milk"))), "{err}");
 }
+
+/// GOOD with a water–water entry and `entry` appended.
+fn with_interactions(entries: &str) -> String {
+    format!("{GOOD}\n[[interaction]]\nphases = [\"water\", \"water\"]\nc = -100.0\n{entries}")
+}
+
+#[test]
+fn bad_interaction_entries_are_named() {
+    let cases: &[(&str, &str)] = &[
+        ("[[interaction]]\nphases = [\"water\", \"milk\"]\nc = 1.0\n", "unknown phase \"milk\""),
+        ("[[interaction]]\nphases = [\"water\"]\nc = 1.0\n", "exactly two phases"),
+        ("[[interaction]]\nphases = [\"water\", \"wall\"]\nc = 1.0\ncontact_angle_deg = 30.0\n", "exactly one of"),
+        ("[[interaction]]\nphases = [\"water\", \"wall\"]\n", "exactly one of"),
+        ("[[interaction]]\nphases = [\"wall\", \"wall\"]\nc = 1.0\n", "both solids"),
+        ("[[interaction]]\nphases = [\"water\", \"wall\"]\ncontact_angle_deg = 200.0\n", "within [0, 180]"),
+        ("[[interaction]]\nphases = [\"water\", \"wall\"]\nsurface_tension = 0.07\n", "a fluid with itself"),
+        (
+            "[[interaction]]\nphases = [\"wall\", \"water\"]\nc = -5.0\n[[interaction]]\nphases = [\"water\", \"wall\"]\nc = -6.0\n",
+            "already given by interaction[1]",
+        ),
+    ];
+    for (entry, expected) in cases {
+        let text = with_interactions(entry);
+        let msg = load_error(&text);
+        assert!(msg.contains(expected), "expected `{expected}` in: {msg}");
+        assert!(msg.contains("interaction["), "{msg}");
+        assert!(msg.contains("line "), "{msg}");
+    }
+    // The water–water entry itself, twice.
+    let msg =
+        load_error(&with_interactions("[[interaction]]\nphases = [\"water\", \"water\"]\nsurface_tension = 0.1\n"));
+    assert!(msg.contains("already given by interaction[0]"), "{msg}");
+    // A contact angle without the fluid's own cohesion.
+    let text = format!("{GOOD}\n[[interaction]]\nphases = [\"water\", \"wall\"]\ncontact_angle_deg = 60.0\n");
+    let msg = load_error(&text);
+    assert!(msg.contains("relative to the fluid's own cohesion"), "{msg}");
+    // Interaction settings.
+    let msg = load_error(&GOOD.replace("substeps = 20", "substeps = 20\ninteraction_ratio = 0.5"));
+    assert!(msg.contains("simulation.interaction_ratio") && msg.contains("[1, 3]"), "{msg}");
+    let msg = load_error(&GOOD.replace("substeps = 20", "substeps = 20\ninteraction_model = \"lennard_jones\""));
+    assert!(msg.contains("lennard_jones") && msg.contains("cosine"), "{msg}");
+    let msg = load_error(&GOOD.replace("substeps = 20", "substeps = 20\ndpd = { a = 2.0 }"));
+    assert!(msg.contains("simulation.dpd.a") && msg.contains("both"), "{msg}");
+}

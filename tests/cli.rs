@@ -114,3 +114,23 @@ fn bad_flags_and_scenes_fail_cleanly() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn wetting_and_info_print_the_interaction_table() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/two_fluids.toml");
+    let o = sphrs(&["wetting", scene]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    println!("{text}");
+    // Alone on the plate, each fluid's angle is the one its contact_angle_deg asked for (vacuum
+    // relation, marked *); inside the other fluid both relations are printed.
+    assert!(text.contains("water on plate (nothing)") && text.contains("70.0° *"), "{text}");
+    assert!(text.contains("oil on plate (water)"), "{text}");
+    let o = sphrs(&["info", scene]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("cosine model, k = 1.4") && text.contains("80 prototype neighbours within R"), "{text}");
+    assert!(text.contains("γ of water") && text.contains("0.07280 N/m"), "{text}");
+    let o = sphrs(&["wetting", scene, "--set", "simulation.wetting_relation=paper"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("`paper` is the relation"), "{text}");
+}

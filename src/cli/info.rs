@@ -49,5 +49,20 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
     println!("CFL bound        {:.4e} s (v ≈ {:.3} m/s)", i.cfl_dt, i.speed_estimate);
     println!("speed bound      {:.3} m/s", i.max_speed);
     println!("wall guard       {}", if i.wall_guard { "on" } else { "off" });
+    match &i.interaction {
+        None => println!("interaction      none (no [[interaction]] coefficient involves a fluid)"),
+        Some(f) => {
+            println!(
+                "interaction      {} model, k = {}, R = {:.5} m, {} prototype neighbours within R",
+                f.model, f.ratio, f.radius, f.prototype_neighbours
+            );
+            for c in &f.coefficients {
+                println!("  c {:<22} {:>13.5e} ({})", format!("{}–{}", c.phases[0], c.phases[1]), c.c, c.source);
+            }
+        }
+    }
+    for p in i.phases.iter().filter(|p| p.surface_tension.is_some()) {
+        println!("  γ of {:<16} {:.5} N/m (what its c means, SPEC §6.3)", p.name, p.surface_tension.unwrap_or(0.0));
+    }
     Ok(())
 }

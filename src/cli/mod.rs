@@ -1,8 +1,9 @@
-//! Command-line interface: `sphrs run`, `sphrs info`, `sphrs bench`.
+//! Command-line interface: `sphrs run`, `sphrs info`, `sphrs wetting`, `sphrs bench`.
 
 mod bench;
 mod info;
 mod run;
+mod wetting;
 
 use clap::{Parser, Subcommand};
 use sph_core::Scene;
@@ -23,6 +24,8 @@ enum Command {
     Run(run::RunArgs),
     /// Print particle counts, scales and solver constants of a scene.
     Info(info::InfoArgs),
+    /// Print the contact angle each wetting relation predicts for every fluid–solid pair.
+    Wetting(wetting::WettingArgs),
     /// Time the stepping of a scene.
     Bench(bench::BenchArgs),
 }
@@ -58,6 +61,7 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Run(a) => run::run(a),
         Command::Info(a) => info::info(a),
+        Command::Wetting(a) => wetting::wetting(a),
         Command::Bench(a) => bench::bench(a),
     }
 }

@@ -5,7 +5,7 @@ use crate::boundary::{akinci_volumes, sample_solid};
 use crate::collide::Collider;
 use crate::error::{SceneError, SimulationError};
 use crate::fill::fill_fluid;
-use crate::forces::interaction::{InteractionShape, PairwiseForce, calibration};
+use crate::forces::interaction::{AkinciCurvature, InteractionShape, PairwiseForce, calibration};
 use crate::forces::viscosity::Viscosity;
 use crate::forces::{FluidContext, NonPressureForce, PredictedForce, xsph};
 use crate::grid::{CellSort, UniformGrid};
@@ -17,9 +17,9 @@ use crate::kernels::{
 use crate::neighbours::NeighbourList;
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
 use crate::phase::PhaseTable;
-use crate::phase::coefficients::CoefficientTable;
+use crate::phase::coefficients::{CoefficientSource, CoefficientTable};
 use crate::scene::validate::{TimeStepBounds, scene_bounds, time_step_bounds};
-use crate::scene::{KernelChoice, PhaseKind, Scene, TimeStepMode};
+use crate::scene::{InteractionModel, KernelChoice, PhaseKind, Scene, TimeStepMode};
 use crate::solver::pcisph::{Pcisph, PcisphSettings};
 use crate::solver::{PressureOutput, PressureSolver, SolveStats};
 use glam::Vec3;
@@ -106,6 +106,35 @@ pub struct PhaseInfo {
     pub rest_density: f32,
     /// Particle mass (kg); for solids, the mass a fluid particle of this ρ0 would have.
     pub mass: f32,
+    /// For a fluid with a self-coefficient: the surface tension (N/m) c_αα means, by the
+    /// calibration of SPEC §6.3 (continuum estimate × the measured discrete ratio).
+    pub surface_tension: Option<f64>,
+}
+
+/// One entry of the coefficient table for `sphrs info`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CoefficientInfo {
+    /// The two phases.
+    pub phases: [String; 2],
+    /// c_ab.
+    pub c: f32,
+    /// `c`, `surface_tension = …`, `contact_angle_deg = … (relation)` or `unset`.
+    pub source: String,
+}
+
+/// The interaction force of a scene for `sphrs info`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InteractionInfo {
+    /// Model name.
+    pub model: &'static str,
+    /// k = R/h.
+    pub ratio: f32,
+    /// R (m).
+    pub radius: f32,
+    /// Neighbours of the prototype lattice particle within R.
+    pub prototype_neighbours: usize,
+    /// Every pair involving a fluid, a ≤ b.
+    pub coefficients: Vec<CoefficientInfo>,
 }
 
 /// What a scene resolves to: counts, scales and solver constants.
@@ -156,6 +185,8 @@ pub struct SimulationInfo {
     /// Fluid particles dropped because they lay inside a solid or within 0.5Δx of a boundary
     /// particle.
     pub removed_overlapping: usize,
+    /// The pairwise interaction force, when any coefficient involving a fluid is non-zero.
+    pub interaction: Option<InteractionInfo>,
 }
 
 /// A simulation in progress.
@@ -232,7 +263,8 @@ impl Simulation {
         let shape = InteractionShape::for_settings(sim, h);
         let coefficients =
             CoefficientTable::new(&scene, &phases, &shape, calibration::discrete_ratio(sim.interaction_model));
-        let interaction = PairwiseForce::new(shape, &coefficients, &phases);
+        let solid_shape = InteractionShape::solid_for_settings(sim, h);
+        let interaction = PairwiseForce::new(shape, solid_shape, &coefficients, &phases);
         // One grid serves both lists: its cell is the larger radius.
         let reach = interaction.as_ref().map_or(h, |f| f.radius().max(h));
 
@@ -315,6 +347,12 @@ impl Simulation {
         };
         let bounds = time_step_bounds(&scene);
         let n = fluid.len();
+        let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
+        if scene.simulation.interaction_model == InteractionModel::Akinci2013
+            && let Some(curvature) = AkinciCurvature::new(&coefficients, &phases, shape.radius(), n)
+        {
+            forces.push(Box::new(curvature));
+        }
         Ok(Self {
             phases,
             dx,
@@ -333,7 +371,7 @@ impl Simulation {
             coefficients,
             interaction,
             solver,
-            forces: vec![Box::new(Viscosity)],
+            forces,
             colliders: if scene.simulation.wall_guard { colliders } else { Vec::new() },
             accel: Vec::with_capacity(n),
             permute_scratch,
@@ -480,12 +518,15 @@ impl Simulation {
                 .phases
                 .iter()
                 .zip(&counts)
-                .map(|(p, &c)| PhaseInfo {
+                .enumerate()
+                .map(|(k, (p, &c))| PhaseInfo {
                     name: p.name.clone(),
                     kind: p.kind,
                     particles: c,
                     rest_density: p.rest_density,
                     mass: p.mass,
+                    surface_tension: (p.kind == PhaseKind::Fluid && self.coefficients.get(k, k) != 0.0)
+                        .then(|| self.surface_tension_of(k)),
                 })
                 .collect(),
             particle_spacing: self.dx,
@@ -505,6 +546,46 @@ impl Simulation {
             wall_guard: sim.wall_guard,
             frames: self.frame_count(),
             removed_overlapping: self.removed_overlapping,
+            interaction: self.interaction.as_ref().map(|force| self.interaction_info(force)),
+        }
+    }
+
+    /// The γ (N/m) fluid phase `phase`'s self-coefficient means.
+    fn surface_tension_of(&self, phase: usize) -> f64 {
+        let shape = InteractionShape::for_settings(&self.scene.simulation, self.h);
+        let c = self.coefficients.get(phase, phase) as f64;
+        let rho0 = self.phases.get(phase).rest_density as f64;
+        calibration::continuum_surface_tension_of(&shape, c, rho0)
+            * calibration::discrete_ratio(self.scene.simulation.interaction_model)
+    }
+
+    fn interaction_info(&self, force: &PairwiseForce) -> InteractionInfo {
+        let sim = &self.scene.simulation;
+        let n = self.phases.len();
+        let coefficients = (0..n)
+            .flat_map(|a| (a..n).map(move |b| (a, b)))
+            .filter(|&(a, b)| {
+                self.phases.get(a).kind == PhaseKind::Fluid || self.phases.get(b).kind == PhaseKind::Fluid
+            })
+            .map(|(a, b)| CoefficientInfo {
+                phases: [self.phases.get(a).name.clone(), self.phases.get(b).name.clone()],
+                c: self.coefficients.get(a, b),
+                source: match self.coefficients.source(a, b) {
+                    CoefficientSource::Unset => "unset".into(),
+                    CoefficientSource::Given => "c".into(),
+                    CoefficientSource::SurfaceTension(g) => format!("surface_tension = {} N/m", g as f32),
+                    CoefficientSource::ContactAngle(t, r) => {
+                        format!("contact_angle_deg = {} ({} relation)", t as f32, r.name())
+                    }
+                },
+            })
+            .collect();
+        InteractionInfo {
+            model: sim.interaction_model.name(),
+            ratio: sim.interaction_ratio,
+            radius: force.radius(),
+            prototype_neighbours: lattice_neighbourhood(self.dx, force.radius()).len(),
+            coefficients,
         }
     }
 

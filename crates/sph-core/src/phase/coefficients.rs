@@ -8,7 +8,10 @@
 //! angle is relative to the fluid's own cohesion c_ββ.
 
 use super::PhaseTable;
-use super::wetting::{WettingRelation, solid_fluid_coefficient_for_angle};
+use super::wetting::{
+    ContactAngle, ThreePhase, WettingError, WettingRelation, contact_angle, contact_angle_three_phase,
+    solid_fluid_coefficient_for_angle, weighted_coefficient,
+};
 use crate::forces::interaction::InteractionShape;
 use crate::forces::interaction::calibration;
 use crate::scene::{PhaseKind, Scene};
@@ -99,4 +102,49 @@ impl CoefficientTable {
     pub fn is_empty(&self) -> bool {
         self.phases == 0
     }
+
+    /// The contact angle every relation predicts for every fluid β on every solid σ, alone
+    /// and surrounded by each other fluid α, from the weighted coefficients c̄ (a solid's
+    /// boundary particles carry the fluid's rest density, so c̄_σβ = ρ_β²·c_σβ).
+    pub fn contact_angles(&self, phases: &PhaseTable) -> Vec<ContactAnglePrediction> {
+        let kind = |p: usize| phases.get(p).kind;
+        let rho = |p: usize| phases.get(p).rest_density as f64;
+        let c = |a: usize, b: usize| self.get(a, b) as f64;
+        let fluids: Vec<usize> = (0..self.phases).filter(|&p| kind(p) == PhaseKind::Fluid).collect();
+        let solids: Vec<usize> = (0..self.phases).filter(|&p| kind(p) == PhaseKind::Solid).collect();
+        let mut out = Vec::new();
+        for &solid in &solids {
+            for &beta in &fluids {
+                let solid_beta = weighted_coefficient(c(solid, beta), rho(beta), rho(beta));
+                let beta_beta = weighted_coefficient(c(beta, beta), rho(beta), rho(beta));
+                let angles = WettingRelation::ALL.map(|r| contact_angle(r, solid_beta, beta_beta));
+                out.push(ContactAnglePrediction { fluid: beta, solid, surrounding: None, angles });
+                for &alpha in fluids.iter().filter(|&&a| a != beta) {
+                    let three = ThreePhase {
+                        alpha_alpha: weighted_coefficient(c(alpha, alpha), rho(alpha), rho(alpha)),
+                        beta_beta,
+                        alpha_beta: weighted_coefficient(c(alpha, beta), rho(alpha), rho(beta)),
+                        solid_alpha: weighted_coefficient(c(solid, alpha), rho(alpha), rho(alpha)),
+                        solid_beta,
+                    };
+                    let angles = WettingRelation::ALL.map(|r| contact_angle_three_phase(r, &three));
+                    out.push(ContactAnglePrediction { fluid: beta, solid, surrounding: Some(alpha), angles });
+                }
+            }
+        }
+        out
+    }
+}
+
+/// A predicted contact angle of fluid `fluid` on `solid`, alone or inside `surrounding`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactAnglePrediction {
+    /// The fluid β whose angle this is (measured through β).
+    pub fluid: usize,
+    /// The solid σ.
+    pub solid: usize,
+    /// The fluid α around the drop, or None for vacuum/ghost air.
+    pub surrounding: Option<usize>,
+    /// The prediction of each relation, in the order of [`WettingRelation::ALL`].
+    pub angles: [Result<ContactAngle, WettingError>; 2],
 }

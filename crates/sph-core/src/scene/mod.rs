@@ -175,7 +175,7 @@ pub struct DpdSettings {
     /// et al. used 1.0).
     #[serde(default)]
     pub k1: Option<f32>,
-    /// Support of the B term over h (default 1.0; Liu et al. used 0.8).
+    /// Support of the B term over h (default 1.0 when k > 1; Liu et al.'s 0.8 when k = 1).
     #[serde(default)]
     pub k2: Option<f32>,
     /// Weight of the A term (default: with B, chosen so that S(0) = 1 and S(R/3) = 0).

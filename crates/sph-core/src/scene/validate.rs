@@ -198,8 +198,17 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
             bad(at_dpd(name), format!("must be a support over h within [0.5, 3], got {v}"));
         }
     }
-    if sim.dpd.k1.unwrap_or(sim.interaction_ratio).max(sim.dpd.k2.unwrap_or(1.0)) < 1.0 {
+    let k1 = sim.dpd.k1.unwrap_or(sim.interaction_ratio);
+    let k2 = sim.dpd.k2.unwrap_or(crate::forces::interaction::default_dpd_k2(sim.interaction_ratio));
+    if k1.max(k2) < 1.0 {
         bad(at_dpd("k1"), "the larger of k1 and k2 must be at least 1: the interaction reaches at least h".into());
+    } else if sim.interaction_model == super::InteractionModel::Dpd && sim.dpd.a.is_none() && (k1 - k2).abs() < 0.05 {
+        bad(
+            at_dpd("k2"),
+            format!(
+                "k1 = {k1} and k2 = {k2} are too close for the default weights (S(0) = 1, S(R/3) = 0); set them apart or give a and b"
+            ),
+        );
     }
     match (sim.dpd.a, sim.dpd.b) {
         (Some(a), Some(b)) if !(a.is_finite() && b.is_finite() && (a + b - 1.0).abs() < 1e-3) => bad(

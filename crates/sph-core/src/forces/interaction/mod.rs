@@ -13,15 +13,18 @@
 //! shapes cost a `cos` or a few powers per pair, which made the force the largest cost of a
 //! step; the table reads S to 2.5e-6 (Akinci: 2e-4 at r < 0.03R) and the same lookup serves
 //! both particles of a pair. Each shape is one file: [`cosine`] (Eq. 4, the
-//! default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel); [`calibration`]
-//! converts a surface tension in N/m into a coefficient.
+//! default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel); [`akinci2013`]
+//! completes the last into the full Akinci 2013 baseline (adhesion kernel, curvature term);
+//! [`calibration`] converts a surface tension in N/m into a coefficient.
 
 pub mod akinci;
+pub mod akinci2013;
 pub mod calibration;
 pub mod cosine;
 pub mod dpd;
 
 pub use akinci::AkinciCohesion;
+pub use akinci2013::{AkinciAdhesion, AkinciCurvature};
 pub use cosine::Cosine;
 pub use dpd::Dpd;
 
@@ -49,6 +52,8 @@ pub enum InteractionShape {
     Dpd(Dpd),
     /// [`AkinciCohesion`] (also the cohesion of the `akinci2013` baseline).
     Akinci(AkinciCohesion),
+    /// [`AkinciAdhesion`]: the fluid–solid shape of the `akinci2013` baseline.
+    AkinciAdhesion(AkinciAdhesion),
 }
 
 impl InteractionShape {
@@ -60,7 +65,7 @@ impl InteractionShape {
             InteractionModel::Dpd => {
                 let d = &settings.dpd;
                 let k1 = d.k1.unwrap_or(settings.interaction_ratio);
-                let k2 = d.k2.unwrap_or(1.0);
+                let k2 = d.k2.unwrap_or(default_dpd_k2(settings.interaction_ratio));
                 Self::Dpd(Dpd::new(k1 * h, k2 * h, d.a.zip(d.b)))
             }
             InteractionModel::Akinci | InteractionModel::Akinci2013 => Self::Akinci(AkinciCohesion::new(radius)),
@@ -73,6 +78,7 @@ impl InteractionShape {
             Self::Cosine(s) => s.radius(),
             Self::Dpd(s) => s.radius(),
             Self::Akinci(s) => s.radius(),
+            Self::AkinciAdhesion(s) => s.radius(),
         }
     }
 
@@ -82,6 +88,16 @@ impl InteractionShape {
             Self::Cosine(s) => s.value(r),
             Self::Dpd(s) => s.value(r),
             Self::Akinci(s) => s.value(r),
+            Self::AkinciAdhesion(s) => s.value(r),
+        }
+    }
+
+    /// The fluid–solid shape of `settings`: Akinci's adhesion kernel for `akinci2013`, the
+    /// fluid shape otherwise.
+    pub fn solid_for_settings(settings: &SimulationSettings, h: f32) -> Self {
+        match settings.interaction_model {
+            InteractionModel::Akinci2013 => Self::AkinciAdhesion(AkinciAdhesion::new(settings.interaction_ratio * h)),
+            _ => Self::for_settings(settings, h),
         }
     }
 
@@ -91,8 +107,15 @@ impl InteractionShape {
             Self::Cosine(s) => calibration::fourth_moment(s),
             Self::Dpd(s) => calibration::fourth_moment(s),
             Self::Akinci(s) => calibration::fourth_moment(s),
+            Self::AkinciAdhesion(s) => calibration::fourth_moment(s),
         }
     }
+}
+
+/// The B term's support over h when the scene gives none: 1.0 for the refined model (k > 1),
+/// Liu et al.'s 0.8 for the original (k = 1), so that the two terms never share a support.
+pub fn default_dpd_k2(interaction_ratio: f32) -> f32 {
+    if interaction_ratio > 1.0 { 1.0 } else { 0.8 }
 }
 
 /// Intervals of the [`ShapeTable`] over r²/R² ∈ [0, 1].
@@ -139,6 +162,8 @@ impl ShapeTable {
 pub struct PairwiseForce {
     shape: InteractionShape,
     table: ShapeTable,
+    /// The fluid–solid shape: the same as `table` except for the `akinci2013` adhesion kernel.
+    solid_table: ShapeTable,
     phases: usize,
     /// c_ab·m_a·m_b for fluid pairs and c_aσ·m_a·ρ0_a for fluid–solid pairs (times ψ_b per
     /// boundary particle); row a, column b. Symmetric in the fluid block, so f_j←i = −f_i←j to
@@ -149,8 +174,14 @@ pub struct PairwiseForce {
 }
 
 impl PairwiseForce {
-    /// The force of `table` with `shape`; None when every coefficient involving a fluid is 0.
-    pub fn new(shape: InteractionShape, table: &CoefficientTable, phases: &PhaseTable) -> Option<Self> {
+    /// The force of `table` with `shape` (and `solid_shape` for fluid–solid pairs); None when
+    /// every coefficient involving a fluid is 0.
+    pub fn new(
+        shape: InteractionShape,
+        solid_shape: InteractionShape,
+        table: &CoefficientTable,
+        phases: &PhaseTable,
+    ) -> Option<Self> {
         let n = phases.len();
         let mut factor = vec![0.0f32; n * n];
         let (mut fluid_pairs, mut solid_pairs) = (false, false);
@@ -176,6 +207,7 @@ impl PairwiseForce {
         (fluid_pairs || solid_pairs).then(|| Self {
             shape,
             table: ShapeTable::new(&shape),
+            solid_table: ShapeTable::new(&solid_shape),
             phases: n,
             factor,
             fluid_pairs,
@@ -201,7 +233,7 @@ impl PredictedForce for PairwiseForce {
     fn acceleration(&self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
         let fluid = ctx.fluid;
         let boundary = ctx.boundary;
-        let table = &self.table;
+        let (table, solid_table) = (&self.table, &self.solid_table);
         let n = self.phases;
         accel.par_iter_mut().enumerate().for_each(|(i, a)| {
             let xi = x[i];
@@ -224,8 +256,8 @@ impl PredictedForce for PairwiseForce {
                     let factor = self.factor[row + boundary.phase[b] as usize];
                     let d = boundary.position[b] - xi;
                     let r2 = d.length_squared();
-                    if factor != 0.0 && r2 < table.radius2 && r2 > 0.0 {
-                        force += d * (factor * boundary.volume[b] * table.value(r2) / r2.sqrt());
+                    if factor != 0.0 && r2 < solid_table.radius2 && r2 > 0.0 {
+                        force += d * (factor * boundary.volume[b] * solid_table.value(r2) / r2.sqrt());
                     }
                 }
             }

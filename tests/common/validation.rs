@@ -1,0 +1,551 @@
+//! The interaction-force validations of SPEC §10 (issue 3): each driver runs its scenes,
+//! prints a Markdown table for docs/validation.md and returns its figures. Shared by
+//! examples/validate.rs (the full tables) and tests/surface_tension.rs (the `quick` versions
+//! CI checks). Every surface-tension run is zero gravity; every table reports ejected
+//! particles (outside the main body at link 2Δx) and the kinetic-energy history.
+#![allow(dead_code)]
+
+use sph_core::Simulation;
+use sph_core::analysis;
+use sph_core::glam::Vec3;
+use sph_core::scene::{SceneSource, load::SourceFormat};
+
+/// One run of a single fluid "water" (ρ0 = 1000 kg/m³) with the given blocks.
+#[derive(Clone)]
+struct Setup<'a> {
+    dx: f32,
+    dt: f32,
+    /// `fixed`, or `adaptive` with `dt` the largest step (for runs with gravity).
+    time_step: &'a str,
+    duration: f32,
+    gravity: f32,
+    viscosity: f32,
+    k: f32,
+    model: &'a str,
+    /// `c = …` or `surface_tension = …` for water–water.
+    cohesion: String,
+    /// Extra TOML: fluids, solids, more interactions.
+    body: String,
+}
+
+/// The kernel pair of every validation run unless the example's command line says
+/// otherwise: with Poly6/Spiky a relaxed drop keeps about 1e-2 of its peak kinetic energy
+/// (SPEC §10's defect (b)), with the cubic spline it decays below 1e-3 (docs/validation.md).
+const KERNEL: &str = "cubic";
+
+/// Extra `[simulation]` lines for every run, from the command line of the example
+/// (`--kernel poly6_spiky` → `kernel = "poly6_spiky"`, `--xsph 0.2` → `xsph = 0.2`).
+fn simulation_extra() -> String {
+    let args: Vec<String> = std::env::args().collect();
+    let mut extra = String::new();
+    if !args.iter().any(|a| a == "--kernel") {
+        extra += &format!("kernel = \"{KERNEL}\"\n");
+    }
+    for pair in args.windows(2) {
+        match pair[0].as_str() {
+            "--kernel" => extra += &format!("kernel = \"{}\"\n", pair[1]),
+            "--xsph" => extra += &format!("xsph = {}\n", pair[1]),
+            _ => {}
+        }
+    }
+    extra
+}
+
+impl Setup<'_> {
+    fn simulation(&self) -> Simulation {
+        let fps = 25.0f32;
+        let substeps = (1.0 / (fps * self.dt)).round().max(1.0) as u32;
+        let text = format!(
+            r#"format = "sphrs-scene/1"
+name = "validate"
+[simulation]
+particle_spacing = {dx}
+gravity = [0.0, {g}, 0.0]
+fps = {fps}
+substeps = {substeps}
+time_step = "{time_step}"
+duration = {duration}
+interaction_ratio = {k}
+interaction_model = "{model}"
+{extra}[[phase]]
+name = "water"
+kind = "fluid"
+viscosity = {nu}
+[[interaction]]
+phases = ["water", "water"]
+{cohesion}
+{body}"#,
+            dx = self.dx,
+            g = self.gravity,
+            time_step = self.time_step,
+            duration = self.duration,
+            k = self.k,
+            model = self.model,
+            nu = self.viscosity,
+            cohesion = self.cohesion,
+            body = self.body,
+            extra = simulation_extra(),
+        );
+        let (scene, _) = SceneSource::from_text("validate.toml", SourceFormat::Toml, &text)
+            .load(&[])
+            .unwrap_or_else(|e| panic!("validation scene: {e}"));
+        Simulation::new(scene).unwrap_or_else(|e| panic!("validation scene: {e}"))
+    }
+}
+
+fn kinetic_energy(sim: &Simulation) -> f64 {
+    let f = sim.fluid();
+    (0..f.len())
+        .map(|k| 0.5 * sim.phases().get(f.phase[k] as usize).mass as f64 * f.velocity[k].length_squared() as f64)
+        .sum()
+}
+
+/// Kinetic energy sampled once per frame, with the figures every table reports.
+#[derive(Default)]
+struct History {
+    time: Vec<f64>,
+    kinetic: Vec<f64>,
+}
+
+impl History {
+    fn record(&mut self, sim: &Simulation) {
+        self.time.push(sim.time());
+        self.kinetic.push(kinetic_energy(sim));
+    }
+
+    /// "peak → end" as E_end / E_peak, and E at quarter times relative to the peak.
+    fn summary(&self) -> String {
+        let peak = self.kinetic.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+        let n = self.kinetic.len();
+        let at = |f: f64| self.kinetic[((n - 1) as f64 * f) as usize] / peak;
+        format!("{:.1e} / {:.1e} / {:.1e} / {:.1e}", at(0.25), at(0.5), at(0.75), at(1.0))
+    }
+}
+
+/// Runs every frame of `sim`, recording the history and calling `each` after each frame.
+fn run(sim: &mut Simulation, mut each: impl FnMut(&Simulation)) -> Result<History, String> {
+    let mut history = History::default();
+    history.record(sim);
+    for _ in 0..sim.frame_count() {
+        sim.advance_frame().map_err(|e| e.to_string())?;
+        history.record(sim);
+        each(sim);
+    }
+    Ok(history)
+}
+
+fn positions(sim: &Simulation) -> Vec<Vec3> {
+    sim.fluid().position.clone()
+}
+
+/// Fluid positions in stable-id order (what `set_positions` takes).
+fn snapshot_positions(sim: &Simulation) -> Vec<Vec3> {
+    sim.snapshot(false).position.iter().map(|p| Vec3::from(*p)).collect()
+}
+
+fn lattice_sphere(radius: f32, jitter: f32) -> String {
+    format!(
+        "[[fluid]]\nphase = \"water\"\njitter = {jitter}\nshape = {{ type = \"sphere\", centre = [0.0, 0.0, 0.0], radius = {radius} }}\n"
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/// One row of the cube → sphere table.
+pub struct CubeRow {
+    pub model: &'static str,
+    pub k: f32,
+    pub ratio: f64,
+    pub bound: f64,
+    pub clustered: f64,
+    pub outside: usize,
+}
+
+/// Cube → sphere (Fig. 2): 20³ particles, the same c and Δt for every k and model.
+pub fn cube_to_sphere(quick: bool) -> Vec<CubeRow> {
+    let mut rows = Vec::new();
+    let dx = 0.01f32;
+    let n = if quick { 12 } else { 20 };
+    let half = 0.5 * n as f32 * dx;
+    let r_eq = dx as f64 * (3.0 * (n * n * n) as f64 / (4.0 * std::f64::consts::PI)).cbrt();
+    let bound = 1.0 + 2.0 * dx as f64 / r_eq;
+    let duration = if quick { 3.0 } else { 6.0 };
+    println!("\n### Cube → sphere ({n}³ particles, Δx = {dx} m, c = −1400, Δt = 2 ms, ν = 1e-3 m²/s, {duration} s)\n");
+    println!(
+        "R_eq = {:.2}Δx; pass: r_max/r_min ≤ 1 + 2Δx/R_eq = {bound:.4} and < 1 % clustered (d_nn < 0.6Δx).\n",
+        r_eq / dx as f64
+    );
+    println!(
+        "| model | k | r_max/r_min | clustered | outside main body | dropped on a plate (g = 1 m/s², 1.5 s): isolated (> 2Δx from any) | E_kin/E_peak at ¼ ½ ¾ 1 | verdict |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    // Every k for the default model, the original (1.0) and refined (1.4) radius for the others.
+    let runs: Vec<(&'static str, f32)> = if quick {
+        vec![("cosine", 1.0), ("cosine", 1.4)]
+    } else {
+        let mut runs: Vec<(&'static str, f32)> = [1.0, 1.2, 1.4, 1.6, 2.0].iter().map(|&k| ("cosine", k)).collect();
+        runs.extend([("dpd", 1.0), ("dpd", 1.4), ("akinci", 1.0), ("akinci", 1.4)]);
+        runs
+    };
+    {
+        for (model, k) in runs {
+            let setup = Setup {
+                dx,
+                dt: 0.002,
+                time_step: "fixed",
+                duration,
+                gravity: 0.0,
+                viscosity: 1e-3,
+                k,
+                model,
+                cohesion: "c = -1400.0".into(),
+                body: format!(
+                    "[[fluid]]\nphase = \"water\"\nshape = {{ type = \"box\", min = [{m}, {m}, {m}], max = [{half}, {half}, {half}] }}\n",
+                    m = -half
+                ),
+            };
+            let mut sim = setup.simulation();
+            let row = match run(&mut sim, |_| {}) {
+                Err(e) => format!("| {model} | {k} | – | – | – | – | – | stopped: {e} |"),
+                Ok(history) => {
+                    let p = positions(&sim);
+                    let extent = analysis::extent(&p, 300);
+                    let clustered = analysis::clustered_fraction(&p, 0.6 * dx as f64);
+                    let outside = analysis::outside_main_body(&p, 2.0 * dx as f64);
+                    let isolated = drop_on_plane(&setup, &snapshot_positions(&sim), n);
+                    let pass = extent.ratio <= bound && clustered < 0.01;
+                    rows.push(CubeRow { model, k, ratio: extent.ratio, bound, clustered, outside });
+                    format!(
+                        "| {model} | {k} | {:.4} | {:.2} % | {outside} | {isolated} | {} | {} |",
+                        extent.ratio,
+                        clustered * 100.0,
+                        history.summary(),
+                        if pass { "pass" } else { "fail" }
+                    )
+                }
+            };
+            println!("{row}");
+        }
+    }
+    rows
+}
+
+/// Drops a relaxed N³-particle shape onto a plate under gravity and counts, after 1.5 s, the
+/// particles farther than 2Δx from any other: the "cobwebs" of Fig. 2's bottom row.
+fn drop_on_plane(setup: &Setup, shape: &[Vec3], n: usize) -> String {
+    let dx = setup.dx;
+    let lowest = shape.iter().map(|p| p.y).fold(f32::MAX, f32::min);
+    // An N³ lattice block far from the plate gives the run its particles; they are then moved
+    // onto the relaxed shape.
+    let body = format!(
+        "[[fluid]]\nphase = \"water\"\nshape = {{ type = \"box\", min = [1.0, 0.0, 0.0], max = [{a}, {b}, {b}] }}\n\
+         [[phase]]\nname = \"plate\"\nkind = \"solid\"\n\
+         [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, {y}, 0.0], normal = [0.0, 1.0, 0.0], size = [0.5, 0.5] }}\nlayers = 3\n",
+        a = 1.0 + n as f32 * dx,
+        b = n as f32 * dx,
+        y = lowest - dx
+    );
+    // g = 1 m/s²: a Bond number ρgR²/γ of about 5 at k = 1.4, so the drop sags but stays
+    // compact unless the model leaves filaments (at 9.81 m/s² it spreads into a sheet one
+    // particle thick whatever the model).
+    let drop = Setup { duration: 1.5, gravity: -1.0, time_step: "adaptive", body, ..setup.clone() };
+    let mut sim = drop.simulation();
+    if sim.fluid().len() != shape.len() {
+        return format!("– ({} particles, not {})", sim.fluid().len(), shape.len());
+    }
+    sim.set_positions(shape).expect("same count");
+    sim.set_velocities(&vec![Vec3::ZERO; shape.len()]).expect("same count");
+    match run(&mut sim, |_| {}) {
+        Err(e) => format!("stopped: {e}"),
+        Ok(_) => analysis::isolated_count(&positions(&sim), 2.0 * dx as f64).to_string(),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/// The figures of one relaxed droplet.
+struct Droplet {
+    particles: usize,
+    /// (3V/4π)^⅓ with V = N/n0.
+    radius: f64,
+    /// Time-averaged mean pressure of particles deeper than 2kh (Pa).
+    interior_pressure: f64,
+    /// Particles in that average.
+    interior: usize,
+    outside: usize,
+    history: History,
+}
+
+/// Relaxes a lattice sphere of `cells`·Δx radius and averages its interior pressure over
+/// the second half of the run.
+fn relaxed_droplet(setup: &Setup, cells: f32) -> Result<Droplet, String> {
+    let dx = setup.dx;
+    // Jittered by 0.2Δx: a carved lattice keeps its cubic packing, whose number density and so
+    // PCISPH pressure differ from a liquid's by as much as the Laplace jump.
+    let setup = Setup { body: lattice_sphere(cells * dx, 0.2), ..setup.clone() };
+    let mut sim = setup.simulation();
+    let frames = sim.frame_count();
+    let n0 = sim.info().rest_number_density as f64;
+    let particles = sim.fluid().len();
+    let radius = (3.0 * particles as f64 / (4.0 * std::f64::consts::PI * n0)).cbrt();
+    let depth = 2.0 * setup.k as f64 * sim.support_radius() as f64;
+    let (mut sum, mut samples, mut interior) = (0.0f64, 0usize, 0usize);
+    let history = run(&mut sim, |sim| {
+        if sim.frame() * 2 > frames {
+            let f = sim.fluid();
+            let c = analysis::centroid(&f.position);
+            let inside: Vec<f64> = (0..f.len())
+                .filter(|&k| radius - (f.position[k].as_dvec3() - c).length() > depth)
+                .map(|k| f.pressure[k] as f64)
+                .collect();
+            if !inside.is_empty() {
+                sum += inside.iter().sum::<f64>() / inside.len() as f64;
+                samples += 1;
+                interior = inside.len();
+            }
+        }
+    })?;
+    if samples == 0 {
+        return Err(format!("no particle is deeper than 2kh = {depth:.4} m in a drop of radius {radius:.4} m"));
+    }
+    let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
+    Ok(Droplet { particles, radius, interior_pressure: sum / samples as f64, interior, outside, history })
+}
+
+/// Young–Laplace: interior pressure of relaxed droplets against 1/R; the slope is 2γ.
+/// Returns the measured γ over the γ asked for, per resolution.
+pub fn young_laplace(quick: bool) -> Vec<f64> {
+    let gamma = 1.0f64;
+    let resolutions: &[f32] = if quick { &[0.01] } else { &[0.01, 0.005] };
+    let radii: &[f32] = if quick { &[8.0, 10.0, 12.0, 16.0] } else { &[8.0, 10.0, 12.0, 16.0, 24.0] };
+    println!("\n### Young–Laplace (cosine, k = 1.4, `surface_tension = {gamma}` N/m, ν = 4e-3·√(Δx/0.01 m) m²/s)\n");
+    println!(
+        "Interior = particles deeper than 2kh below the surface radius R = (3N/(4πn0))^⅓, pressure averaged over the second half of the run.\n"
+    );
+    let mut ratios = Vec::new();
+    for &dx in resolutions {
+        // Δt and the run scale with the capillary time √(ρΔx³/γ) so both resolutions are
+        // resolved alike.
+        let scale = (dx / 0.01).powf(1.5);
+        let setup = Setup {
+            dx,
+            dt: 0.002 * scale,
+            time_step: "fixed",
+            duration: if quick { 3.0 } else { 4.0 } * scale,
+            gravity: 0.0,
+            viscosity: 4e-3 * (dx / 0.01).sqrt(),
+            k: 1.4,
+            model: "cosine",
+            cohesion: format!("surface_tension = {gamma}"),
+            body: String::new(),
+        };
+        println!("Δx = {dx} m, Δt = {:.2e} s, {:.2} s:\n", setup.dt, setup.duration);
+        println!(
+            "| R/Δx | particles | R (m) | interior particles | p_in (Pa) | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
+        );
+        println!("|---|---|---|---|---|---|---|");
+        let (mut inv_r, mut p) = (Vec::new(), Vec::new());
+        for &cells in radii {
+            match relaxed_droplet(&setup, cells) {
+                Ok(d) => {
+                    println!(
+                        "| {cells} | {} | {:.4} | {} | {:.2} | {} | {} |",
+                        d.particles,
+                        d.radius,
+                        d.interior,
+                        d.interior_pressure,
+                        d.outside,
+                        d.history.summary()
+                    );
+                    inv_r.push(1.0 / d.radius);
+                    p.push(d.interior_pressure);
+                }
+                Err(e) => println!("| {cells} | – | – | – | – | – | stopped: {e} |"),
+            }
+        }
+        let fit = analysis::linear_fit(&inv_r, &p);
+        let measured = fit.slope / 2.0;
+        let kh = 1.4 * 2.0 * dx as f64;
+        println!(
+            "\nslope {:.4} Pa·m = 2γ → γ = {measured:.4} N/m = {:.3} × the γ asked for (R² = {:.4}); intercept {:.1} Pa = {:.2} γ/(kh)\n",
+            fit.slope,
+            measured / gamma,
+            fit.r2,
+            fit.intercept,
+            fit.intercept / (gamma / kh)
+        );
+        ratios.push(measured / gamma);
+    }
+    ratios
+}
+
+/// l = 2 oscillation of a droplet started with the velocity field ∇[(2z² − x² − y²)/2].
+/// Returns the measured ω over √(8γ/ρR³).
+pub fn oscillation(quick: bool) -> Option<f64> {
+    let gamma = 1.0f64;
+    let dx = 0.01f32;
+    let cells = if quick { 10.0 } else { 12.0 };
+    let setup = Setup {
+        dx,
+        dt: 0.002,
+        time_step: "fixed",
+        duration: if quick { 5.0 } else { 8.0 },
+        gravity: 0.0,
+        viscosity: 1e-3,
+        k: 1.4,
+        model: "cosine",
+        cohesion: format!("surface_tension = {gamma}"),
+        body: lattice_sphere(cells * dx, 0.0),
+    };
+    let mut sim = setup.simulation();
+    let n = sim.fluid().len();
+    let n0 = sim.info().rest_number_density as f64;
+    let radius = (3.0 * n as f64 / (4.0 * std::f64::consts::PI * n0)).cbrt();
+    let omega_theory = (8.0 * gamma / (1000.0 * radius.powi(3))).sqrt();
+    // Velocity amplitude for a deformation of about 5 %.
+    let a = (0.05 * omega_theory) as f32;
+    let start = snapshot_positions(&sim);
+    let velocities: Vec<Vec3> = start.iter().map(|p| a * Vec3::new(-p.x, -p.y, 2.0 * p.z)).collect();
+    sim.set_velocities(&velocities).expect("one per particle");
+    let (mut t, mut d) = (Vec::new(), Vec::new());
+    let result = run(&mut sim, |sim| {
+        t.push(sim.time());
+        d.push(analysis::axis_deformation(&sim.fluid().position, 2));
+    });
+    println!(
+        "\n### Oscillating droplet (cosine, k = 1.4, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = 1e-3)\n",
+        radius / dx as f64
+    );
+    match (result, analysis::fit_damped_oscillation(&t, &d)) {
+        (Err(e), _) => {
+            println!("stopped: {e}");
+            None
+        }
+        (Ok(_), None) => {
+            println!("no oscillation could be fitted to the deformation history");
+            None
+        }
+        (Ok(history), Some(fit)) => {
+            let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
+            println!(
+                "| ω measured (rad/s) | ω = √(8γ/ρR³) (rad/s) | ratio | decay β (1/s) | 5ν/R² (1/s) | fit explains | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
+            );
+            println!("|---|---|---|---|---|---|---|---|");
+            println!(
+                "| {:.4} | {omega_theory:.4} | {:.3} | {:.3} | {:.3} | {:.1} % | {outside} | {} |",
+                fit.omega,
+                fit.omega / omega_theory,
+                fit.decay,
+                5.0 * 1e-3 / (radius * radius),
+                fit.explained * 100.0,
+                history.summary()
+            );
+            Some(fit.omega / omega_theory)
+        }
+    }
+}
+
+/// Contact angle of a drop on a plate against c_σβ/c_ββ, started flatter (advancing) and
+/// taller (receding) than the vacuum prediction, as spherical caps of one volume (a
+/// hemisphere of radius 15Δx) on a 3-layer plate (3Δx ≥ kh).
+/// One ratio of the contact-angle sweep: (c_σβ/c_ββ, vacuum θ, paper θ, measured θ,
+/// hysteresis), degrees.
+pub type ContactRow = (f32, f64, f64, f64, f64);
+
+pub fn contact_angles(quick: bool) -> Vec<ContactRow> {
+    use sph_core::phase::wetting::{WettingRelation, contact_angle};
+    let dx = 0.01f32;
+    let c_fluid = -1400.0f32;
+    let radius = 15.0 * dx;
+    let volume = 2.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
+    let ratios: &[f32] = if quick { &[0.5] } else { &[0.0, 0.25, 0.5, 0.75, 1.0, 1.2] };
+    let duration = if quick { 2.0 } else { 4.0 };
+    println!(
+        "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {}Δx hemisphere, 3-layer plate, {duration} s)\n",
+        radius / dx
+    );
+    println!(
+        "Angle through the fluid, mean over the last second; cap = 2·atan(height/base radius), sphere = fit to the outer layer above kh.\n"
+    );
+    println!(
+        "| c_σβ/c_ββ | vacuum θ | paper θ | start | start θ | cap θ | sphere θ | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let mut rows = Vec::new();
+    for &ratio in ratios {
+        let predicted = |r: WettingRelation| contact_angle(r, ratio as f64, 1.0).map(|a| a.degrees).unwrap_or(f64::NAN);
+        let (vacuum, paper) = (predicted(WettingRelation::Vacuum), predicted(WettingRelation::Paper));
+        let mut means = Vec::new();
+        for (label, start) in [("advancing", (vacuum - 25.0).max(20.0)), ("receding", (vacuum + 25.0).min(160.0))] {
+            // A sphere of radius R_s with its centre R_s·cos θ below the plate is a cap of
+            // angle θ; R_s keeps the volume.
+            let theta = (start as f32).to_radians();
+            let cos = theta.cos();
+            let cap = std::f32::consts::PI / 3.0 * (2.0 + cos) * (1.0 - cos).powi(2);
+            let sphere_radius = (volume / cap).cbrt();
+            let body = format!(
+                "[[phase]]\nname = \"plate\"\nkind = \"solid\"\n\
+                 [[interaction]]\nphases = [\"water\", \"plate\"]\nc = {c}\n\
+                 [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [0.7, 0.7] }}\nlayers = 3\n\
+                 [[fluid]]\nphase = \"water\"\nshape = {{ type = \"sphere\", centre = [0.0, {y}, 0.0], radius = {sphere_radius} }}\n",
+                c = ratio * c_fluid,
+                y = -sphere_radius * cos,
+            );
+            let setup = Setup {
+                dx,
+                dt: 0.002,
+                time_step: "fixed",
+                duration,
+                gravity: 0.0,
+                viscosity: 2e-3,
+                k: 1.4,
+                model: "cosine",
+                cohesion: format!("c = {c_fluid}"),
+                body,
+            };
+            let mut sim = setup.simulation();
+            let frames = sim.frame_count();
+            let fps = sim.scene().simulation.fps as u64;
+            let kh = 1.4 * sim.support_radius() as f64;
+            let (mut cap_sum, mut sphere_sum, mut samples) = (0.0, 0.0, 0u32);
+            let result = run(&mut sim, |sim| {
+                if sim.frame() + fps > frames {
+                    let m = analysis::contact_angle(&sim.fluid().position, 0.0, dx as f64, kh);
+                    cap_sum += m.cap_deg;
+                    sphere_sum += m.sphere_deg;
+                    samples += 1;
+                }
+            });
+            let row = match result {
+                Err(e) => format!(
+                    "| {ratio} | {vacuum:.1}° | {paper:.1}° | {label} | {start:.0}° | – | – | – | stopped: {e} |"
+                ),
+                Ok(history) => {
+                    let (cap, sphere) = (cap_sum / samples as f64, sphere_sum / samples as f64);
+                    means.push((cap + sphere) / 2.0);
+                    let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
+                    format!(
+                        "| {ratio} | {vacuum:.1}° | {paper:.1}° | {label} | {start:.0}° | {cap:.1}° | {sphere:.1}° | {outside} | {} |",
+                        history.summary()
+                    )
+                }
+            };
+            println!("{row}");
+        }
+        if means.len() == 2 {
+            rows.push((ratio, vacuum, paper, (means[0] + means[1]) / 2.0, (means[1] - means[0]).abs()));
+        }
+    }
+    println!(
+        "\n| c_σβ/c_ββ | measured θ (mean of advancing and receding, cap and sphere) | hysteresis | vacuum θ | error | paper θ | error |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    for &(ratio, vacuum, paper, measured, hysteresis) in &rows {
+        println!(
+            "| {ratio} | {measured:.1}° | {hysteresis:.1}° | {vacuum:.1}° | {:+.1}° | {paper:.1}° | {:+.1}° |",
+            measured - vacuum,
+            measured - paper
+        );
+    }
+    rows
+}

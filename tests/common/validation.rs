@@ -395,15 +395,17 @@ pub fn oscillation(quick: bool) -> Option<f64> {
         k: 1.4,
         model: "cosine",
         cohesion: format!("surface_tension = {gamma}"),
-        body: lattice_sphere(cells * dx, 0.0),
+        body: lattice_sphere(cells * dx, 0.2),
     };
     let mut sim = setup.simulation();
     let n = sim.fluid().len();
     let n0 = sim.info().rest_number_density as f64;
     let radius = (3.0 * n as f64 / (4.0 * std::f64::consts::PI * n0)).cbrt();
     let omega_theory = (8.0 * gamma / (1000.0 * radius.powi(3))).sqrt();
-    // Velocity amplitude for a deformation of about 5 %.
-    let a = (0.05 * omega_theory) as f32;
+    // Velocity amplitude for a deformation of about 20 % (2.4Δx at R = 12Δx): at a few per
+    // cent, particles move less than a spacing and the drop answers like an elastic lattice,
+    // not a liquid.
+    let a = (0.2 * omega_theory) as f32;
     let start = snapshot_positions(&sim);
     let velocities: Vec<Vec3> = start.iter().map(|p| a * Vec3::new(-p.x, -p.y, 2.0 * p.z)).collect();
     sim.set_velocities(&velocities).expect("one per particle");
@@ -489,7 +491,10 @@ pub fn contact_angles(quick: bool) -> Vec<ContactRow> {
                  [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [0.7, 0.7] }}\nlayers = 3\n\
                  [[fluid]]\nphase = \"water\"\nshape = {{ type = \"sphere\", centre = [0.0, {y}, 0.0], radius = {sphere_radius} }}\n",
                 c = ratio * c_fluid,
-                y = -sphere_radius * cos,
+                // Lattice layers at (j + ½)Δx above the plate, one spacing from its first
+                // particle layer, as in the bulk: a layer on the surface itself would start
+                // 0.5Δx from the wall particles and be blown off by the first pressure solve.
+                y = ((-sphere_radius * cos / dx - 0.5).round() + 0.5) * dx,
             );
             let setup = Setup {
                 dx,

@@ -51,6 +51,25 @@ fn simulation_extra() -> String {
     extra
 }
 
+impl Setup<'static> {
+    /// A zero-gravity run at Δx = `dx` with Δt = 2 ms, ν = 1e-3 m²/s and the cosine model at
+    /// k = 1.4; callers change what their validation varies.
+    fn zero_gravity(dx: f32, duration: f32, cohesion: String, body: String) -> Self {
+        Self {
+            dx,
+            dt: 0.002,
+            time_step: "fixed",
+            duration,
+            gravity: 0.0,
+            viscosity: 1e-3,
+            k: 1.4,
+            model: "cosine",
+            cohesion,
+            body,
+        }
+    }
+}
+
 impl Setup<'_> {
     fn simulation(&self) -> Simulation {
         let fps = 25.0f32;
@@ -187,45 +206,33 @@ pub fn cube_to_sphere(quick: bool) -> Vec<CubeRow> {
         runs.extend([("dpd", 1.0), ("dpd", 1.4), ("akinci", 1.0), ("akinci", 1.4)]);
         runs
     };
-    {
-        for (model, k) in runs {
-            let setup = Setup {
-                dx,
-                dt: 0.002,
-                time_step: "fixed",
-                duration,
-                gravity: 0.0,
-                viscosity: 1e-3,
-                k,
-                model,
-                cohesion: "c = -1400.0".into(),
-                body: format!(
-                    "[[fluid]]\nphase = \"water\"\nshape = {{ type = \"box\", min = [{m}, {m}, {m}], max = [{half}, {half}, {half}] }}\n",
-                    m = -half
-                ),
-            };
-            let mut sim = setup.simulation();
-            let row = match run(&mut sim, |_| {}) {
-                Err(e) => format!("| {model} | {k} | – | – | – | – | – | stopped: {e} |"),
-                Ok(history) => {
-                    let p = positions(&sim);
-                    let extent = analysis::extent(&p, 300);
-                    let clustered = analysis::clustered_fraction(&p, 0.6 * dx as f64);
-                    let outside = analysis::outside_main_body(&p, 2.0 * dx as f64);
-                    let isolated = drop_on_plane(&setup, &snapshot_positions(&sim), n);
-                    let pass = extent.ratio <= bound && clustered < 0.01;
-                    rows.push(CubeRow { model, k, ratio: extent.ratio, bound, clustered, outside });
-                    format!(
-                        "| {model} | {k} | {:.4} | {:.2} % | {outside} | {isolated} | {} | {} |",
-                        extent.ratio,
-                        clustered * 100.0,
-                        history.summary(),
-                        if pass { "pass" } else { "fail" }
-                    )
-                }
-            };
-            println!("{row}");
-        }
+    for (model, k) in runs {
+        let cube = format!(
+            "[[fluid]]\nphase = \"water\"\nshape = {{ type = \"box\", min = [{m}, {m}, {m}], max = [{half}, {half}, {half}] }}\n",
+            m = -half
+        );
+        let setup = Setup { k, model, ..Setup::zero_gravity(dx, duration, "c = -1400.0".into(), cube) };
+        let mut sim = setup.simulation();
+        let row = match run(&mut sim, |_| {}) {
+            Err(e) => format!("| {model} | {k} | – | – | – | – | – | stopped: {e} |"),
+            Ok(history) => {
+                let p = positions(&sim);
+                let extent = analysis::extent(&p, 300);
+                let clustered = analysis::clustered_fraction(&p, 0.6 * dx as f64);
+                let outside = analysis::outside_main_body(&p, 2.0 * dx as f64);
+                let isolated = drop_on_plane(&setup, &snapshot_positions(&sim), n);
+                let pass = extent.ratio <= bound && clustered < 0.01;
+                rows.push(CubeRow { model, k, ratio: extent.ratio, bound, clustered, outside });
+                format!(
+                    "| {model} | {k} | {:.4} | {:.2} % | {outside} | {isolated} | {} | {} |",
+                    extent.ratio,
+                    clustered * 100.0,
+                    history.summary(),
+                    if pass { "pass" } else { "fail" }
+                )
+            }
+        };
+        println!("{row}");
     }
     rows
 }
@@ -327,17 +334,11 @@ pub fn young_laplace(quick: bool) -> Vec<f64> {
         // Δt and the run scale with the capillary time √(ρΔx³/γ) so both resolutions are
         // resolved alike.
         let scale = (dx / 0.01).powf(1.5);
+        let duration = if quick { 3.0 } else { 4.0 } * scale;
         let setup = Setup {
-            dx,
             dt: 0.002 * scale,
-            time_step: "fixed",
-            duration: if quick { 3.0 } else { 4.0 } * scale,
-            gravity: 0.0,
             viscosity: 4e-3 * (dx / 0.01).sqrt(),
-            k: 1.4,
-            model: "cosine",
-            cohesion: format!("surface_tension = {gamma}"),
-            body: String::new(),
+            ..Setup::zero_gravity(dx, duration, format!("surface_tension = {gamma}"), String::new())
         };
         println!("Δx = {dx} m, Δt = {:.2e} s, {:.2} s:\n", setup.dt, setup.duration);
         println!(
@@ -385,18 +386,9 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     let gamma = 1.0f64;
     let dx = 0.01f32;
     let cells = if quick { 10.0 } else { 12.0 };
-    let setup = Setup {
-        dx,
-        dt: 0.002,
-        time_step: "fixed",
-        duration: if quick { 5.0 } else { 8.0 },
-        gravity: 0.0,
-        viscosity: 1e-3,
-        k: 1.4,
-        model: "cosine",
-        cohesion: format!("surface_tension = {gamma}"),
-        body: lattice_sphere(cells * dx, 0.2),
-    };
+    let duration = if quick { 5.0 } else { 8.0 };
+    let setup =
+        Setup::zero_gravity(dx, duration, format!("surface_tension = {gamma}"), lattice_sphere(cells * dx, 0.2));
     let mut sim = setup.simulation();
     let n = sim.fluid().len();
     let n0 = sim.info().rest_number_density as f64;
@@ -454,7 +446,17 @@ pub fn oscillation(quick: bool) -> Option<f64> {
 /// hysteresis), degrees.
 pub type ContactRow = (f32, f64, f64, f64, f64);
 
-pub fn contact_angles(quick: bool) -> Vec<ContactRow> {
+/// One run of the sweep: ratio, receding (else advancing), cap and sphere-fit angles.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactRun {
+    pub ratio: f32,
+    pub receding: bool,
+    pub cap_deg: f64,
+    pub sphere_deg: f64,
+}
+
+pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
+    let mut runs = Vec::new();
     use sph_core::phase::wetting::{WettingRelation, contact_angle};
     let dx = 0.01f32;
     let c_fluid = -1400.0f32;
@@ -496,18 +498,7 @@ pub fn contact_angles(quick: bool) -> Vec<ContactRow> {
                 // 0.5Δx from the wall particles and be blown off by the first pressure solve.
                 y = ((-sphere_radius * cos / dx - 0.5).round() + 0.5) * dx,
             );
-            let setup = Setup {
-                dx,
-                dt: 0.002,
-                time_step: "fixed",
-                duration,
-                gravity: 0.0,
-                viscosity: 2e-3,
-                k: 1.4,
-                model: "cosine",
-                cohesion: format!("c = {c_fluid}"),
-                body,
-            };
+            let setup = Setup { viscosity: 2e-3, ..Setup::zero_gravity(dx, duration, format!("c = {c_fluid}"), body) };
             let mut sim = setup.simulation();
             let frames = sim.frame_count();
             let fps = sim.scene().simulation.fps as u64;
@@ -527,6 +518,7 @@ pub fn contact_angles(quick: bool) -> Vec<ContactRow> {
                 ),
                 Ok(history) => {
                     let (cap, sphere) = (cap_sum / samples as f64, sphere_sum / samples as f64);
+                    runs.push(ContactRun { ratio, receding: label == "receding", cap_deg: cap, sphere_deg: sphere });
                     means.push((cap + sphere) / 2.0);
                     let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
                     format!(
@@ -552,5 +544,5 @@ pub fn contact_angles(quick: bool) -> Vec<ContactRow> {
             measured - paper
         );
     }
-    rows
+    (rows, runs)
 }

@@ -29,6 +29,43 @@ pub struct NeighbourList {
     len: usize,
 }
 
+/// Where the candidate targets of a query come from.
+trait Candidates: Sync {
+    /// Calls `f(j)` for every candidate target j of query i at `xi` (a superset of the
+    /// targets within the radius; the caller tests the distance).
+    fn for_each(&self, i: usize, xi: Vec3, f: impl FnMut(usize));
+}
+
+/// The cells of a grid around the query (itself excluded when queries are the targets).
+struct GridCells<'a> {
+    cells: &'a CellSort,
+    grid: &'a UniformGrid,
+    same_set: bool,
+}
+
+impl Candidates for GridCells<'_> {
+    #[inline]
+    fn for_each(&self, i: usize, xi: Vec3, mut f: impl FnMut(usize)) {
+        self.cells.for_each_candidate(self.grid, xi, |j| {
+            if !(self.same_set && j == i) {
+                f(j)
+            }
+        });
+    }
+}
+
+/// The row of a list with a larger radius.
+struct WiderRows<'a>(&'a NeighbourList);
+
+impl Candidates for WiderRows<'_> {
+    #[inline]
+    fn for_each(&self, i: usize, _: Vec3, mut f: impl FnMut(usize)) {
+        for &j in self.0.neighbours(i) {
+            f(j as usize);
+        }
+    }
+}
+
 impl NeighbourList {
     /// Lists, for every `queries[i]`, the `targets[j]` with |x_i − x_j| < `radius` (j ≠ i when
     /// `same_set`), using the cell sort of `targets`. Within a row, targets are in sorted order.
@@ -43,7 +80,8 @@ impl NeighbourList {
         kernel: &G,
         same_set: bool,
     ) {
-        self.fill(queries, targets, cells, grid, radius, same_set, |d, r| Some(kernel.gradient(d, r)));
+        let candidates = GridCells { cells, grid, same_set };
+        self.fill(queries, targets, radius, &candidates, |d, r| Some(kernel.gradient(d, r)));
     }
 
     /// Like [`NeighbourList::build`] without storing gradients: read it with
@@ -57,13 +95,13 @@ impl NeighbourList {
         radius: f32,
         same_set: bool,
     ) {
-        self.fill(queries, targets, cells, grid, radius, same_set, |_, _| None);
+        self.fill(queries, targets, radius, &GridCells { cells, grid, same_set }, |_, _| None);
     }
 
     /// Like [`NeighbourList::build`], but the candidates of query i are the pairs of row i of
     /// `wider` (a list over the same queries and targets with a radius ≥ `radius`): with an
-    /// interaction radius R = 1.4h the grid cells are R wide, and filtering the R-list visits
-    /// about 92 candidates per particle where a 27-cell scan visits about 590.
+    /// interaction radius R = 1.4h, filtering the R-list visits about 92 candidates per
+    /// particle where a grid scan visits several hundred.
     pub fn build_from_wider<G: Kernel>(
         &mut self,
         wider: &NeighbourList,
@@ -72,41 +110,17 @@ impl NeighbourList {
         radius: f32,
         kernel: &G,
     ) {
-        let r2 = radius * radius;
-        self.len = queries.len();
-        let n_blocks = queries.len().div_ceil(BLOCK);
-        if self.blocks.len() < n_blocks {
-            self.blocks.resize_with(n_blocks, Block::default);
-        }
-        self.blocks[..n_blocks].par_iter_mut().enumerate().for_each(|(b, block)| {
-            block.start.clear();
-            block.index.clear();
-            block.gradient.clear();
-            block.start.push(0);
-            let first = b * BLOCK;
-            for (i, &xi) in queries.iter().enumerate().skip(first).take(BLOCK) {
-                for &j in wider.neighbours(i) {
-                    let d = xi - targets[j as usize];
-                    let d2 = d.length_squared();
-                    if d2 < r2 {
-                        block.index.push(j);
-                        block.gradient.push(kernel.gradient(d, d2.sqrt()));
-                    }
-                }
-                block.start.push(block.index.len() as u32);
-            }
-        });
+        self.fill(queries, targets, radius, &WiderRows(wider), |d, r| Some(kernel.gradient(d, r)));
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Fills every query's row with the candidates within `radius`, storing `gradient(d, r)`
+    /// when it gives one.
     fn fill(
         &mut self,
         queries: &[Vec3],
         targets: &[Vec3],
-        cells: &CellSort,
-        grid: &UniformGrid,
         radius: f32,
-        same_set: bool,
+        candidates: &impl Candidates,
         gradient: impl Fn(Vec3, f32) -> Option<Vec3> + Sync,
     ) {
         let r2 = radius * radius;
@@ -122,10 +136,10 @@ impl NeighbourList {
             block.start.push(0);
             let first = b * BLOCK;
             for (i, &xi) in queries.iter().enumerate().skip(first).take(BLOCK) {
-                cells.for_each_candidate(grid, xi, |j| {
+                candidates.for_each(i, xi, |j| {
                     let d = xi - targets[j];
                     let d2 = d.length_squared();
-                    if d2 < r2 && !(same_set && j == i) {
+                    if d2 < r2 {
                         block.index.push(j as u32);
                         if let Some(g) = gradient(d, d2.sqrt()) {
                             block.gradient.push(g);

@@ -8,17 +8,36 @@
 //!   cargo run --release --example validate -- contact       # contact-angle sweep
 //!   cargo run --release --example validate -- all
 //!
+//!   cargo run --release --example validate -- plot docs/bench/contact_sweep.csv
+//!
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
-//! `--kernel cubic` and `--xsph 0.2` change every run's kernel pair and XSPH.
+//! `--kernel poly6_spiky` and `--xsph 0.2` change every run's kernel pair and XSPH. The full
+//! contact sweep writes docs/bench/contact_sweep.csv and docs/contact_angle.png; `plot` redraws
+//! the PNG from such a CSV.
 
+#[path = "../tests/common/plot.rs"]
+mod plot;
 #[path = "../tests/common/validation.rs"]
 mod validation;
+
+use std::path::Path;
+
+const SWEEP_CSV: &str = "docs/bench/contact_sweep.csv";
+const SWEEP_PNG: &str = "docs/contact_angle.png";
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let quick = args.iter().any(|a| a == "--quick");
     let what = args.first().filter(|a| !a.starts_with("--")).map(String::as_str).unwrap_or("all");
-    let known = ["cube", "laplace", "oscillation", "contact", "all"];
+    let known = ["cube", "laplace", "oscillation", "contact", "all", "plot"];
+    if what == "plot" {
+        let csv = args.get(1).map(String::as_str).unwrap_or(SWEEP_CSV);
+        if let Err(e) = plot_sweep(Path::new(csv)) {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
+        return;
+    }
     if !known.contains(&what) {
         eprintln!(
             "unknown validation `{what}`; choose one of {known:?} (and optionally --quick, --kernel K, --xsph E)"
@@ -35,6 +54,40 @@ fn main() {
         validation::oscillation(quick);
     }
     if what == "contact" || what == "all" {
-        validation::contact_angles(quick);
+        let (_, runs) = validation::contact_angles(quick);
+        if !quick {
+            let mut csv = String::from("ratio,start,cap_deg,sphere_deg\n");
+            for r in &runs {
+                let start = if r.receding { "receding" } else { "advancing" };
+                csv += &format!("{},{start},{:.2},{:.2}\n", r.ratio, r.cap_deg, r.sphere_deg);
+            }
+            std::fs::write(SWEEP_CSV, csv).unwrap_or_else(|e| panic!("cannot write {SWEEP_CSV}: {e}"));
+            plot_sweep(Path::new(SWEEP_CSV)).unwrap_or_else(|e| panic!("{e}"));
+        }
     }
+}
+
+/// Draws docs/contact_angle.png from a sweep CSV (ratio,start,cap_deg,sphere_deg).
+fn plot_sweep(csv: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
+    let mut points = Vec::new();
+    for (n, line) in text.lines().enumerate().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let number = |k: usize| -> Result<f64, String> {
+            f.get(k).and_then(|v| v.trim().parse().ok()).ok_or(format!(
+                "{}, line {}: expected ratio,start,cap_deg,sphere_deg",
+                csv.display(),
+                n + 1
+            ))
+        };
+        let receding = match f.get(1).map(|s| s.trim()) {
+            Some("receding") => true,
+            Some("advancing") => false,
+            _ => return Err(format!("{}, line {}: start must be advancing or receding", csv.display(), n + 1)),
+        };
+        points.push(plot::ContactPoint { ratio: number(0)?, receding, cap_deg: number(2)?, sphere_deg: number(3)? });
+    }
+    plot::contact_angle_plot(&points, Path::new(SWEEP_PNG))?;
+    println!("wrote {SWEEP_PNG} from {} runs in {}", points.len(), csv.display());
+    Ok(())
 }

@@ -17,3 +17,27 @@ fn the_enlarged_radius_pulls_a_cube_into_a_sphere() {
     assert_eq!(refined.outside, 0);
     assert!(original.ratio > refined.ratio, "k = 1.0 should stay less round than k = 1.4");
 }
+
+/// Contact angle at c_σβ/c_ββ = 0.5, started flatter (65°) and taller (115°) than the vacuum
+/// relation's 90° (2 s each): both runs end nearer the vacuum relation than the paper's 60°,
+/// the measurement that makes `vacuum` the default relation. (The ±5° promise is not met yet:
+/// the receding run pins near its start; docs/validation.md.)
+#[test]
+fn the_simulator_obeys_the_vacuum_relation_not_the_papers() {
+    let (rows, runs) = validation::contact_angles(true);
+    let &(ratio, vacuum, paper, measured, hysteresis) = rows.first().expect("one ratio");
+    println!(
+        "c_σβ/c_ββ = {ratio}: measured {measured:.1}° (hysteresis {hysteresis:.1}°), vacuum {vacuum:.1}°, paper {paper:.1}°"
+    );
+    for run in &runs {
+        let angle = 0.5 * (run.cap_deg + run.sphere_deg);
+        println!(
+            "  {}: cap {:.1}°, sphere {:.1}°",
+            if run.receding { "receding" } else { "advancing" },
+            run.cap_deg,
+            run.sphere_deg
+        );
+        assert!((angle - vacuum).abs() < (angle - paper).abs(), "{angle:.1}° is nearer the paper relation");
+    }
+    assert_eq!(runs.len(), 2);
+}

@@ -1,3 +1,4 @@
 //! Code shared by integration tests and examples.
 
+pub mod plot;
 pub mod validation;

@@ -550,6 +550,18 @@ impl Simulation {
         }
     }
 
+    /// The shortest capillary time step √(ρ0Δx³/(2πγ)) over fluids with surface tension: the
+    /// period of the fastest capillary wave the lattice carries.
+    fn capillary_time_step(&self) -> Option<f64> {
+        (0..self.phases.len())
+            .filter(|&p| self.phases.get(p).kind == PhaseKind::Fluid && self.coefficients.get(p, p) < 0.0)
+            .map(|p| {
+                let rho0 = self.phases.get(p).rest_density as f64;
+                (rho0 * (self.dx as f64).powi(3) / (2.0 * std::f64::consts::PI * self.surface_tension_of(p))).sqrt()
+            })
+            .reduce(f64::min)
+    }
+
     /// The γ (N/m) fluid phase `phase`'s self-coefficient means.
     fn surface_tension_of(&self, phase: usize) -> f64 {
         let shape = InteractionShape::for_settings(&self.scene.simulation, self.h);
@@ -790,8 +802,10 @@ impl Simulation {
         } else {
             ("velocity", format!("speed {:.3} m/s above the bound {bound:.3} m/s", fluid.velocity[offender].length()))
         };
+        let capillary =
+            self.capillary_time_step().map_or(String::new(), |t| format!(", capillary step √(ρ0Δx³/(2πγ)) {t:.3e} s"));
         let cause = format!(
-            "the time step is too large for the forces (Δt = {dt:.3e} s, CFL bound {:.3e} s): raise \
+            "the time step is too large for the forces (Δt = {dt:.3e} s, CFL bound {:.3e} s{capillary}): raise \
              simulation.substeps, use time_step = \"adaptive\", or check for fluid placed inside a solid; \
              simulation.max_speed sets the bound",
             self.bounds.cfl_dt

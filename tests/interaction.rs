@@ -147,9 +147,11 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
         }
     }
     let (water, plate) = (table.get(0, 0) as f64, table.get(0, 2) as f64);
-    // γ = 0.0728 N/m at R = 1.4·2Δx = 0.028 m: c ≈ −100 by the continuum estimate (SPEC §6.3).
+    // γ = 0.0728 N/m at R = 1.4·2Δx = 0.028 m: c = −99.87 by the continuum estimate (SPEC §6.3),
+    // divided by the measured discrete ratio of the cosine model.
     println!("c_water,water = {water:.3} (γ = 0.0728 N/m), c_water,plate = {plate:.3} (θ = 90°, vacuum relation)");
-    assert!(water < -80.0 && water > -120.0);
+    let expected = -99.865 / sph_core::forces::interaction::calibration::COSINE_DISCRETE_RATIO;
+    assert!((water / expected - 1.0).abs() < 1e-3, "{water} against {expected}");
     // Vacuum relation: cos 90° = 0 = 2c̄_σβ/c̄_ββ − 1.
     assert!((plate / water - 0.5).abs() < 1e-6);
     assert_eq!(table.get(1, 1), 0.0);

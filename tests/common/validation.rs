@@ -112,6 +112,18 @@ phases = ["water", "water"]
     }
 }
 
+/// A comma-separated list after `flag` on the example's command line (`--radii 8,12`).
+fn list_argument(flag: &str) -> Option<Vec<f32>> {
+    let args: Vec<String> = std::env::args().collect();
+    let at = args.iter().position(|a| a == flag)?;
+    args.get(at + 1)?.split(',').map(|v| v.trim().parse().ok()).collect()
+}
+
+/// `--jitter J` on the example's command line: the Young–Laplace drops' lattice jitter.
+fn jitter_argument() -> Option<f32> {
+    list_argument("--jitter").and_then(|v| v.first().copied())
+}
+
 fn kinetic_energy(sim: &Simulation) -> f64 {
     let f = sim.fluid();
     (0..f.len())
@@ -287,9 +299,11 @@ struct Droplet {
 /// the second half of the run.
 fn relaxed_droplet(setup: &Setup, cells: f32) -> Result<Droplet, String> {
     let dx = setup.dx;
-    // Jittered by 0.2Δx: a carved lattice keeps its cubic packing, whose number density and so
-    // PCISPH pressure differ from a liquid's by as much as the Laplace jump.
-    let setup = Setup { body: lattice_sphere(cells * dx, 0.2), ..setup.clone() };
+    // Jittered (0.15Δx unless `--jitter`): a carved lattice keeps its cubic packing, whose
+    // number density and so PCISPH pressure differ from a liquid's by as much as the Laplace
+    // jump. (At 0.2Δx the 58k-particle drop has a pair close enough to be blown apart in the
+    // first step.)
+    let setup = Setup { body: lattice_sphere(cells * dx, jitter_argument().unwrap_or(0.15)), ..setup.clone() };
     let mut sim = setup.simulation();
     let frames = sim.frame_count();
     let n0 = sim.info().rest_number_density as f64;
@@ -323,14 +337,19 @@ fn relaxed_droplet(setup: &Setup, cells: f32) -> Result<Droplet, String> {
 /// Returns the measured γ over the γ asked for, per resolution.
 pub fn young_laplace(quick: bool) -> Vec<f64> {
     let gamma = 1.0f64;
-    let resolutions: &[f32] = if quick { &[0.01] } else { &[0.01, 0.005] };
-    let radii: &[f32] = if quick { &[8.0, 10.0, 12.0, 16.0] } else { &[8.0, 10.0, 12.0, 16.0, 24.0] };
+    let resolutions: Vec<f32> =
+        list_argument("--spacings").unwrap_or(if quick { vec![0.01] } else { vec![0.01, 0.005] });
+    let radii: Vec<f32> = list_argument("--radii").unwrap_or(if quick {
+        vec![8.0, 10.0, 12.0, 16.0]
+    } else {
+        vec![8.0, 10.0, 12.0, 16.0, 24.0]
+    });
     println!("\n### Young–Laplace (cosine, k = 1.4, `surface_tension = {gamma}` N/m, ν = 4e-3·√(Δx/0.01 m) m²/s)\n");
     println!(
         "Interior = particles deeper than 2kh below the surface radius R = (3N/(4πn0))^⅓, pressure averaged over the second half of the run.\n"
     );
     let mut ratios = Vec::new();
-    for &dx in resolutions {
+    for &dx in &resolutions {
         // Δt and the run scale with the capillary time √(ρΔx³/γ) so both resolutions are
         // resolved alike.
         let scale = (dx / 0.01).powf(1.5);
@@ -346,7 +365,7 @@ pub fn young_laplace(quick: bool) -> Vec<f64> {
         );
         println!("|---|---|---|---|---|---|---|");
         let (mut inv_r, mut p) = (Vec::new(), Vec::new());
-        for &cells in radii {
+        for &cells in &radii {
             match relaxed_droplet(&setup, cells) {
                 Ok(d) => {
                     println!(
@@ -394,10 +413,10 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     let n0 = sim.info().rest_number_density as f64;
     let radius = (3.0 * n as f64 / (4.0 * std::f64::consts::PI * n0)).cbrt();
     let omega_theory = (8.0 * gamma / (1000.0 * radius.powi(3))).sqrt();
-    // Velocity amplitude for a deformation of about 20 % (2.4Δx at R = 12Δx): at a few per
-    // cent, particles move less than a spacing and the drop answers like an elastic lattice,
-    // not a liquid.
-    let a = (0.2 * omega_theory) as f32;
+    // The polar stretch peaks near 2a/ω: a = 0.1ω gives about 20 % (2.4Δx at R = 12Δx). At a
+    // few per cent particles move less than a spacing and the drop answers like an elastic
+    // lattice, not a liquid.
+    let a = (0.1 * omega_theory) as f32;
     let start = snapshot_positions(&sim);
     let velocities: Vec<Vec3> = start.iter().map(|p| a * Vec3::new(-p.x, -p.y, 2.0 * p.z)).collect();
     sim.set_velocities(&velocities).expect("one per particle");
@@ -416,7 +435,8 @@ pub fn oscillation(quick: bool) -> Option<f64> {
             None
         }
         (Ok(_), None) => {
-            println!("no oscillation could be fitted to the deformation history");
+            let samples: Vec<String> = d.iter().step_by(10).map(|v| format!("{v:.3}")).collect();
+            println!("no oscillation could be fitted; D_z every 0.4 s: {}", samples.join(" "));
             None
         }
         (Ok(history), Some(fit)) => {
@@ -462,7 +482,8 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let c_fluid = -1400.0f32;
     let radius = 15.0 * dx;
     let volume = 2.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
-    let ratios: &[f32] = if quick { &[0.5] } else { &[0.0, 0.25, 0.5, 0.75, 1.0, 1.2] };
+    let ratios: Vec<f32> =
+        list_argument("--ratios").unwrap_or(if quick { vec![0.5] } else { vec![0.0, 0.25, 0.5, 0.75, 1.0, 1.2] });
     let duration = if quick { 2.0 } else { 4.0 };
     println!(
         "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {}Δx hemisphere, 3-layer plate, {duration} s)\n",
@@ -476,7 +497,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     );
     println!("|---|---|---|---|---|---|---|---|---|");
     let mut rows = Vec::new();
-    for &ratio in ratios {
+    for &ratio in &ratios {
         let predicted = |r: WettingRelation| contact_angle(r, ratio as f64, 1.0).map(|a| a.degrees).unwrap_or(f64::NAN);
         let (vacuum, paper) = (predicted(WettingRelation::Vacuum), predicted(WettingRelation::Paper));
         let mut means = Vec::new();
@@ -490,9 +511,12 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             let body = format!(
                 "[[phase]]\nname = \"plate\"\nkind = \"solid\"\n\
                  [[interaction]]\nphases = [\"water\", \"plate\"]\nc = {c}\n\
-                 [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [0.7, 0.7] }}\nlayers = 3\n\
+                 [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [{plate}, {plate}] }}\nlayers = 3\n\
                  [[fluid]]\nphase = \"water\"\nshape = {{ type = \"sphere\", centre = [0.0, {y}, 0.0], radius = {sphere_radius} }}\n",
                 c = ratio * c_fluid,
+                // Wider than the whole sphere: fluid is only removed behind the plate's
+                // rectangle, so a flat cap's sphere must not reach past its edge.
+                plate = (2.0 * (sphere_radius + 5.0 * dx)).max(0.7),
                 // Lattice layers at (j + ½)Δx above the plate, one spacing from its first
                 // particle layer, as in the bulk: a layer on the surface itself would start
                 // 0.5Δx from the wall particles and be blown off by the first pressure solve.

@@ -38,16 +38,25 @@ pub fn continuum_coefficient(shape: &impl PairShape, gamma: f64, rho0: f64) -> f
     8.0 * gamma / (std::f64::consts::PI * rho0 * rho0 * fourth_moment(shape))
 }
 
-/// γ measured on the discrete model (Young–Laplace slope, tests/surface_tension.rs) over the
-/// continuum estimate, per model at h = 2Δx and k = 1.4. A `surface_tension` entry is
-/// divided by it so that the simulated drop has the γ asked for.
+/// γ of the discrete model over the continuum estimate: how much more surface tension a
+/// coefficient gives in the simulation than the formula says. A `surface_tension` entry is
+/// divided by it, so that the simulated drop has the γ asked for.
+///
+/// Cosine: 1.37, the midpoint of two Young–Laplace measurements at h = 2Δx, k = 1.4, cubic
+/// spline (`cargo run --release --example validate -- laplace`, docs/validation.md): 1.538
+/// and 1.559 at two resolutions with drops carved from a lattice jittered by 0.2Δx, 1.20 with
+/// 0.15Δx. The measurement depends on the drops' initial packing by about ±13 %; that is the
+/// accuracy of `surface_tension` today. The other models are not measured and use the
+/// continuum estimate (ratio 1).
 pub fn discrete_ratio(model: InteractionModel) -> f64 {
     match model {
-        InteractionModel::Cosine => 1.0,
-        InteractionModel::Dpd => 1.0,
-        InteractionModel::Akinci | InteractionModel::Akinci2013 => 1.0,
+        InteractionModel::Cosine => COSINE_DISCRETE_RATIO,
+        InteractionModel::Dpd | InteractionModel::Akinci | InteractionModel::Akinci2013 => 1.0,
     }
 }
+
+/// See [`discrete_ratio`].
+pub const COSINE_DISCRETE_RATIO: f64 = 1.37;
 
 /// [`continuum_coefficient`] for the scene's shape.
 pub fn continuum_coefficient_of(shape: &InteractionShape, gamma: f64, rho0: f64) -> f64 {

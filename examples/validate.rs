@@ -13,7 +13,8 @@
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
 //! `--kernel poly6_spiky` and `--xsph 0.2` change every run's kernel pair and XSPH;
 //! `--radii 8,12`, `--spacings 0.01` and `--jitter 0.2` pick the Young–Laplace drops;
-//! `--ratios 0.25,0.5` the contact sweep's coefficients. The full
+//! `--ratios 0.25,0.5` the contact sweep's coefficients; `--models akinci2013` the cube's
+//! models. The full
 //! contact sweep writes docs/bench/contact_sweep.csv and docs/contact_angle.png; `plot` redraws
 //! the PNG from such a CSV.
 

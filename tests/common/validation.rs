@@ -114,9 +114,14 @@ phases = ["water", "water"]
 
 /// A comma-separated list after `flag` on the example's command line (`--radii 8,12`).
 fn list_argument(flag: &str) -> Option<Vec<f32>> {
+    text_argument(flag)?.split(',').map(|v| v.trim().parse().ok()).collect()
+}
+
+/// The text after `flag` on the example's command line (`--models cosine,dpd`).
+fn text_argument(flag: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
     let at = args.iter().position(|a| a == flag)?;
-    args.get(at + 1)?.split(',').map(|v| v.trim().parse().ok()).collect()
+    args.get(at + 1).cloned()
 }
 
 /// `--jitter J` on the example's command line: the Young–Laplace drops' lattice jitter.
@@ -216,8 +221,12 @@ pub fn cube_to_sphere(quick: bool) -> Vec<CubeRow> {
     } else {
         let mut runs: Vec<(&'static str, f32)> = [1.0, 1.2, 1.4, 1.6, 2.0].iter().map(|&k| ("cosine", k)).collect();
         runs.extend([("dpd", 1.0), ("dpd", 1.4), ("akinci", 1.0), ("akinci", 1.4)]);
+        runs.extend([("akinci2013", 1.0), ("akinci2013", 1.4)]);
         runs
     };
+    let models = text_argument("--models");
+    let runs: Vec<(&'static str, f32)> =
+        runs.into_iter().filter(|(m, _)| models.as_ref().is_none_or(|list| list.split(',').any(|x| x == *m))).collect();
     for (model, k) in runs {
         let cube = format!(
             "[[fluid]]\nphase = \"water\"\nshape = {{ type = \"box\", min = [{m}, {m}, {m}], max = [{half}, {half}, {half}] }}\n",

@@ -35,7 +35,9 @@ use crate::scene::{InteractionModel, SimulationSettings};
 use glam::Vec3;
 use rayon::prelude::*;
 
-/// The radial shape S(r) of a pair force: S(0) = 1, S = 0 from `radius()` on.
+/// The radial shape S(r) of a pair force, S = 0 from `radius()` on; normalised so that
+/// coefficients are comparable across models (S(0) = 1 for the cohesion shapes, peak −1 for
+/// Akinci's adhesion kernel).
 pub trait PairShape: Copy + Send + Sync {
     /// S(r) for r ≥ 0.
     fn value(&self, r: f32) -> f32;
@@ -43,7 +45,8 @@ pub trait PairShape: Copy + Send + Sync {
     fn radius(&self) -> f32;
 }
 
-/// The shape a scene selects; dispatched once per force evaluation, not per pair.
+/// The shape a scene selects: sampled into a [`ShapeTable`] for the force, integrated directly
+/// by the calibration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum InteractionShape {
     /// [`Cosine`].

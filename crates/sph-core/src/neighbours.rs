@@ -206,6 +206,13 @@ mod tests {
         (sorted, list)
     }
 
+    /// `n` points uniform in the unit cube.
+    fn random_cloud(n: usize, seed: u64) -> Vec<Vec3> {
+        let mut state = seed;
+        let mut unit = || crate::rng::unit(&mut state);
+        (0..n).map(|_| Vec3::new(unit(), unit(), unit())).collect()
+    }
+
     /// The listed neighbours of i, ascending.
     fn listed(list: &NeighbourList, i: usize) -> Vec<usize> {
         let mut got: Vec<usize> = list.pairs(i).0.iter().map(|&j| j as usize).collect();
@@ -234,12 +241,7 @@ mod tests {
     #[test]
     fn neighbour_search_on_a_large_random_cloud() {
         // 20k points: many blocks.
-        let mut state = 7u64;
-        let positions: Vec<Vec3> = (0..20_000)
-            .map(|_| {
-                Vec3::new(crate::rng::unit(&mut state), crate::rng::unit(&mut state), crate::rng::unit(&mut state))
-            })
-            .collect();
+        let positions = random_cloud(20_000, 7);
         let radius = 0.05;
         let (sorted, list) = sorted_with_lists(&positions, radius, 2);
         let mismatches = (0..sorted.len())
@@ -256,12 +258,7 @@ mod tests {
 
     #[test]
     fn lists_filtered_from_a_wider_list_equal_brute_force() {
-        let mut state = 11u64;
-        let positions: Vec<Vec3> = (0..3000)
-            .map(|_| {
-                Vec3::new(crate::rng::unit(&mut state), crate::rng::unit(&mut state), crate::rng::unit(&mut state))
-            })
-            .collect();
+        let positions = random_cloud(3000, 11);
         let (h, big_r) = (0.06, 0.084);
         let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, big_r, 2);
         let mut cells = CellSort::default();

@@ -88,7 +88,8 @@ fn plot_sweep(csv: &Path) -> Result<(), String> {
             Some("advancing") => false,
             _ => return Err(format!("{}, line {}: start must be advancing or receding", csv.display(), n + 1)),
         };
-        points.push(plot::ContactPoint { ratio: number(0)?, receding, cap_deg: number(2)?, sphere_deg: number(3)? });
+        let ratio = number(0)? as f32;
+        points.push(validation::ContactRun { ratio, receding, cap_deg: number(2)?, sphere_deg: number(3)? });
     }
     plot::contact_angle_plot(&points, Path::new(SWEEP_PNG))?;
     println!("wrote {SWEEP_PNG} from {} runs in {}", points.len(), csv.display());

@@ -6,21 +6,12 @@
 
 use std::path::Path;
 
+use super::validation::ContactRun;
 use image::{Rgb, RgbImage};
 use sph_core::phase::wetting::{WettingRelation, contact_angle};
 
-/// One measured angle.
-#[derive(Clone, Copy, Debug)]
-pub struct ContactPoint {
-    /// c̄_σβ/c̄_ββ of the run.
-    pub ratio: f64,
-    /// Whether the drop receded to this angle (hollow marker) rather than advanced (filled).
-    pub receding: bool,
-    /// Angle from the spherical-cap height/base estimate, degrees (circle); NaN is skipped.
-    pub cap_deg: f64,
-    /// Angle from the sphere fit, degrees (square); NaN is skipped.
-    pub sphere_deg: f64,
-}
+// Each run of the sweep is one pair of markers: receding hollow, advancing filled; the cap
+// angle a circle, the sphere-fit angle a square; NaN angles are skipped.
 
 const WIDTH: u32 = 900;
 const HEIGHT: u32 = 640;
@@ -48,12 +39,12 @@ const ADVANCE: i64 = 6 * SCALE;
 const GLYPH_H: i64 = 7 * SCALE;
 
 /// Draws `points` over the vacuum and paper predictions and saves the PNG to `path`.
-pub fn contact_angle_plot(points: &[ContactPoint], path: &Path) -> Result<(), String> {
+pub fn contact_angle_plot(points: &[ContactRun], path: &Path) -> Result<(), String> {
     render(points).save(path).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 /// The plot as an image (what [`contact_angle_plot`] saves).
-pub fn render(points: &[ContactPoint]) -> RgbImage {
+pub fn render(points: &[ContactRun]) -> RgbImage {
     let mut c = Canvas { img: RgbImage::from_pixel(WIDTH, HEIGHT, WHITE) };
 
     // Grid and ticks on y every 30°.
@@ -104,11 +95,12 @@ pub fn render(points: &[ContactPoint]) -> RgbImage {
 
     // Measured points.
     for p in points {
-        if !p.ratio.is_finite() {
+        let ratio = p.ratio as f64;
+        if !ratio.is_finite() {
             continue;
         }
         // Cap and sphere angles of one run are usually close: dodge them apart a few pixels.
-        let x = px(p.ratio.clamp(0.0, X_MAX));
+        let x = px(ratio.clamp(0.0, X_MAX));
         for (deg, shape, dodge) in [(p.cap_deg, Marker::Circle, -DODGE), (p.sphere_deg, Marker::Square, DODGE)] {
             if deg.is_finite() {
                 c.marker(x + dodge, py(deg.clamp(0.0, Y_MAX)), shape, !p.receding);

@@ -5,7 +5,7 @@ use crate::boundary::{akinci_volumes, sample_solid};
 use crate::collide::Collider;
 use crate::error::{SceneError, SimulationError};
 use crate::fill::fill_fluid;
-use crate::forces::interaction::{AkinciCurvature, InteractionShape, PairwiseForce, calibration};
+use crate::forces::interaction::{AkinciCurvature, InteractionShape, PairShape, PairwiseForce, calibration};
 use crate::forces::viscosity::Viscosity;
 use crate::forces::{FluidContext, NonPressureForce, PredictedForce, xsph};
 use crate::grid::{CellSort, UniformGrid};
@@ -17,7 +17,7 @@ use crate::kernels::{
 use crate::neighbours::NeighbourList;
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
 use crate::phase::PhaseTable;
-use crate::phase::coefficients::{CoefficientSource, CoefficientTable};
+use crate::phase::coefficients::CoefficientTable;
 use crate::scene::validate::{TimeStepBounds, scene_bounds, time_step_bounds};
 use crate::scene::{InteractionModel, KernelChoice, PhaseKind, Scene, TimeStepMode};
 use crate::solver::pcisph::{Pcisph, PcisphSettings};
@@ -261,8 +261,7 @@ impl Simulation {
         };
         let delta_dt2 = raw_delta_dt2 * gradient_normalisation;
         let shape = InteractionShape::for_settings(sim, h);
-        let coefficients =
-            CoefficientTable::new(&scene, &phases, &shape, calibration::discrete_ratio(sim.interaction_model));
+        let coefficients = CoefficientTable::new(&scene, &phases, &shape);
         let solid_shape = InteractionShape::solid_for_settings(sim, h);
         let interaction = PairwiseForce::new(shape, solid_shape, &coefficients, &phases);
         // One grid serves both lists: its cell is the larger radius.
@@ -525,8 +524,7 @@ impl Simulation {
                     particles: c,
                     rest_density: p.rest_density,
                     mass: p.mass,
-                    surface_tension: (p.kind == PhaseKind::Fluid && self.coefficients.get(k, k) != 0.0)
-                        .then(|| self.surface_tension_of(k)),
+                    surface_tension: self.surface_tension_of(k),
                 })
                 .collect(),
             particle_spacing: self.dx,
@@ -554,21 +552,24 @@ impl Simulation {
     /// period of the fastest capillary wave the lattice carries.
     fn capillary_time_step(&self) -> Option<f64> {
         (0..self.phases.len())
-            .filter(|&p| self.phases.get(p).kind == PhaseKind::Fluid && self.coefficients.get(p, p) < 0.0)
-            .map(|p| {
+            .filter_map(|p| {
+                let gamma = self.surface_tension_of(p).filter(|g| *g > 0.0)?;
                 let rho0 = self.phases.get(p).rest_density as f64;
-                (rho0 * (self.dx as f64).powi(3) / (2.0 * std::f64::consts::PI * self.surface_tension_of(p))).sqrt()
+                Some((rho0 * (self.dx as f64).powi(3) / (2.0 * std::f64::consts::PI * gamma)).sqrt())
             })
             .reduce(f64::min)
     }
 
-    /// The γ (N/m) fluid phase `phase`'s self-coefficient means.
-    fn surface_tension_of(&self, phase: usize) -> f64 {
-        let shape = InteractionShape::for_settings(&self.scene.simulation, self.h);
+    /// The γ (N/m) a fluid phase's self-coefficient means; None for solids and for fluids
+    /// without one.
+    fn surface_tension_of(&self, phase: usize) -> Option<f64> {
+        let force = self.interaction.as_ref()?;
         let c = self.coefficients.get(phase, phase) as f64;
-        let rho0 = self.phases.get(phase).rest_density as f64;
-        calibration::continuum_surface_tension_of(&shape, c, rho0)
-            * calibration::discrete_ratio(self.scene.simulation.interaction_model)
+        let p = self.phases.get(phase);
+        (p.kind == PhaseKind::Fluid && c != 0.0).then(|| {
+            let model = self.scene.simulation.interaction_model;
+            calibration::surface_tension_for_coefficient(force.shape(), model, c, p.rest_density as f64)
+        })
     }
 
     fn interaction_info(&self, force: &PairwiseForce) -> InteractionInfo {
@@ -582,14 +583,7 @@ impl Simulation {
             .map(|(a, b)| CoefficientInfo {
                 phases: [self.phases.get(a).name.clone(), self.phases.get(b).name.clone()],
                 c: self.coefficients.get(a, b),
-                source: match self.coefficients.source(a, b) {
-                    CoefficientSource::Unset => "unset".into(),
-                    CoefficientSource::Given => "c".into(),
-                    CoefficientSource::SurfaceTension(g) => format!("surface_tension = {} N/m", g as f32),
-                    CoefficientSource::ContactAngle(t, r) => {
-                        format!("contact_angle_deg = {} ({} relation)", t as f32, r.name())
-                    }
-                },
+                source: self.coefficients.source(a, b).to_string(),
             })
             .collect();
         InteractionInfo {
@@ -667,7 +661,7 @@ impl Simulation {
             rest_number_density: self.n0,
             gravity,
         };
-        for force in &self.forces {
+        for force in &mut self.forces {
             force.add_acceleration(&ctx, &mut self.accel);
         }
         times.non_pressure_ms = ms_since(t);

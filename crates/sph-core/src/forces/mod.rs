@@ -42,7 +42,8 @@ pub trait NonPressureForce: Send + Sync {
     /// Short name for stats and logs.
     fn name(&self) -> &'static str;
     /// Adds this force divided by the particle's mass to `accel[i]` for every fluid particle.
-    fn add_acceleration(&self, ctx: &FluidContext<'_>, accel: &mut [Vec3]);
+    /// Takes `&mut self` so that a force can keep per-step scratch buffers.
+    fn add_acceleration(&mut self, ctx: &FluidContext<'_>, accel: &mut [Vec3]);
 }
 
 /// A force evaluated at the predicted positions of each PCISPH iteration.

@@ -23,7 +23,7 @@ impl NonPressureForce for Viscosity {
         "viscosity"
     }
 
-    fn add_acceleration(&self, ctx: &FluidContext<'_>, accel: &mut [Vec3]) {
+    fn add_acceleration(&mut self, ctx: &FluidContext<'_>, accel: &mut [Vec3]) {
         let fluid = ctx.fluid;
         let eps = 0.01 * ctx.h * ctx.h;
         let inv_n0 = 1.0 / ctx.rest_number_density;

@@ -29,6 +29,20 @@ pub enum CoefficientSource {
     ContactAngle(f64, WettingRelation),
 }
 
+/// As `sphrs info` prints it: `unset`, `c`, `surface_tension = 0.0728 N/m`,
+/// `contact_angle_deg = 60 (vacuum relation)`.
+impl std::fmt::Display for CoefficientSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // The scene gave these as f32; printing them as f32 shows what was written.
+        match self {
+            Self::Unset => f.write_str("unset"),
+            Self::Given => f.write_str("c"),
+            Self::SurfaceTension(g) => write!(f, "surface_tension = {} N/m", *g as f32),
+            Self::ContactAngle(t, r) => write!(f, "contact_angle_deg = {} ({} relation)", *t as f32, r.name()),
+        }
+    }
+}
+
 /// c_ab for every ordered pair of phases (symmetric).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CoefficientTable {
@@ -38,9 +52,9 @@ pub struct CoefficientTable {
 }
 
 impl CoefficientTable {
-    /// Builds the table of a validated scene: `shape` is the scene's interaction shape (for
-    /// surface tensions), `calibration_ratio` the measured γ_discrete/γ_continuum of that shape.
-    pub fn new(scene: &Scene, phases: &PhaseTable, shape: &InteractionShape, calibration_ratio: f64) -> Self {
+    /// Builds the table of a validated scene; `shape` is the scene's interaction shape, which
+    /// `surface_tension` entries are calibrated for.
+    pub fn new(scene: &Scene, phases: &PhaseTable, shape: &InteractionShape) -> Self {
         let n = phases.len();
         let mut table = Self { phases: n, c: vec![0.0; n * n], source: vec![CoefficientSource::Unset; n * n] };
         let pair = |names: &[String]| {
@@ -54,7 +68,8 @@ impl CoefficientTable {
                 (Some(c), _) => (c as f64, CoefficientSource::Given),
                 (None, Some(gamma)) => {
                     let rho0 = phases.get(a).rest_density as f64;
-                    let c = calibration::continuum_coefficient_of(shape, gamma as f64, rho0) / calibration_ratio;
+                    let model = scene.simulation.interaction_model;
+                    let c = calibration::coefficient_for_surface_tension(shape, model, gamma as f64, rho0);
                     (c, CoefficientSource::SurfaceTension(gamma as f64))
                 }
                 (None, None) => unreachable!("validated: one value per entry"),

@@ -203,6 +203,13 @@ pub struct InteractionSpec {
     pub surface_tension: Option<f32>,
 }
 
+impl InteractionSpec {
+    /// True when the entry is for the pair a–b (in either order).
+    pub fn names(&self, a: &str, b: &str) -> bool {
+        matches!(self.phases.as_slice(), [x, y] if (x == a && y == b) || (x == b && y == a))
+    }
+}
+
 /// How Δt is chosen.
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]

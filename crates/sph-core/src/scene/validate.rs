@@ -345,11 +345,7 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
 
 /// Pairs involving a fluid that no `[[interaction]]` names, as "a–b".
 fn unset_fluid_pairs(scene: &Scene) -> Vec<String> {
-    let named = |a: &str, b: &str| {
-        scene.interactions.iter().any(|e| {
-            e.phases.len() == 2 && ((e.phases[0] == a && e.phases[1] == b) || (e.phases[0] == b && e.phases[1] == a))
-        })
-    };
+    let named = |a: &str, b: &str| scene.interactions.iter().any(|e| e.names(a, b));
     let phases = &scene.phases;
     let mut unset = Vec::new();
     for (i, p) in phases.iter().enumerate() {
@@ -368,11 +364,10 @@ fn unset_fluid_pairs(scene: &Scene) -> Vec<String> {
 fn check_interactions(scene: &Scene, kinds: &HashMap<&str, PhaseKind>, issues: &mut Vec<Issue>) {
     let mut seen: HashMap<(String, String), usize> = HashMap::new();
     let self_cohesive = |fluid: &str| {
-        scene.interactions.iter().any(|e| {
-            e.phases.len() == 2
-                && e.phases.iter().all(|p| p == fluid)
-                && (e.c.is_some_and(|c| c != 0.0) || e.surface_tension.is_some())
-        })
+        scene
+            .interactions
+            .iter()
+            .any(|e| e.names(fluid, fluid) && (e.c.is_some_and(|c| c != 0.0) || e.surface_tension.is_some()))
     };
     for (i, e) in scene.interactions.iter().enumerate() {
         let at = |k: &str| vec![key("interaction"), Segment::Index(i), key(k)];

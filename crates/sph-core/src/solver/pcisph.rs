@@ -24,7 +24,8 @@
 //! pair, so forces stay antisymmetric.
 //!
 //! δ = C·n0² / (2 Δt² Σ_j |∇W_ij|²) is the same for every phase: the prototype is the same
-//! lattice and m/ρ0 = 1/n0; the factor C undoes the gradient scale in the prediction. The loop runs at least `min_iterations` and stops when the largest
+//! lattice and m/ρ0 = 1/n0; the factor C undoes the gradient scale in the prediction. The
+//! loop runs at least `min_iterations` and stops when the largest
 //! compression is below `max_density_error` or at `max_iterations`. The pressure gradient
 //! uses the kernel gradients at x(t) stored in the neighbour lists; densities use the
 //! predicted positions. A predicted force (the pairwise interaction, Algorithm 1 line 21) is
@@ -143,13 +144,13 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                 .for_each(|(i, ((rho, p), err))| {
                     let xi = predicted[i];
                     let mut number = w0;
-                    for &j in ctx.fluid_neighbours.pairs(i).0 {
+                    for &j in ctx.fluid_neighbours.neighbours(i) {
                         let d2 = (xi - predicted[j as usize]).length_squared();
                         if d2 < h2 {
                             number += kernel.value(d2.sqrt());
                         }
                     }
-                    for &b in ctx.boundary_neighbours.pairs(i).0 {
+                    for &b in ctx.boundary_neighbours.neighbours(i) {
                         let d2 = (xi - ctx.boundary.position[b as usize]).length_squared();
                         if d2 < h2 {
                             number += n0 * ctx.boundary.volume[b as usize] * kernel.value(d2.sqrt());

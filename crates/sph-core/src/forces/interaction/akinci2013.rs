@@ -21,7 +21,6 @@ use crate::phase::coefficients::CoefficientTable;
 use crate::scene::PhaseKind;
 use glam::Vec3;
 use rayon::prelude::*;
-use std::sync::Mutex;
 
 /// Akinci's adhesion kernel A(r; R)/A(3R/4; R): 0 below R/2, peak 1 at 3R/4, 0 at R.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,7 +60,7 @@ pub struct AkinciCurvature {
     /// γ_ab = −c_ab/|C(0; R)| for fluid pairs, 0 otherwise.
     gamma: Vec<f32>,
     /// n_i, reused every step.
-    normals: Mutex<Vec<Vec3>>,
+    normals: Vec<Vec3>,
 }
 
 impl AkinciCurvature {
@@ -78,11 +77,7 @@ impl AkinciCurvature {
                 }
             }
         }
-        gamma.iter().any(|&g| g != 0.0).then(|| Self {
-            phases: n,
-            gamma,
-            normals: Mutex::new(Vec::with_capacity(capacity)),
-        })
+        gamma.iter().any(|&g| g != 0.0).then(|| Self { phases: n, gamma, normals: Vec::with_capacity(capacity) })
     }
 }
 
@@ -91,16 +86,15 @@ impl NonPressureForce for AkinciCurvature {
         "Akinci 2013 curvature"
     }
 
-    fn add_acceleration(&self, ctx: &FluidContext<'_>, accel: &mut [Vec3]) {
+    fn add_acceleration(&mut self, ctx: &FluidContext<'_>, accel: &mut [Vec3]) {
         let fluid = ctx.fluid;
-        let mut normals = self.normals.lock().expect("not poisoned");
-        normals.clear();
+        self.normals.clear();
         let scale = ctx.h / ctx.rest_number_density;
-        normals.par_extend((0..fluid.len()).into_par_iter().map(|i| {
+        self.normals.par_extend((0..fluid.len()).into_par_iter().map(|i| {
             let (_, gradients) = ctx.fluid_neighbours.pairs(i);
             gradients.iter().copied().sum::<Vec3>() * scale
         }));
-        let normals = &*normals;
+        let normals = &self.normals;
         let n = self.phases;
         accel.par_iter_mut().enumerate().for_each(|(i, a)| {
             let row = fluid.phase[i] as usize * n;

@@ -9,7 +9,7 @@
 //! negative c, the paper's sign. For the cosine shape I_S = −0.107862·R⁵, i.e.
 //! γ = 0.04236·|c|·ρ0²·R⁵: at fixed γ, c scales as R⁻⁵.
 
-use super::{InteractionShape, PairShape};
+use super::PairShape;
 use crate::scene::InteractionModel;
 
 /// Intervals of the Simpson rule: S is continuous and piecewise smooth, so this is exact to
@@ -58,14 +58,16 @@ pub fn discrete_ratio(model: InteractionModel) -> f64 {
 /// See [`discrete_ratio`].
 pub const COSINE_DISCRETE_RATIO: f64 = 1.37;
 
-/// [`continuum_coefficient`] for the scene's shape.
-pub fn continuum_coefficient_of(shape: &InteractionShape, gamma: f64, rho0: f64) -> f64 {
-    8.0 * gamma / (std::f64::consts::PI * rho0 * rho0 * shape.fourth_moment())
+/// The coefficient that gives γ = `gamma` in the simulation: the continuum coefficient
+/// divided by `model`'s discrete ratio.
+pub fn coefficient_for_surface_tension(shape: &impl PairShape, model: InteractionModel, gamma: f64, rho0: f64) -> f64 {
+    continuum_coefficient(shape, gamma, rho0) / discrete_ratio(model)
 }
 
-/// [`continuum_surface_tension`] for the scene's shape.
-pub fn continuum_surface_tension_of(shape: &InteractionShape, c: f64, rho0: f64) -> f64 {
-    std::f64::consts::PI / 8.0 * rho0 * rho0 * c * shape.fourth_moment()
+/// The γ (N/m) coefficient `c` gives in the simulation (inverse of
+/// [`coefficient_for_surface_tension`]).
+pub fn surface_tension_for_coefficient(shape: &impl PairShape, model: InteractionModel, c: f64, rho0: f64) -> f64 {
+    continuum_surface_tension(shape, c, rho0) * discrete_ratio(model)
 }
 
 #[cfg(test)]

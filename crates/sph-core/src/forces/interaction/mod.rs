@@ -75,26 +75,6 @@ impl InteractionShape {
         }
     }
 
-    /// Support R.
-    pub fn radius(&self) -> f32 {
-        match self {
-            Self::Cosine(s) => s.radius(),
-            Self::Dpd(s) => s.radius(),
-            Self::Akinci(s) => s.radius(),
-            Self::AkinciAdhesion(s) => s.radius(),
-        }
-    }
-
-    /// S(r).
-    pub fn value(&self, r: f32) -> f32 {
-        match self {
-            Self::Cosine(s) => s.value(r),
-            Self::Dpd(s) => s.value(r),
-            Self::Akinci(s) => s.value(r),
-            Self::AkinciAdhesion(s) => s.value(r),
-        }
-    }
-
     /// The fluid–solid shape of `settings`: Akinci's adhesion kernel for `akinci2013`, the
     /// fluid shape otherwise.
     pub fn solid_for_settings(settings: &SimulationSettings, h: f32) -> Self {
@@ -103,14 +83,26 @@ impl InteractionShape {
             _ => Self::for_settings(settings, h),
         }
     }
+}
 
-    /// I_S = ∫₀^R r⁴ S(r) dr, for the calibration.
-    pub fn fourth_moment(&self) -> f64 {
+/// The selected shape is itself a shape (one `match` per evaluation: fine for the table and
+/// the calibration integral, which sample it once).
+impl PairShape for InteractionShape {
+    fn value(&self, r: f32) -> f32 {
         match self {
-            Self::Cosine(s) => calibration::fourth_moment(s),
-            Self::Dpd(s) => calibration::fourth_moment(s),
-            Self::Akinci(s) => calibration::fourth_moment(s),
-            Self::AkinciAdhesion(s) => calibration::fourth_moment(s),
+            Self::Cosine(s) => s.value(r),
+            Self::Dpd(s) => s.value(r),
+            Self::Akinci(s) => s.value(r),
+            Self::AkinciAdhesion(s) => s.value(r),
+        }
+    }
+
+    fn radius(&self) -> f32 {
+        match self {
+            Self::Cosine(s) => s.radius(),
+            Self::Dpd(s) => s.radius(),
+            Self::Akinci(s) => s.radius(),
+            Self::AkinciAdhesion(s) => s.radius(),
         }
     }
 }

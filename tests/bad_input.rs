@@ -190,3 +190,69 @@ fn bad_interaction_entries_are_named() {
     let msg = load_error(&GOOD.replace("substeps = 20", "substeps = 20\ndpd = { a = 2.0 }"));
     assert!(msg.contains("simulation.dpd.a") && msg.contains("both"), "{msg}");
 }
+
+/// GOOD plus a film and a gas phase and `bubbles` (TOML entries).
+fn with_bubbles(entries: &str) -> String {
+    format!(
+        "{GOOD}\n[[phase]]\nname = \"soap\"\nkind = \"fluid\"\n\n[[phase]]\nname = \"air\"\nkind = \"fluid\"\n\n{entries}"
+    )
+}
+
+const BUBBLE: &str = "[[bubble]]\nname = \"b1\"\ncentre = [0.5, 0.5, 0.5]\nradius = 0.25\nfilm_phase = \"soap\"\ngas_phase = \"air\"\nfilm_thickness = 0.01\n";
+
+#[test]
+fn bad_bubble_entries_are_named() {
+    let src = SceneSource::from_text("good.toml", SourceFormat::Toml, with_bubbles(BUBBLE));
+    src.load(&[]).expect("the bubble scene is valid");
+    let cases = [
+        (BUBBLE.replace("radius = 0.25", "radius = 0.1"), "bubble[0].radius", "at least 3 particle spacings"),
+        (
+            BUBBLE.replace("film_phase = \"soap\"", "film_phase = \"soup\""),
+            "bubble[0].film_phase",
+            "unknown phase \"soup\"",
+        ),
+        (
+            BUBBLE.replace("gas_phase = \"air\"", "gas_phase = \"wall\""),
+            "bubble[0].gas_phase",
+            "a Fluid phase is needed",
+        ),
+        (
+            BUBBLE.replace("film_thickness = 0.01", "film_thickness = 0.01\nfilm_volume = 1e-4"),
+            "bubble[0].film_volume",
+            "exactly one of",
+        ),
+        (
+            BUBBLE.replace("film_thickness = 0.01", "film_thickness = -0.01"),
+            "bubble[0].film_thickness",
+            "positive thickness",
+        ),
+        (format!("{BUBBLE}\n{BUBBLE}"), "bubble[1].name", "already bubble[0]"),
+        (
+            format!("{BUBBLE}\n[[pop]]\nbubble = \"b2\"\ntime = 0.5\n"),
+            "pop[0].bubble",
+            "bubble \"b2\" does not exist; the scene's bubbles are [\"b1\"]",
+        ),
+        (format!("{BUBBLE}\n[[pop]]\nbubble = \"b1\"\ntime = 99.0\n"), "pop[0].time", "within [0, duration"),
+    ];
+    for (entries, key, message) in cases {
+        let text = with_bubbles(&entries);
+        let msg = load_error(&text);
+        assert!(msg.contains(key), "expected key {key} in: {msg}");
+        assert!(msg.contains(message), "expected \"{message}\" in: {msg}");
+    }
+    let msg = load_error(&GOOD.replace("[simulation]", "[simulation.surface]\nr1 = 0.0\n\n[simulation]"));
+    assert!(msg.contains("simulation.surface.r1") && msg.contains("0.95"), "{msg}");
+}
+
+#[test]
+fn a_film_the_surface_cannot_hold_fails_at_load() {
+    // A 5Δx bubble has a few hundred surface particles of Δx³ each; a 1 m³ film needs far more.
+    let text = with_bubbles(&BUBBLE.replace("film_thickness = 0.01", "film_volume = 1.0"));
+    let (scene, _) = SceneSource::from_text("film.toml", SourceFormat::Toml, &text).load(&[]).unwrap();
+    let msg = match sph_core::Simulation::new(scene) {
+        Ok(_) => panic!("a film of 1 m³ should not fit"),
+        Err(e) => e.to_string(),
+    };
+    println!("{msg}");
+    assert!(msg.contains("bubble[0].film_volume") && msg.contains("surface particles hold at most"), "{msg}");
+}

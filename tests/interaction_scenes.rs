@@ -6,7 +6,9 @@ use sph_core::{Simulation, analysis};
 
 #[test]
 fn interaction_scenes_start_cleanly() {
-    for (scene, steps) in [("cube_to_sphere", 20), ("wetting", 30), ("two_fluids", 30)] {
+    let scenes =
+        [("cube_to_sphere", 20), ("wetting", 30), ("two_fluids", 30), ("popping_bubbles", 20), ("surface_layers", 20)];
+    for (scene, steps) in scenes {
         let path = format!("{}/scenes/{scene}.toml", env!("CARGO_MANIFEST_DIR"));
         let mut sim = Simulation::from_file(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
         let dx = sim.scene().simulation.particle_spacing as f64;

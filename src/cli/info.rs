@@ -64,5 +64,13 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
     for p in i.phases.iter().filter(|p| p.surface_tension.is_some()) {
         println!("  γ of {:<16} {:.5} N/m (what its c means, SPEC §6.3)", p.name, p.surface_tension.unwrap_or(0.0));
     }
+    println!("surface          {}", i.surface_detection);
+    for b in sim.body_stats() {
+        let film = match (b.film_fraction, b.film_volume) {
+            (Some(a), Some(v)) => format!(", film fraction a = {a:.4}, film volume {v:.4e} m³"),
+            _ => String::new(),
+        };
+        println!("  body {:<20} {:>8} particles, {:>7} on the surface{film}", b.name, b.particles, b.surface);
+    }
     Ok(())
 }

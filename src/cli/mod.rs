@@ -1,8 +1,9 @@
-//! Command-line interface: `sphrs run`, `sphrs info`, `sphrs wetting`, `sphrs bench`.
+//! Command-line interface: `sphrs run`, `sphrs info`, `sphrs wetting`, `sphrs surface`, `sphrs bench`.
 
 mod bench;
 mod info;
 mod run;
+mod surface;
 mod wetting;
 
 use clap::{Parser, Subcommand};
@@ -26,6 +27,8 @@ enum Command {
     Info(info::InfoArgs),
     /// Print the contact angle each wetting relation predicts for every fluid–solid pair.
     Wetting(wetting::WettingArgs),
+    /// Peel a scene's fluid into surface layers (Fig. 6) and write one PLY file per layer.
+    Surface(surface::SurfaceArgs),
     /// Time the stepping of a scene.
     Bench(bench::BenchArgs),
 }
@@ -62,6 +65,7 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
         Command::Run(a) => run::run(a),
         Command::Info(a) => info::info(a),
         Command::Wetting(a) => wetting::wetting(a),
+        Command::Surface(a) => surface::surface(a),
         Command::Bench(a) => bench::bench(a),
     }
 }

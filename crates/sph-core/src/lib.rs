@@ -6,11 +6,12 @@
 //! Modules follow the method: [`kernels`], [`grid`] and [`neighbours`] (neighbour search),
 //! [`solver`] (PCISPH), [`forces`] (non-pressure forces), [`boundary`] (solid sampling and
 //! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
-//! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), and [`simulation`], which
-//! runs Algorithm 1.
+//! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), [`surface`] (surface particle
+//! detection, §4.3), and [`simulation`], which runs Algorithm 1.
 
 pub mod analysis;
 pub mod boundary;
+pub mod bubble;
 pub mod collide;
 pub mod error;
 pub mod fill;
@@ -25,10 +26,11 @@ pub mod rng;
 pub mod scene;
 pub mod simulation;
 pub mod solver;
+pub mod surface;
 
 /// The vector types of the public API.
 pub use glam;
 
 pub use error::{SceneError, SimulationError};
 pub use scene::Scene;
-pub use simulation::{FrameStats, Simulation, SimulationInfo, StepStats};
+pub use simulation::{BodyStats, FrameStats, Simulation, SimulationInfo, StepStats};

@@ -21,6 +21,16 @@ pub struct FluidParticles {
     pub density: Vec<f32>,
     /// Pressure p (Pa) at the end of the last step.
     pub pressure: Vec<f32>,
+    /// The body the particle was created in: the index of its `[[fluid]]` entry, then of its
+    /// `[[bubble]]` entry after all fluids. Surface detection can be restricted to one body.
+    pub body: Vec<u32>,
+    /// 1 when the last surface detection flagged the particle (SPEC §7), else 0.
+    pub surface: Vec<u8>,
+    /// Film fraction a: the volume fraction of `film_phase` in a two-phase surface particle
+    /// of a bubble (SPEC §8); 0 for every other particle.
+    pub film: Vec<f32>,
+    /// The film phase of a bubble particle; its own phase for every other particle.
+    pub film_phase: Vec<u16>,
 }
 
 impl FluidParticles {
@@ -34,14 +44,33 @@ impl FluidParticles {
         self.position.is_empty()
     }
 
-    /// Appends one particle at rest density and zero pressure.
-    pub fn push(&mut self, x: Vec3, v: Vec3, id: u32, phase: u16, rest_density: f32) {
+    /// Appends one single-phase particle of `body` at rest density and zero pressure.
+    pub fn push(&mut self, x: Vec3, v: Vec3, id: u32, phase: u16, rest_density: f32, body: u32) {
         self.position.push(x);
         self.velocity.push(v);
         self.id.push(id);
         self.phase.push(phase);
         self.density.push(rest_density);
         self.pressure.push(0.0);
+        self.body.push(body);
+        self.surface.push(0);
+        self.film.push(0.0);
+        self.film_phase.push(phase);
+    }
+
+    /// Keeps the particles i with `keep[i]`, in their order (their ids are retired).
+    pub fn retain(&mut self, keep: &[bool]) {
+        assert_eq!(keep.len(), self.len(), "one flag per particle");
+        retain_by(&mut self.position, keep);
+        retain_by(&mut self.velocity, keep);
+        retain_by(&mut self.id, keep);
+        retain_by(&mut self.phase, keep);
+        retain_by(&mut self.density, keep);
+        retain_by(&mut self.pressure, keep);
+        retain_by(&mut self.body, keep);
+        retain_by(&mut self.surface, keep);
+        retain_by(&mut self.film, keep);
+        retain_by(&mut self.film_phase, keep);
     }
 
     /// Puts every array in the order `order` (new index k holds old index order[k]), using
@@ -53,6 +82,10 @@ impl FluidParticles {
         permute_into(&mut self.phase, order, &mut scratch.u16);
         permute_into(&mut self.density, order, &mut scratch.f32);
         permute_into(&mut self.pressure, order, &mut scratch.f32);
+        permute_into(&mut self.body, order, &mut scratch.u32);
+        permute_into(&mut self.surface, order, &mut scratch.u8);
+        permute_into(&mut self.film, order, &mut scratch.f32);
+        permute_into(&mut self.film_phase, order, &mut scratch.u16);
     }
 }
 
@@ -96,6 +129,15 @@ pub struct PermuteScratch {
     f32: Vec<f32>,
     u32: Vec<u32>,
     u16: Vec<u16>,
+    u8: Vec<u8>,
+}
+
+fn retain_by<T>(data: &mut Vec<T>, keep: &[bool]) {
+    let mut k = 0;
+    data.retain(|_| {
+        k += 1;
+        keep[k - 1]
+    });
 }
 
 fn permute_into<T: Copy + Send + Sync>(data: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {

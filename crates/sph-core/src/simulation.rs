@@ -2,6 +2,7 @@
 //! Algorithm 1 (neighbour search, non-pressure forces, pressure loop, integration).
 
 use crate::boundary::{akinci_volumes, sample_solid};
+use crate::bubble::{Bubble, FilmScratch, update_films};
 use crate::collide::Collider;
 use crate::error::{SceneError, SimulationError};
 use crate::fill::fill_fluid;
@@ -22,6 +23,10 @@ use crate::scene::validate::{TimeStepBounds, scene_bounds, time_step_bounds};
 use crate::scene::{InteractionModel, KernelChoice, PhaseKind, Scene, TimeStepMode};
 use crate::solver::pcisph::{Pcisph, PcisphSettings};
 use crate::solver::{PressureOutput, PressureSolver, SolveStats};
+use crate::surface::{
+    ColourGradientDetector, CoverVectorDetector, CoverVectorParams, Detector, DetectorChoice, NeighbourCountDetector,
+    SurfaceClassifier,
+};
 use glam::Vec3;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -39,6 +44,8 @@ enum Kernels {
 pub struct StageTimes {
     /// Cell sort, reordering and neighbour lists.
     pub neighbours_ms: f64,
+    /// Surface detection and film fractions (0 when not run in this step).
+    pub surface_ms: f64,
     /// Gravity, viscosity, wall friction.
     pub non_pressure_ms: f64,
     /// The PCISPH loop.
@@ -71,7 +78,7 @@ pub struct StepStats {
 }
 
 /// Figures of one frame (the steps between two outputs).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct FrameStats {
     /// Frame index (1 = the first frame after the initial state).
     pub frame: u64,
@@ -91,6 +98,29 @@ pub struct FrameStats {
     pub ms_per_step: f64,
     /// Wall-guard interventions in this frame (particle-steps).
     pub wall_corrections: u64,
+    /// Per body (each `[[fluid]]`, then each `[[bubble]]`): particles and surface particles
+    /// at the end of the frame.
+    pub bodies: Vec<BodyStats>,
+}
+
+/// Figures of one body (a `[[fluid]]` or `[[bubble]]` entry) at the end of a frame.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct BodyStats {
+    /// `fluid[k]` (with its phase) or the bubble's name.
+    pub name: String,
+    /// Particles left in the body.
+    pub particles: usize,
+    /// Of which the surface detector flagged.
+    pub surface: usize,
+    /// For a bubble: the film fraction a of its surface particles.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub film_fraction: Option<f32>,
+    /// For a bubble: the film volume its particles hold, a·N_surface·V (m³).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub film_volume: Option<f64>,
+    /// For a bubble: popped.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub popped: bool,
 }
 
 /// Per-phase figures for `sphrs info`.
@@ -187,6 +217,8 @@ pub struct SimulationInfo {
     pub removed_overlapping: usize,
     /// The pairwise interaction force, when any coefficient involving a fluid is non-zero.
     pub interaction: Option<InteractionInfo>,
+    /// The surface detector and when it runs.
+    pub surface_detection: String,
 }
 
 /// A simulation in progress.
@@ -222,6 +254,31 @@ pub struct Simulation {
     steps: u64,
     frame: u64,
     last: StepStats,
+    detector: Detector,
+    /// Detect in every step (bubbles, or `every_step`), not only at load and after each frame.
+    detect_each_step: bool,
+    per_body: bool,
+    surface_flags: Vec<bool>,
+    body_names: Vec<String>,
+    bubbles: Vec<Bubble>,
+    film_scratch: FilmScratch,
+    /// (time, index into `bubbles`) of pops not yet done.
+    pending_pops: Vec<(f64, usize)>,
+}
+
+/// The detector `[simulation.surface]` selects, for spacing `dx` and support `h`.
+fn surface_detector(scene: &Scene, dx: f32, h: f32) -> Result<Detector, crate::surface::SurfaceParamsError> {
+    let s = &scene.simulation.surface;
+    Ok(match s.detector {
+        DetectorChoice::CoverVector => Detector::CoverVector(CoverVectorDetector::new(CoverVectorParams {
+            r1: s.r1 * h,
+            r2: s.r2 * h,
+            phi: s.cone_angle_deg.to_radians(),
+            ..CoverVectorParams::for_support(h)
+        })?),
+        DetectorChoice::ColourGradient => Detector::ColourGradient(ColourGradientDetector::for_lattice(dx, h)?),
+        DetectorChoice::NeighbourCount => Detector::NeighbourCount(NeighbourCountDetector::for_lattice(dx, h)?),
+    })
 }
 
 impl Simulation {
@@ -263,7 +320,8 @@ impl Simulation {
         let shape = InteractionShape::for_settings(sim, h);
         let coefficients = CoefficientTable::new(&scene, &phases, &shape);
         let solid_shape = InteractionShape::solid_for_settings(sim, h);
-        let interaction = PairwiseForce::new(shape, solid_shape, &coefficients, &phases);
+        let interaction = PairwiseForce::new(shape, solid_shape, &coefficients, &phases)
+            .map(|f| if scene.bubbles.is_empty() { f } else { f.with_films() });
         // One grid serves both lists: its cell is the larger radius.
         let reach = interaction.as_ref().map_or(h, |f| f.radius().max(h));
 
@@ -317,8 +375,37 @@ impl Simulation {
                     continue;
                 }
                 let id = fluid.len() as u32;
-                fluid.push(x, Vec3::from(spec.velocity), id, phase as u16, rest_density);
+                fluid.push(x, Vec3::from(spec.velocity), id, phase as u16, rest_density, f as u32);
             }
+        }
+        let mut body_names: Vec<String> =
+            scene.fluids.iter().enumerate().map(|(k, f)| format!("fluid[{k}] ({})", f.phase)).collect();
+        let mut bubbles = Vec::with_capacity(scene.bubbles.len());
+        for (k, spec) in scene.bubbles.iter().enumerate() {
+            let body = (scene.fluids.len() + k) as u32;
+            let mut positions = Vec::new();
+            fill_fluid(&spec.as_fluid(), dx, sim.seed.wrapping_add(body as u64), &mut positions);
+            let gas = phases.index_of(&spec.gas_phase).expect("validated phase");
+            let film = phases.index_of(&spec.film_phase).expect("validated phase") as u16;
+            let rest_density = phases.get(gas).rest_density;
+            for x in positions {
+                let id = fluid.len() as u32;
+                fluid.push(x, Vec3::from(spec.velocity), id, gas as u16, rest_density, body);
+                *fluid.film_phase.last_mut().expect("just pushed") = film;
+            }
+            body_names.push(spec.name_at(k));
+            bubbles.push(Bubble {
+                name: spec.name_at(k),
+                body,
+                film_phase: film,
+                gas_phase: gas as u16,
+                film_volume: spec.film_volume(),
+                particle_volume: (phases.get(gas).mass / rest_density) as f64,
+                surface_count: 0,
+                film_fraction: 0.0,
+                overfull: false,
+                popped: false,
+            });
         }
         if fluid.is_empty() {
             return Err(SceneError::single(
@@ -352,7 +439,18 @@ impl Simulation {
         {
             forces.push(Box::new(curvature));
         }
-        Ok(Self {
+        let detector = surface_detector(&scene, dx, h).map_err(|e| {
+            SceneError::single(scene.name.clone().unwrap_or_default(), "simulation.surface", None, e.to_string())
+        })?;
+        let mut pending_pops: Vec<(f64, usize)> = scene
+            .pops
+            .iter()
+            .map(|p| (p.time as f64, bubbles.iter().position(|b| b.name == p.bubble).expect("validated bubble")))
+            .collect();
+        pending_pops.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let detect_each_step = !scene.bubbles.is_empty() || scene.simulation.surface.every_step;
+        let per_body = scene.simulation.surface.per_body;
+        let mut sim = Self {
             phases,
             dx,
             h,
@@ -383,8 +481,115 @@ impl Simulation {
             steps: 0,
             frame: 0,
             last: StepStats::default(),
+            detector,
+            detect_each_step,
+            per_body,
+            surface_flags: Vec::with_capacity(n),
+            body_names,
+            bubbles,
+            film_scratch: FilmScratch::default(),
+            pending_pops,
             scene,
-        })
+        };
+        sim.detect_surface();
+        // Bubbles are in scene order, so the index names the entry.
+        if let Some((k, b)) = sim.bubbles.iter().enumerate().find(|(_, b)| b.overfull) {
+            let key = if sim.scene.bubbles[k].film_volume.is_some() { "film_volume" } else { "film_thickness" };
+            let most = b.surface_count as f64 * b.particle_volume;
+            return Err(SceneError::single(
+                sim.scene.name.clone().unwrap_or_default(),
+                format!("bubble[{k}].{key}"),
+                None,
+                format!(
+                    "bubble \"{}\" asks for a film of {:.4e} m³, but its {} surface particles hold at most {most:.4e} m³ \
+                     (film fraction 1; this one would need {:.2}): use a thinner film or a larger bubble",
+                    b.name,
+                    b.film_volume,
+                    b.surface_count,
+                    b.required_fraction(b.surface_count)
+                ),
+            ));
+        }
+        Ok(sim)
+    }
+
+    /// Runs the surface detector on the fluid particles (per body when `per_body`) and, for
+    /// bubbles, shares each film volume among its surface particles (SPEC §7–8).
+    fn detect_surface(&mut self) {
+        let n = self.fluid.len();
+        self.surface_flags.clear();
+        self.surface_flags.resize(n, false);
+        let bodies = self.per_body.then_some(self.fluid.body.as_slice());
+        self.detector.classify(&self.fluid.position, bodies, &mut self.surface_flags);
+        for (s, &f) in self.fluid.surface.iter_mut().zip(&self.surface_flags) {
+            *s = f as u8;
+        }
+        update_films(&mut self.bubbles, &mut self.fluid, &mut self.film_scratch);
+    }
+
+    /// Removes a bubble's particles now (its ids are retired) so that the others rearrange
+    /// (Fig. 10). Fails for an unknown or already popped bubble.
+    pub fn pop_bubble(&mut self, name: &str) -> Result<usize, SimulationError> {
+        let Some(k) = self.bubbles.iter().position(|b| b.name == name) else {
+            let names: Vec<&str> = self.bubbles.iter().map(|b| b.name.as_str()).collect();
+            let message = format!("no bubble \"{name}\"; the scene's bubbles are {names:?}");
+            return Err(SimulationError::InvalidState { field: "bubble", message });
+        };
+        if self.bubbles[k].popped {
+            let message = format!("bubble \"{name}\" has already popped");
+            return Err(SimulationError::InvalidState { field: "bubble", message });
+        }
+        Ok(self.pop(k))
+    }
+
+    fn pop(&mut self, k: usize) -> usize {
+        let body = self.bubbles[k].body;
+        let before = self.fluid.len();
+        let keep: Vec<bool> = self.fluid.body.iter().map(|&b| b != body).collect();
+        self.fluid.retain(&keep);
+        let bubble = &mut self.bubbles[k];
+        bubble.popped = true;
+        bubble.surface_count = 0;
+        bubble.film_fraction = 0.0;
+        before - self.fluid.len()
+    }
+
+    /// The surface layer of every fluid particle, in ascending id order (the order of
+    /// [`Simulation::snapshot`]): 0 for the surface, 1 for the surface of the rest, … (Fig. 6),
+    /// [`crate::surface::NOT_PEELED`] below `max_layers`; with the scene's detector and body
+    /// restriction.
+    pub fn surface_layers(&self, max_layers: u32) -> Vec<u32> {
+        let mut detector = self.detector.clone();
+        let bodies = self.per_body.then_some(self.fluid.body.as_slice());
+        let layers = crate::surface::peel_layers(&mut detector, &self.fluid.position, bodies, max_layers);
+        let mut by_id = vec![0; layers.len()];
+        for (k, &r) in self.id_ranks().iter().enumerate() {
+            by_id[r] = layers[k];
+        }
+        by_id
+    }
+
+    /// The bubbles, with their film bookkeeping as of the last detection.
+    pub fn bubbles(&self) -> &[Bubble] {
+        &self.bubbles
+    }
+
+    /// Per body: name, particles and surface particles as of the last detection.
+    pub fn body_stats(&self) -> Vec<BodyStats> {
+        let mut stats: Vec<BodyStats> =
+            self.body_names.iter().map(|name| BodyStats { name: name.clone(), ..BodyStats::default() }).collect();
+        for (&body, &s) in self.fluid.body.iter().zip(&self.fluid.surface) {
+            let b = &mut stats[body as usize];
+            b.particles += 1;
+            b.surface += s as usize;
+        }
+        for bubble in &self.bubbles {
+            let b = &mut stats[bubble.body as usize];
+            b.film_fraction = Some(bubble.film_fraction);
+            b.film_volume = Some(bubble.held_volume());
+            b.popped = bubble.popped;
+        }
+        stats
     }
 
     /// The scene this simulation runs.
@@ -454,12 +659,14 @@ impl Simulation {
         self.solver.predicted_acceleration()
     }
 
-    /// Replaces the fluid velocities, given in stable-id order (one per fluid particle).
+    /// Replaces the fluid velocities, given in ascending stable-id order (one per fluid
+    /// particle).
     pub fn set_velocities(&mut self, velocities: &[Vec3]) -> Result<(), SimulationError> {
         self.set_by_id("velocities", velocities, |f| &mut f.velocity)
     }
 
-    /// Replaces the fluid positions, given in stable-id order (one per fluid particle).
+    /// Replaces the fluid positions, given in ascending stable-id order (one per fluid
+    /// particle).
     pub fn set_positions(&mut self, positions: &[Vec3]) -> Result<(), SimulationError> {
         self.set_by_id("positions", positions, |f| &mut f.position)
     }
@@ -476,15 +683,14 @@ impl Simulation {
             return Err(SimulationError::InvalidState { field, message });
         }
         if let Some(id) = values.iter().position(|v| !v.is_finite()) {
-            let message = format!("the value for particle id {id} is not finite");
+            let message = format!("value {id} (in ascending id order) is not finite");
             return Err(SimulationError::InvalidState { field, message });
         }
-        let ids = std::mem::take(&mut self.fluid.id);
+        let ranks = self.id_ranks();
         let out = target(&mut self.fluid);
-        for (k, &id) in ids.iter().enumerate() {
-            out[k] = values[id as usize];
+        for (k, &r) in ranks.iter().enumerate() {
+            out[k] = values[r];
         }
-        self.fluid.id = ids;
         Ok(())
     }
 
@@ -545,6 +751,12 @@ impl Simulation {
             frames: self.frame_count(),
             removed_overlapping: self.removed_overlapping,
             interaction: self.interaction.as_ref().map(|force| self.interaction_info(force)),
+            surface_detection: format!(
+                "{} detector{}, {}",
+                self.detector.name(),
+                if self.per_body { " per body" } else { "" },
+                if self.detect_each_step { "every step (Algorithm 1)" } else { "at load and after each frame" }
+            ),
         }
     }
 
@@ -633,6 +845,12 @@ impl Simulation {
         let dt = self.next_dt();
         let mut times = StageTimes::default();
 
+        while let Some(&(time, k)) = self.pending_pops.first()
+            && time <= self.time + 1e-9
+        {
+            self.pending_pops.remove(0);
+            self.pop(k);
+        }
         let t = Instant::now();
         self.fluid_cells.sort(&self.grid, &self.fluid.position);
         self.fluid.permute(&self.fluid_cells.order, &mut self.permute_scratch);
@@ -641,6 +859,11 @@ impl Simulation {
             Kernels::Cubic(k) => self.build_neighbours(&k),
         }
         times.neighbours_ms = ms_since(t);
+        if self.detect_each_step {
+            let t = Instant::now();
+            self.detect_surface();
+            times.surface_ms = ms_since(t);
+        }
 
         let t = Instant::now();
         // The solver writes density and pressure while reading the rest of the state.
@@ -838,6 +1061,9 @@ impl Simulation {
         if !fixed {
             self.time = frame_end;
         }
+        if !self.detect_each_step {
+            self.detect_surface();
+        }
         Ok(FrameStats {
             frame: self.frame,
             time: self.time,
@@ -848,11 +1074,12 @@ impl Simulation {
             mean_density_error: (mean_err / steps as f64) as f32,
             ms_per_step: start.elapsed().as_secs_f64() * 1e3 / steps as f64,
             wall_corrections: corrections,
+            bodies: self.body_stats(),
         })
     }
 
     /// The current state in stable-id order (fluid ids first, then boundary ids when
-    /// `include_boundary`).
+    /// `include_boundary`). Popped particles are gone, so fluid ids need not be contiguous.
     pub fn snapshot(&self, include_boundary: bool) -> Snapshot {
         let nf = self.fluid.len();
         let n = nf + if include_boundary { self.boundary.len() } else { 0 };
@@ -862,30 +1089,49 @@ impl Simulation {
             velocity: vec![[0.0; 3]; n],
             density: vec![0.0; n],
             pressure: vec![0.0; n],
-            id: (0..n as u32).collect(),
+            id: vec![0; n],
             phase: vec![0; n],
             kind: vec![KIND_FLUID; n],
+            surface: vec![0; n],
+            film: vec![0.0; n],
         };
         let f = &self.fluid;
-        for k in 0..nf {
-            let i = f.id[k] as usize;
+        for (k, &i) in self.id_ranks().iter().enumerate() {
             s.position[i] = f.position[k].into();
             s.velocity[i] = f.velocity[k].into();
             s.density[i] = f.density[k];
             s.pressure[i] = f.pressure[k];
+            s.id[i] = f.id[k];
             s.phase[i] = f.phase[k] as u32;
+            s.surface[i] = f.surface[k];
+            s.film[i] = f.film[k];
         }
         if include_boundary {
             let b = &self.boundary;
+            // Boundary ids are contiguous from the first one (fluid ids at load come before).
+            let first = b.id.iter().copied().min().unwrap_or(0);
             for k in 0..b.len() {
-                let i = b.id[k] as usize;
+                let i = nf + (b.id[k] - first) as usize;
                 s.position[i] = b.position[k].into();
                 s.density[i] = self.phases.get(b.phase[k] as usize).rest_density;
+                s.id[i] = b.id[k];
                 s.phase[i] = b.phase[k] as u32;
                 s.kind[i] = KIND_BOUNDARY;
             }
         }
         s
+    }
+
+    /// For each fluid particle (array order) its rank in ascending id order.
+    fn id_ranks(&self) -> Vec<usize> {
+        let ids = &self.fluid.id;
+        let mut order: Vec<usize> = (0..ids.len()).collect();
+        order.sort_unstable_by_key(|&k| ids[k]);
+        let mut rank = vec![0; ids.len()];
+        for (r, &k) in order.iter().enumerate() {
+            rank[k] = r;
+        }
+        rank
     }
 }
 

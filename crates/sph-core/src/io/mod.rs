@@ -30,6 +30,12 @@ pub struct Snapshot {
     pub phase: Vec<u32>,
     /// [`KIND_FLUID`] or [`KIND_BOUNDARY`].
     pub kind: Vec<u8>,
+    /// 1 when the surface detector flagged the particle as a surface particle, else 0;
+    /// always 0 for boundary particles.
+    pub surface: Vec<u8>,
+    /// Film fraction a ∈ [0, 1] of a bubble's two-phase surface particle; 0 for boundary
+    /// particles and for fluid particles that are not part of a bubble film.
+    pub film: Vec<f32>,
 }
 
 impl Snapshot {
@@ -54,6 +60,8 @@ impl Snapshot {
             ("id", self.id.len()),
             ("phase", self.phase.len()),
             ("kind", self.kind.len()),
+            ("surface", self.surface.len()),
+            ("film", self.film.len()),
         ];
         for (name, len) in lens {
             if len != n {
@@ -67,7 +75,8 @@ impl Snapshot {
     }
 }
 
-/// Five particles with awkward values (extremes, negative zero, both kinds) for writer tests.
+/// Five particles with awkward values (extremes, negative zero, both kinds, both surface
+/// flags, a film fraction of 1 and one that is not exact in binary) for writer tests.
 #[cfg(test)]
 pub(crate) fn test_snapshot(time: f64) -> Snapshot {
     Snapshot {
@@ -85,5 +94,28 @@ pub(crate) fn test_snapshot(time: f64) -> Snapshot {
         id: vec![0, 1, 2, 7, u32::MAX],
         phase: vec![0, 0, 1, 2, 1],
         kind: vec![KIND_FLUID, KIND_FLUID, KIND_FLUID, KIND_BOUNDARY, KIND_BOUNDARY],
+        surface: vec![1, 0, 1, 0, 0],
+        film: vec![1.0, 0.0, 0.333_333_34, -0.0, 0.0],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checked_len_covers_surface_and_film() {
+        let snap = test_snapshot(0.0);
+        assert_eq!(snap.checked_len().unwrap(), 5);
+        let mut short_surface = snap.clone();
+        short_surface.surface.pop();
+        let err = short_surface.checked_len().expect_err("short surface");
+        assert_eq!(err.kind(), std::io::ErrorKind::InvalidInput);
+        assert_eq!(err.to_string(), "snapshot has 5 positions but 4 surface values");
+        let mut long_film = snap;
+        long_film.film.push(0.5);
+        let err = long_film.checked_len().expect_err("long film");
+        assert_eq!(err.to_string(), "snapshot has 5 positions but 6 film values");
+        println!("Snapshot::checked_len: surface and film lengths checked");
     }
 }

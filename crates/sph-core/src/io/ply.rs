@@ -8,12 +8,13 @@
 //!
 //! Layout: `format binary_little_endian 1.0`, one `vertex` element per particle with the
 //! properties `float x, y, z, vx, vy, vz, density, pressure`, `uint id, phase`,
-//! `uchar kind`, in that order. The frame time travels in a `comment sphrs time <t>`
-//! header line, so a file reads back to the same [`Snapshot`].
+//! `uchar kind`, `uchar surface`, `float film`, in that order. The frame time travels in
+//! a `comment sphrs time <t>` header line, so a file reads back to the same [`Snapshot`].
 //!
-//! Later per-particle attributes (e.g. `surface` as `uchar`, `film` as `float`) will be
-//! appended as extra properties after `kind`. Readers that look properties up by name,
-//! [`read_ply`] included, keep working when that happens.
+//! `surface` (the surface detector's 0/1 flag) and `film` (a bubble film particle's film
+//! fraction) were appended after `kind`; files written before that lack them, and
+//! [`read_ply`] reads such files with both attributes zero. Readers that look properties
+//! up by name, [`read_ply`] included, are unaffected by the extra properties.
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
@@ -22,7 +23,7 @@ use std::path::Path;
 use super::{KIND_FLUID, Snapshot};
 
 /// Vertex properties in file order, as (PLY type, name).
-const PROPERTIES: [(&str, &str); 11] = [
+const PROPERTIES: [(&str, &str); 13] = [
     ("float", "x"),
     ("float", "y"),
     ("float", "z"),
@@ -34,10 +35,12 @@ const PROPERTIES: [(&str, &str); 11] = [
     ("uint", "id"),
     ("uint", "phase"),
     ("uchar", "kind"),
+    ("uchar", "surface"),
+    ("float", "film"),
 ];
 
-/// Bytes per vertex record: 8 floats, 2 uints, 1 uchar.
-const RECORD_SIZE: usize = 8 * 4 + 2 * 4 + 1;
+/// Bytes per vertex record: 8 floats, 2 uints, 2 uchars, 1 float.
+const RECORD_SIZE: usize = 8 * 4 + 2 * 4 + 2 + 4;
 
 /// Prefix of the header comment that carries [`Snapshot::time`].
 const TIME_COMMENT: &str = "sphrs time ";
@@ -103,6 +106,8 @@ fn write_ply_to<W: Write>(w: &mut W, snap: &Snapshot) -> io::Result<()> {
         put(&snap.id[i].to_le_bytes());
         put(&snap.phase[i].to_le_bytes());
         put(&[snap.kind[i]]);
+        put(&[snap.surface[i]]);
+        put(&snap.film[i].to_le_bytes());
         w.write_all(&rec)?;
     }
     Ok(())
@@ -316,10 +321,12 @@ fn column<'a>(body: &'a [u8], stride: usize, p: &'a Prop) -> impl Iterator<Item 
 ///
 /// Accepts `element vertex` with any subset and order of `float`/`uint`/`int`/`uchar`
 /// properties. `x`, `y`, `z` are required; the known attributes (`vx`, `vy`, `vz`,
-/// `density`, `pressure`, `id`, `phase`, `kind`) are filled in when present and default
-/// otherwise (zero, `id` = index, `kind` = [`KIND_FLUID`]); unknown properties are
-/// skipped. Other elements are accepted only when empty. The time comes from the
-/// `comment sphrs time` line, or 0.
+/// `density`, `pressure`, `id`, `phase`, `kind`, `surface`, `film`) are filled in when
+/// present and default otherwise (zero, `id` = index, `kind` = [`KIND_FLUID`]), so files
+/// from before `surface` and `film` were added read with both zero; unknown properties
+/// are skipped. `id`, `phase`, `kind` and `surface` must have an integer type, and
+/// `surface` must be 0 or 1. Other elements are accepted only when empty. The time comes
+/// from the `comment sphrs time` line, or 0.
 pub fn read_ply(bytes: &[u8]) -> Result<Snapshot, String> {
     let h = parse_header(bytes)?;
     let body = &bytes[h.body_start..];
@@ -331,7 +338,7 @@ pub fn read_ply(bytes: &[u8]) -> Result<Snapshot, String> {
         return Err(format!("{} unexpected bytes after the PLY vertex data", body.len() - need));
     }
     let prop = |name: &str| h.props.iter().find(|p| p.name == name);
-    for name in ["id", "phase", "kind"] {
+    for name in ["id", "phase", "kind", "surface"] {
         if let Some(p) = prop(name)
             && p.ty == Scalar::Float
         {
@@ -373,6 +380,11 @@ pub fn read_ply(bytes: &[u8]) -> Result<Snapshot, String> {
         Some(k) => k.into_iter().map(|k| k as u8).collect(),
         None => vec![KIND_FLUID; h.count],
     };
+    // A flag, so anything but 0 or 1 is a broken file rather than a value to wrap or clamp.
+    let surface = match ints("surface", 1)? {
+        Some(s) => s.into_iter().map(|s| s as u8).collect(),
+        None => vec![0; h.count],
+    };
     Ok(Snapshot {
         time: h.time.unwrap_or(0.0),
         position,
@@ -382,6 +394,8 @@ pub fn read_ply(bytes: &[u8]) -> Result<Snapshot, String> {
         id,
         phase,
         kind,
+        surface,
+        film: optional("film"),
     })
 }
 
@@ -420,6 +434,7 @@ mod tests {
                 .flatten()
                 .chain(&s.density)
                 .chain(&s.pressure)
+                .chain(&s.film)
                 .map(|v| v.to_bits())
                 .collect()
         };
@@ -452,13 +467,20 @@ mod tests {
             property uint id\n\
             property uint phase\n\
             property uchar kind\n\
+            property uchar surface\n\
+            property float film\n\
             end_header\n";
         assert!(bytes.starts_with(expected.as_bytes()), "header mismatch");
         assert_eq!(bytes.len(), expected.len() + 5 * RECORD_SIZE);
         // First record, first value: x of particle 0 right after the header.
         let body = &bytes[expected.len()..];
         assert_eq!(&body[4..8], &0.5f32.to_le_bytes());
-        assert_eq!(body[RECORD_SIZE - 1], KIND_FLUID);
+        assert_eq!(body[RECORD_SIZE - 6], KIND_FLUID);
+        // Particle 0 is a surface particle with film fraction 1; the record ends with them.
+        assert_eq!(body[RECORD_SIZE - 5], 1);
+        assert_eq!(&body[RECORD_SIZE - 4..RECORD_SIZE], &1.0f32.to_le_bytes());
+        // Particle 2's film fraction closes the third record.
+        assert_eq!(&body[3 * RECORD_SIZE - 4..3 * RECORD_SIZE], &0.333_333_34f32.to_le_bytes());
         println!("PLY header: {} bytes match exactly, {} bytes per vertex", expected.len(), RECORD_SIZE);
     }
 
@@ -501,6 +523,27 @@ mod tests {
     }
 
     #[test]
+    fn file_without_surface_and_film_reads_with_zeros() {
+        // The layout written before `surface` and `film` were appended: the same header
+        // without their two lines, and each record without its last 5 bytes.
+        let snap = sample();
+        let new = encode_ply(&snap);
+        let text_end = new.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+        let header = std::str::from_utf8(&new[..text_end]).unwrap();
+        let old_header = header.replace("property uchar surface\n", "").replace("property float film\n", "");
+        assert_eq!(old_header.len(), header.len() - "property uchar surface\nproperty float film\n".len());
+        let mut old = old_header.into_bytes();
+        for rec in new[text_end..].chunks_exact(RECORD_SIZE) {
+            old.extend_from_slice(&rec[..RECORD_SIZE - 5]);
+        }
+        let back = read_ply(&old).expect("older file");
+        let expected = Snapshot { surface: vec![0; snap.len()], film: vec![0.0; snap.len()], ..snap };
+        assert_eq!(back, expected);
+        assert!(back.film.iter().all(|f| f.to_bits() == 0), "missing film reads as +0.0");
+        println!("PLY older file without surface/film: {} particles read, both attributes zero", back.len());
+    }
+
+    #[test]
     fn reader_takes_any_subset_and_order() {
         // Foreign layout: reordered, an int id, an unknown float, CRLF line ends,
         // no time comment, and an empty face element as MeshLab writes.
@@ -534,6 +577,8 @@ mod tests {
         assert_eq!(snap.kind, vec![KIND_BOUNDARY; 2]);
         assert_eq!(snap.velocity, vec![[0.0; 3]; 2]);
         assert_eq!(snap.phase, vec![0; 2]);
+        assert_eq!(snap.surface, vec![0; 2]);
+        assert_eq!(snap.film, vec![0.0; 2]);
         println!("PLY reader: reordered subset with unknown property and CRLF read");
     }
 
@@ -555,6 +600,7 @@ mod tests {
             (with(le, &[], &[0; 11]), "truncated"),
             (with(le, &[], &[0; 13]), "unexpected bytes"),
             (with(le, &["property float id"], &[0; 16]), "integer type is required"),
+            (with(le, &["property float surface"], &[0; 16]), "integer type is required"),
             (with(le, &["element face 1"], &[0; 12]), "only vertex data"),
         ];
         for (err, needle) in &cases {
@@ -567,11 +613,27 @@ mod tests {
             let err = with(le, &["property int kind"], &body);
             assert!(err.contains("out of range"), "{err}");
         }
+        // surface is a 0/1 flag: 2 (uchar) or -1 (int) is rejected, 1 (int) is accepted.
+        let surface = |ty: &str, value: &[u8]| {
+            let line = format!("property {ty} surface");
+            let mut lines = vec![le];
+            lines.extend_from_slice(&xyz);
+            lines.push(&line);
+            let mut body = vec![0u8; 12];
+            body.extend_from_slice(value);
+            read_ply(&ply_bytes(&lines, &body))
+        };
+        for (ty, value) in [("uchar", &[2u8][..]), ("int", &(-1i32).to_le_bytes()[..])] {
+            let err = surface(ty, value).expect_err("surface out of range");
+            assert!(err.contains("vertex 0: property \"surface\" is out of range (0..=1)"), "{err}");
+            println!("  {err}");
+        }
+        assert_eq!(surface("int", &1i32.to_le_bytes()).expect("int surface 1").surface, vec![1]);
         let no_x = read_ply(&ply_bytes(&[le, "element vertex 0", "property float y"], &[])).expect_err("x is required");
         assert!(no_x.contains("\"x\""), "{no_x}");
         assert!(read_ply(b"solid ascii stl").is_err());
         assert!(read_ply(b"ply\nformat binary_little_endian 1.0\n").is_err());
-        println!("PLY reader: {} malformed inputs rejected with clear errors", cases.len() + 5);
+        println!("PLY reader: {} malformed inputs rejected with clear errors", cases.len() + 7);
         for (err, _) in &cases {
             println!("  {err}");
         }

@@ -2,9 +2,10 @@
 //!
 //! Each frame is one `.vtp` file holding the particles as points with one vertex cell
 //! each, so ParaView renders them without a Glyph filter, and the per-particle values as
-//! point data (`velocity`, `density`, `pressure`, `id`, `phase`, `kind`). Array payloads
-//! go in one raw appended block after the XML, each preceded by a UInt64 byte count: no
-//! base64 or compression, so writing is a straight copy and files stay seekable.
+//! point data (`velocity`, `density`, `pressure`, `id`, `phase`, `kind`, `surface`,
+//! `film`). Array payloads go in one raw appended block after the XML, each preceded by a
+//! UInt64 byte count: no base64 or compression, so writing is a straight copy and files
+//! stay seekable.
 //!
 //! The `.pvd` collection lists (time, file) pairs so ParaView plays the frames as one
 //! time series; [`PvdWriter`] rewrites it atomically after every frame so a run that is
@@ -95,7 +96,7 @@ struct Array<'a> {
 }
 
 /// Every array of a frame, in both XML order and appended-block order.
-fn arrays(snap: &Snapshot, n: usize) -> [Array<'_>; 9] {
+fn arrays(snap: &Snapshot, n: usize) -> [Array<'_>; 11] {
     let a = |section, name, payload| Array { section, name, payload };
     [
         a("PointData", "velocity", Payload::F32x3(&snap.velocity)),
@@ -104,6 +105,8 @@ fn arrays(snap: &Snapshot, n: usize) -> [Array<'_>; 9] {
         a("PointData", "id", Payload::U32(&snap.id)),
         a("PointData", "phase", Payload::U32(&snap.phase)),
         a("PointData", "kind", Payload::U8(&snap.kind)),
+        a("PointData", "surface", Payload::U8(&snap.surface)),
+        a("PointData", "film", Payload::F32(&snap.film)),
         a("Points", "Points", Payload::F32x3(&snap.position)),
         // One single-point vertex cell per particle.
         a("Verts", "connectivity", Payload::Int64Seq { start: 0, len: n }),
@@ -595,6 +598,8 @@ mod tests {
             ("id".to_string(), 1, u(&snap.id)),
             ("phase".to_string(), 1, u(&snap.phase)),
             ("kind".to_string(), 1, snap.kind.iter().map(|&k| k.into()).collect()),
+            ("surface".to_string(), 1, snap.surface.iter().map(|&s| s.into()).collect()),
+            ("film".to_string(), 1, f(&snap.film)),
         ];
         assert_eq!(arrays, expected);
 
@@ -613,14 +618,19 @@ mod tests {
         let snap = sample();
         let bytes = encode_vtp(&snap);
         assert_round_trip(&snap, &bytes);
-        // Block sizes: 9 headers, 2 x 12-byte vec3 arrays, 4 x 4-byte, 1 x 1-byte, 2 x Int64.
+        // The f64 comparison treats -0.0 and 0.0 as equal, so check the film bits directly.
+        let (_, arrays) = read_vtp_points(&bytes).unwrap();
+        let film = arrays.iter().find(|(name, _, _)| name == "film").unwrap();
+        let bits: Vec<u32> = film.2.iter().map(|&v| (v as f32).to_bits()).collect();
+        assert_eq!(bits, snap.film.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        // Block sizes: 11 headers, 2 x 12-byte vec3 arrays, 5 x 4-byte, 2 x 1-byte, 2 x Int64.
         let n = snap.len();
-        let appended = 9 * 8 + n * (12 + 12 + 4 + 4 + 4 + 4 + 1 + 8 + 8);
+        let appended = 11 * 8 + n * (12 + 12 + 4 + 4 + 4 + 4 + 1 + 1 + 4 + 8 + 8);
         let xml_len = data_marker(&bytes);
         let tail = "\n  </AppendedData>\n</VTKFile>\n".len();
         assert_eq!(bytes.len(), xml_len + 1 + appended + tail);
         println!(
-            "VTP round trip: {n} points, 6 point arrays + verts equal, {} bytes ({appended} appended)",
+            "VTP round trip: {n} points, 8 point arrays + verts equal, {} bytes ({appended} appended)",
             bytes.len()
         );
     }
@@ -637,7 +647,13 @@ mod tests {
             "<DataArray type=\"Float32\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"appended\" offset=\"0\"/>",
             // velocity: 8 + 5 * 12 = 68.
             "<DataArray type=\"Float32\" Name=\"density\" NumberOfComponents=\"1\" format=\"appended\" offset=\"68\"/>",
-            "<DataArray type=\"UInt8\" Name=\"kind\"",
+            // density, pressure, id, phase: 8 + 5 * 4 = 28 each, so kind starts at 180;
+            // kind: 8 + 5 * 1 = 13, so surface starts at 193, and film 13 later.
+            "<DataArray type=\"UInt8\" Name=\"kind\" NumberOfComponents=\"1\" format=\"appended\" offset=\"180\"/>",
+            "<DataArray type=\"UInt8\" Name=\"surface\" NumberOfComponents=\"1\" format=\"appended\" offset=\"193\"/>",
+            "<DataArray type=\"Float32\" Name=\"film\" NumberOfComponents=\"1\" format=\"appended\" offset=\"206\"/>",
+            // film: 8 + 5 * 4 = 28.
+            "<DataArray type=\"Float32\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"234\"/>",
             "<DataArray type=\"Int64\" Name=\"connectivity\"",
             "<DataArray type=\"Int64\" Name=\"offsets\"",
             "<AppendedData encoding=\"raw\">",
@@ -656,7 +672,7 @@ mod tests {
         let text = String::from_utf8_lossy(&bytes);
         assert!(text.contains("NumberOfPoints=\"0\" NumberOfVerts=\"0\""));
         assert_round_trip(&snap, &bytes);
-        println!("VTP empty snapshot: {} bytes, 9 zero-length blocks", bytes.len());
+        println!("VTP empty snapshot: {} bytes, 11 zero-length blocks", bytes.len());
     }
 
     #[test]

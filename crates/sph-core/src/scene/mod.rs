@@ -37,6 +37,12 @@ pub struct Scene {
     /// Pairwise interaction coefficients between phases (SPEC §6); missing pairs are 0.
     #[serde(default, rename = "interaction")]
     pub interactions: Vec<InteractionSpec>,
+    /// Bubbles in air, simulated as droplets of gas with a two-phase film (SPEC §8).
+    #[serde(default, rename = "bubble")]
+    pub bubbles: Vec<BubbleSpec>,
+    /// Scheduled bubble pops.
+    #[serde(default, rename = "pop")]
+    pub pops: Vec<PopSpec>,
     /// What a run writes.
     #[serde(default)]
     pub output: OutputSettings,
@@ -97,6 +103,9 @@ pub struct SimulationSettings {
     /// Parameters of the `dpd` interaction model.
     #[serde(default)]
     pub dpd: DpdSettings,
+    /// The surface particle detector (SPEC §7).
+    #[serde(default)]
+    pub surface: SurfaceSettings,
     /// PCISPH settings.
     #[serde(default)]
     pub solver: SolverSettings,
@@ -208,6 +217,125 @@ impl InteractionSpec {
     pub fn names(&self, a: &str, b: &str) -> bool {
         matches!(self.phases.as_slice(), [x, y] if (x == a && y == b) || (x == b && y == a))
     }
+}
+
+/// `[simulation.surface]`: the surface particle detector, run once per step before the
+/// pressure loop (Algorithm 1, line 8) when the scene has bubbles or `every_step` is set, and
+/// for each exported frame otherwise.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceSettings {
+    /// `cover_vector` (the paper's §4.3, default), or the baselines `colour_gradient` and
+    /// `neighbour_count`.
+    #[serde(default)]
+    pub detector: crate::surface::DetectorChoice,
+    /// R1 over h: the cover vector's radius (Eq. 12).
+    #[serde(default = "default_r1")]
+    pub r1: f32,
+    /// R2 over h: the scan cone's radius (Eq. 13).
+    #[serde(default = "default_r2")]
+    pub r2: f32,
+    /// φ, the scan cone's full opening angle, in degrees.
+    #[serde(default = "default_cone_angle")]
+    pub cone_angle_deg: f32,
+    /// Only neighbours of the same body count (each `[[fluid]]` and `[[bubble]]` is a body),
+    /// so that touching bubbles keep a film each.
+    #[serde(default = "default_true")]
+    pub per_body: bool,
+    /// Detect in every step even without bubbles (the surface flag is then current in every
+    /// step, not only in exported frames).
+    #[serde(default)]
+    pub every_step: bool,
+}
+
+impl Default for SurfaceSettings {
+    fn default() -> Self {
+        Self {
+            detector: Default::default(),
+            r1: default_r1(),
+            r2: default_r2(),
+            cone_angle_deg: default_cone_angle(),
+            per_body: true,
+            every_step: false,
+        }
+    }
+}
+
+fn default_r1() -> f32 {
+    0.95
+}
+fn default_r2() -> f32 {
+    1.1
+}
+fn default_cone_angle() -> f32 {
+    90.0
+}
+
+/// `[[bubble]]`: a soap bubble in air, a droplet of `gas_phase` particles whose surface
+/// particles carry a film of `film_phase` (SPEC §8). Give exactly one of `film_volume` and
+/// `film_thickness`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BubbleSpec {
+    /// Name that `[[pop]]` entries refer to (default `bubble<index>`).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Centre (m).
+    pub centre: [f32; 3],
+    /// Radius (m).
+    pub radius: f32,
+    /// The film's fluid phase (α of Eq. 11).
+    pub film_phase: String,
+    /// The gas phase inside (β of Eq. 11): the phase of the bubble's particles.
+    pub gas_phase: String,
+    /// Film volume (m³), conserved while the surface changes.
+    #[serde(default)]
+    pub film_volume: Option<f32>,
+    /// Film thickness (m): the film volume is thickness × 4πR².
+    #[serde(default)]
+    pub film_thickness: Option<f32>,
+    /// Random displacement of each lattice point, as a fraction of Δx.
+    #[serde(default)]
+    pub jitter: f32,
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity: [f32; 3],
+}
+
+impl BubbleSpec {
+    /// The name of the bubble at `index`.
+    pub fn name_at(&self, index: usize) -> String {
+        self.name.clone().unwrap_or_else(|| format!("bubble{index}"))
+    }
+
+    /// The film volume (m³) the entry asks for.
+    pub fn film_volume(&self) -> f64 {
+        match (self.film_volume, self.film_thickness) {
+            (Some(v), _) => v as f64,
+            (None, Some(t)) => t as f64 * 4.0 * std::f64::consts::PI * (self.radius as f64).powi(2),
+            (None, None) => 0.0,
+        }
+    }
+
+    /// The fluid volume the bubble fills, as a `[[fluid]]` entry of its gas.
+    pub fn as_fluid(&self) -> FluidSpec {
+        FluidSpec {
+            phase: self.gas_phase.clone(),
+            shape: Shape::Sphere { centre: self.centre, radius: self.radius },
+            jitter: self.jitter,
+            velocity: self.velocity,
+        }
+    }
+}
+
+/// `[[pop]]`: removes a bubble's particles at a time, so that a cluster rearranges (Fig. 10).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PopSpec {
+    /// The bubble's name.
+    pub bubble: String,
+    /// When (s): the first step that starts at or after this time removes it.
+    pub time: f32,
 }
 
 /// How Δt is chosen.

@@ -77,7 +77,13 @@ pub fn time_step_bounds(scene: &Scene) -> TimeStepBounds {
     } else {
         0.0
     };
-    let initial = scene.fluids.iter().map(|f| glam::Vec3::from(f.velocity).length()).fold(0.0f32, f32::max);
+    let initial = scene
+        .fluids
+        .iter()
+        .map(|f| f.velocity)
+        .chain(scene.bubbles.iter().map(|b| b.velocity))
+        .map(|v| glam::Vec3::from(v).length())
+        .fold(0.0f32, f32::max);
     let speed = initial + (2.0 * g.length() * height).sqrt();
     let cfl_dt = if speed > 0.0 { sim.cfl_number * sim.particle_spacing / speed } else { f32::INFINITY };
     TimeStepBounds { dt, speed_estimate: speed, cfl_dt }
@@ -87,7 +93,8 @@ pub fn time_step_bounds(scene: &Scene) -> TimeStepBounds {
 pub fn scene_bounds(scene: &Scene) -> (glam::Vec3, glam::Vec3) {
     let mut lo = glam::Vec3::splat(f32::MAX);
     let mut hi = glam::Vec3::splat(f32::MIN);
-    let shapes = scene.fluids.iter().map(|f| &f.shape).chain(scene.solids.iter().map(|s| &s.shape));
+    let bubbles: Vec<Shape> = scene.bubbles.iter().map(|b| b.as_fluid().shape).collect();
+    let shapes = scene.fluids.iter().map(|f| &f.shape).chain(scene.solids.iter().map(|s| &s.shape)).chain(&bubbles);
     for shape in shapes {
         let (a, b) = shape_bounds(shape);
         lo = lo.min(a);
@@ -268,8 +275,8 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     };
     let mut estimated = 0.0f64;
     let dx = sim.particle_spacing.max(1e-9) as f64;
-    if scene.fluids.is_empty() {
-        bad(vec![key("fluid")], "the scene has no [[fluid]] entry: nothing to simulate".into());
+    if scene.fluids.is_empty() && scene.bubbles.is_empty() {
+        bad(vec![key("fluid")], "the scene has no [[fluid]] or [[bubble]] entry: nothing to simulate".into());
     }
     for (i, f) in scene.fluids.iter().enumerate() {
         let at = |k: &str| vec![key("fluid"), Segment::Index(i), key(k)];
@@ -302,6 +309,12 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         }
         estimated += approx_area(&s.shape) * s.layers as f64 / dx.powi(2);
     }
+    for (i, b) in scene.bubbles.iter().enumerate() {
+        let at = |k: &str| vec![key("bubble"), Segment::Index(i), key(k)];
+        check_phase(at("film_phase"), &b.film_phase, PhaseKind::Fluid, &mut issues);
+        check_phase(at("gas_phase"), &b.gas_phase, PhaseKind::Fluid, &mut issues);
+        estimated += approx_volume(&b.as_fluid().shape) / dx.powi(3);
+    }
     if positive(sim.particle_spacing) && estimated > MAX_PARTICLES {
         issues.push(Issue {
             path: vec![key("simulation"), key("particle_spacing")],
@@ -312,6 +325,8 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     }
 
     check_interactions(scene, &phase_kinds, &mut issues);
+    check_surface(&sim.surface, &mut issues);
+    check_bubbles(scene, &mut issues);
 
     if issues.is_empty() {
         if !scene.interactions.is_empty() {
@@ -341,6 +356,106 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         }
     }
     if issues.is_empty() { Ok(warnings) } else { Err(issues) }
+}
+
+/// The smallest bubble radius in particle spacings: below it a bubble has no interior
+/// particles, so nothing separates its film from its gas (SPEC §8).
+pub const MIN_BUBBLE_RADIUS_DX: f32 = 3.0;
+
+fn check_surface(surface: &super::SurfaceSettings, issues: &mut Vec<Issue>) {
+    let at = |k: &str| vec![key("simulation"), key("surface"), key(k)];
+    if !(surface.r1.is_finite() && surface.r1 > 0.0 && surface.r1 <= 3.0) {
+        issues.push(Issue {
+            path: at("r1"),
+            message: format!("R1/h must be within (0, 3] (0.95 is the paper's choice), got {}", surface.r1),
+        });
+    } else if !(surface.r2.is_finite() && surface.r2 >= surface.r1 && surface.r2 <= 3.0) {
+        issues.push(Issue {
+            path: at("r2"),
+            message: format!(
+                "R2/h must be within [R1/h = {}, 3] (1.1 is the paper's choice), got {}",
+                surface.r1, surface.r2
+            ),
+        });
+    }
+    if !(surface.cone_angle_deg.is_finite() && surface.cone_angle_deg > 0.0 && surface.cone_angle_deg < 360.0) {
+        issues.push(Issue {
+            path: at("cone_angle_deg"),
+            message: format!("φ must be within (0°, 360°) (90° is the paper's choice), got {}", surface.cone_angle_deg),
+        });
+    }
+}
+
+fn check_bubbles(scene: &Scene, issues: &mut Vec<Issue>) {
+    let dx = scene.simulation.particle_spacing;
+    let mut names: HashMap<String, usize> = HashMap::new();
+    for (i, b) in scene.bubbles.iter().enumerate() {
+        let at = |k: &str| vec![key("bubble"), Segment::Index(i), key(k)];
+        let mut bad = |k: &str, message: String| issues.push(Issue { path: at(k), message });
+        let name = b.name_at(i);
+        if name.is_empty() {
+            bad("name", "must not be empty".into());
+        } else if let Some(first) = names.insert(name.clone(), i) {
+            bad("name", format!("bubble \"{name}\" is already bubble[{first}]; names must be unique"));
+        }
+        if b.centre.iter().any(|c| !c.is_finite()) {
+            bad("centre", "must be three finite numbers in m".into());
+        }
+        if !(b.radius.is_finite() && b.radius >= MIN_BUBBLE_RADIUS_DX * dx) {
+            bad(
+                "radius",
+                format!(
+                    "must be at least {MIN_BUBBLE_RADIUS_DX} particle spacings ({:.4} m) so the bubble has an interior, got {}",
+                    MIN_BUBBLE_RADIUS_DX * dx,
+                    b.radius
+                ),
+            );
+        }
+        match (b.film_volume, b.film_thickness) {
+            (Some(_), Some(_)) | (None, None) => {
+                bad("film_volume", "give exactly one of `film_volume` (m³) and `film_thickness` (m)".into())
+            }
+            (Some(v), None) if !(v.is_finite() && v > 0.0) => {
+                bad("film_volume", format!("must be a positive volume in m³, got {v}"))
+            }
+            (None, Some(t)) if !(t.is_finite() && t > 0.0) => {
+                bad("film_thickness", format!("must be a positive thickness in m, got {t}"))
+            }
+            _ => {}
+        }
+        if b.film_phase == b.gas_phase {
+            bad("film_phase", format!("must differ from gas_phase (both are \"{}\")", b.gas_phase));
+        }
+        if !(b.jitter.is_finite() && (0.0..0.5).contains(&b.jitter)) {
+            bad("jitter", format!("must be a fraction of Δx within [0, 0.5), got {}", b.jitter));
+        }
+        if b.velocity.iter().any(|v| !v.is_finite()) {
+            bad("velocity", "must be three finite numbers in m/s".into());
+        }
+    }
+    for (i, p) in scene.pops.iter().enumerate() {
+        let at = |k: &str| vec![key("pop"), Segment::Index(i), key(k)];
+        if !names.contains_key(&p.bubble) {
+            let known: Vec<&String> = names.keys().collect();
+            let message = if known.is_empty() {
+                format!("bubble \"{}\" does not exist: the scene has no [[bubble]]", p.bubble)
+            } else {
+                let mut known = known;
+                known.sort();
+                format!("bubble \"{}\" does not exist; the scene's bubbles are {known:?}", p.bubble)
+            };
+            issues.push(Issue { path: at("bubble"), message });
+        }
+        if !(p.time.is_finite() && p.time >= 0.0 && p.time <= scene.simulation.duration) {
+            issues.push(Issue {
+                path: at("time"),
+                message: format!(
+                    "must be a time within [0, duration = {} s], got {}",
+                    scene.simulation.duration, p.time
+                ),
+            });
+        }
+    }
 }
 
 /// Pairs involving a fluid that no `[[interaction]]` names, as "a–b".

@@ -164,6 +164,12 @@ pub struct PairwiseForce {
     /// boundary particle); row a, column b. Symmetric in the fluid block, so f_j←i = −f_i←j to
     /// the bit.
     factor: Vec<f32>,
+    /// c_ab alone, and the masses, for two-phase particles whose coefficient mixes the table
+    /// (Eq. 11, [`crate::phase::film`]).
+    coefficient: Vec<f32>,
+    mass: Vec<f32>,
+    rest_density: Vec<f32>,
+    films: bool,
     fluid_pairs: bool,
     solid_pairs: bool,
 }
@@ -199,12 +205,17 @@ impl PairwiseForce {
                 };
             }
         }
+        let coefficient = (0..n * n).map(|k| table.get(k / n, k % n)).collect();
         (fluid_pairs || solid_pairs).then(|| Self {
             shape,
             table: ShapeTable::new(&shape),
             solid_table: ShapeTable::new(&solid_shape),
             phases: n,
             factor,
+            coefficient,
+            mass: phases.iter().map(|p| p.mass).collect(),
+            rest_density: phases.iter().map(|p| p.rest_density).collect(),
+            films: false,
             fluid_pairs,
             solid_pairs,
         })
@@ -214,6 +225,40 @@ impl PairwiseForce {
     pub fn shape(&self) -> &InteractionShape {
         &self.shape
     }
+
+    /// Reads the particles' film fractions (bubbles): every pair then mixes the table by
+    /// Eq. 11 instead of reading one entry.
+    pub fn with_films(mut self) -> Self {
+        self.films = true;
+        // A film phase may interact where the particles' own phases do not.
+        self.fluid_pairs = true;
+        self.solid_pairs = true;
+        self
+    }
+
+    /// c_pq·m_p·m_q with the compositions of fluid particles i, j (Eq. 11).
+    #[inline]
+    fn film_factor(&self, fluid: &crate::particles::FluidParticles, i: usize, j: usize) -> f32 {
+        let n = self.phases;
+        let c = |p: u16, q: u16| self.coefficient[p as usize * n + q as usize];
+        let (pi, pj) = (fluid.phase[i], fluid.phase[j]);
+        crate::phase::film::pair_coefficient(c, composition(fluid, i), composition(fluid, j))
+            * (self.mass[pi as usize] * self.mass[pj as usize])
+    }
+
+    /// c_iσ·m_i·ρ0_i of fluid particle i with solid phase σ (Eq. 11 against a single phase).
+    #[inline]
+    fn film_solid_factor(&self, fluid: &crate::particles::FluidParticles, i: usize, solid: u16) -> f32 {
+        let n = self.phases;
+        let c = |p: u16, q: u16| self.coefficient[p as usize * n + q as usize];
+        let pi = fluid.phase[i] as usize;
+        crate::phase::film::single_coefficient(c, composition(fluid, i), solid)
+            * (self.mass[pi] * self.rest_density[pi])
+    }
+}
+
+fn composition(fluid: &crate::particles::FluidParticles, i: usize) -> crate::phase::film::Composition {
+    crate::phase::film::Composition { phase: fluid.phase[i], film_phase: fluid.film_phase[i], film: fluid.film[i] }
 }
 
 impl PredictedForce for PairwiseForce {
@@ -226,6 +271,14 @@ impl PredictedForce for PairwiseForce {
     }
 
     fn acceleration(&self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
+        if self.films { self.accumulate::<true>(ctx, x, accel) } else { self.accumulate::<false>(ctx, x, accel) }
+    }
+}
+
+impl PairwiseForce {
+    /// The force sum; `FILMS` selects Eq. 11's mixed coefficients over the table's entries
+    /// (a compile-time switch, so scenes without bubbles pay nothing for it).
+    fn accumulate<const FILMS: bool>(&self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
         let fluid = ctx.fluid;
         let boundary = ctx.boundary;
         let (table, solid_table) = (&self.table, &self.solid_table);
@@ -237,7 +290,8 @@ impl PredictedForce for PairwiseForce {
             if self.fluid_pairs {
                 for &j in ctx.fluid_interaction_neighbours.neighbours(i) {
                     let j = j as usize;
-                    let factor = self.factor[row + fluid.phase[j] as usize];
+                    let factor =
+                        if FILMS { self.film_factor(fluid, i, j) } else { self.factor[row + fluid.phase[j] as usize] };
                     let d = x[j] - xi;
                     let r2 = d.length_squared();
                     if factor != 0.0 && r2 < table.radius2 && r2 > 0.0 {
@@ -248,7 +302,11 @@ impl PredictedForce for PairwiseForce {
             if self.solid_pairs {
                 for &b in ctx.boundary_interaction_neighbours.neighbours(i) {
                     let b = b as usize;
-                    let factor = self.factor[row + boundary.phase[b] as usize];
+                    let factor = if FILMS {
+                        self.film_solid_factor(fluid, i, boundary.phase[b])
+                    } else {
+                        self.factor[row + boundary.phase[b] as usize]
+                    };
                     let d = boundary.position[b] - xi;
                     let r2 = d.length_squared();
                     if factor != 0.0 && r2 < solid_table.radius2 && r2 > 0.0 {

@@ -1,6 +1,8 @@
 //! Criterion bench: one PCISPH step of the dam break (scenes/dam_break.toml) at about 10k and
 //! 50k fluid particles, and of the cube → sphere (scenes/cube_to_sphere.toml, 8000 particles)
-//! with and without its pairwise interaction force, after 10 warm-up steps. `sphrs bench` gives
+//! with and without its pairwise interaction force, and of a 39k-particle cube with and without
+//! surface detection in every step (plus the detector alone on the same particles), after 10
+//! warm-up steps. `sphrs bench` gives
 //! the same figures with the stage breakdown; docs/performance.md has the measured numbers.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -49,5 +51,32 @@ fn interaction(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step, interaction);
+fn surface_detection(c: &mut Criterion) {
+    use sph_core::surface::{DetectorChoice, SurfaceClassifier};
+    let mut group = c.benchmark_group("surface_detection_39k");
+    group.sample_size(10).measurement_time(Duration::from_secs(10)).warm_up_time(Duration::from_secs(2));
+    let cube = ["fluid[0].shape.min=[-0.17,-0.17,-0.17]", "fluid[0].shape.max=[0.17,0.17,0.17]"].map(String::from);
+    for (label, every_step) in [("step without detection", false), ("step with detection", true)] {
+        let mut overrides = cube.to_vec();
+        overrides.push(format!("simulation.surface.every_step={every_step}"));
+        let mut sim = warmed_up("cube_to_sphere", &overrides);
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                black_box(sim.step().expect("step"));
+            })
+        });
+    }
+    let sim = warmed_up("cube_to_sphere", &cube);
+    let positions = sim.fluid().position.clone();
+    let mut flags = vec![false; positions.len()];
+    for choice in DetectorChoice::ALL {
+        let mut detector = choice.build(0.01, 0.02).expect("defaults");
+        group.bench_function(format!("{} alone, own grid", choice.name()), |b| {
+            b.iter(|| detector.classify(black_box(&positions), None, &mut flags))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step, interaction, surface_detection);
 criterion_main!(benches);

@@ -6,6 +6,7 @@
 //!   cargo run --release --example validate -- laplace       # Young–Laplace, two resolutions
 //!   cargo run --release --example validate -- oscillation   # l = 2 frequency
 //!   cargo run --release --example validate -- contact       # contact-angle sweep
+//!   cargo run --release --example validate -- surface       # surface detectors compared
 //!   cargo run --release --example validate -- all
 //!
 //!   cargo run --release --example validate -- plot docs/bench/contact_sweep.csv
@@ -20,6 +21,8 @@
 
 #[path = "../tests/common/plot.rs"]
 mod plot;
+#[path = "../tests/common/surface_shapes.rs"]
+mod surface_shapes;
 #[path = "../tests/common/validation.rs"]
 mod validation;
 
@@ -32,7 +35,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let quick = args.iter().any(|a| a == "--quick");
     let what = args.first().filter(|a| !a.starts_with("--")).map(String::as_str).unwrap_or("all");
-    let known = ["cube", "laplace", "oscillation", "contact", "all", "plot"];
+    let known = ["cube", "laplace", "oscillation", "contact", "surface", "all", "plot"];
     if what == "plot" {
         let csv = args.get(1).map(String::as_str).unwrap_or(SWEEP_CSV);
         if let Err(e) = plot_sweep(Path::new(csv)) {
@@ -55,6 +58,9 @@ fn main() {
     }
     if what == "oscillation" || what == "all" {
         validation::oscillation(quick);
+    }
+    if what == "surface" || what == "all" {
+        println!("{}", surface_shapes::detection_table(quick));
     }
     if what == "contact" || what == "all" {
         let (_, runs) = validation::contact_angles(quick);

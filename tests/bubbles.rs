@@ -91,6 +91,7 @@ fn the_cluster_settles_and_settles_again_after_a_pop() {
     let (mut momentum_drift, mut largest_scale) = (0.0f64, 0.0f64);
     let mut segment_momentum = momentum(&sim);
     let mut popped = false;
+    let mut worst_imbalance = 0.0f64;
     while sim.time() < end - 1e-9 {
         let was = sim.bubbles().iter().filter(|b| b.popped).count();
         sim.step().unwrap();
@@ -103,6 +104,14 @@ fn the_cluster_settles_and_settles_again_after_a_pop() {
         let scale: f64 =
             (0..sim.fluid().len()).map(|k| sim.fluid().velocity[k].as_dvec3().length() * mass(&sim, k)).sum();
         largest_scale = largest_scale.max(scale);
+        // |ΣF|/Σ|F| of the two-phase pair forces (Eq. 11) in this step.
+        let (mut sum, mut total) = (DVec3::ZERO, 0.0f64);
+        for (k, a) in sim.interaction_acceleration().iter().enumerate() {
+            let f = a.as_dvec3() * mass(&sim, k);
+            sum += f;
+            total += f.length();
+        }
+        worst_imbalance = worst_imbalance.max(sum.length() / total.max(f64::MIN_POSITIVE));
         momentum_drift = momentum_drift.max((momentum(&sim) - segment_momentum).length());
         let ke = kinetic_energy(&sim);
         peak = peak.max(ke);
@@ -136,7 +145,10 @@ fn the_cluster_settles_and_settles_again_after_a_pop() {
         late_before / peak,
         late_after / peak
     );
-    println!("momentum drift {:.2e} of the largest Σm|v|", momentum_drift / largest_scale);
+    println!(
+        "momentum drift {:.2e} of the largest Σm|v|; worst |ΣF|/Σ|F| of the pair forces {worst_imbalance:.2e}",
+        momentum_drift / largest_scale
+    );
     assert!(popped, "the scheduled pop did not happen");
     assert_eq!(after.len(), 3, "three bubbles remain");
     // The cluster holds together: touching neighbours stay closer than two radii plus 2Δx.
@@ -155,6 +167,7 @@ fn the_cluster_settles_and_settles_again_after_a_pop() {
     println!("the survivors' distances moved by up to {moved:.4} m after the pop");
     assert!(moved > 2e-3, "the cluster did not rearrange after the pop");
     assert!(momentum_drift < 1e-4 * largest_scale, "momentum drifted by {momentum_drift:.2e}");
+    assert!(worst_imbalance < 1e-5, "pair forces do not cancel: {worst_imbalance:.2e}");
 }
 
 #[test]

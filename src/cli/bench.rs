@@ -38,6 +38,7 @@ struct BenchReport {
     max_density_error: f32,
     threads: usize,
     neighbours_ms: f64,
+    surface_ms: f64,
     non_pressure_ms: f64,
     pressure_ms: f64,
     integrate_ms: f64,
@@ -70,7 +71,7 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         sim.step().map_err(|e| e.to_string())?;
     }
     let (mut iterations, mut max_iterations, mut max_error) = (0u64, 0u32, 0.0f32);
-    let mut stages = [0.0f64; 4];
+    let mut stages = [0.0f64; 5];
     let start = Instant::now();
     for _ in 0..args.steps {
         let s = sim.step().map_err(|e| e.to_string())?;
@@ -78,7 +79,8 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         max_iterations = max_iterations.max(s.iterations);
         max_error = max_error.max(s.max_density_error);
         let t = s.times;
-        for (acc, v) in stages.iter_mut().zip([t.neighbours_ms, t.non_pressure_ms, t.pressure_ms, t.integrate_ms]) {
+        let stage_times = [t.neighbours_ms, t.surface_ms, t.non_pressure_ms, t.pressure_ms, t.integrate_ms];
+        for (acc, v) in stages.iter_mut().zip(stage_times) {
             *acc += v;
         }
     }
@@ -100,9 +102,10 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         max_density_error: max_error,
         threads: rayon::current_num_threads(),
         neighbours_ms: stages[0] / steps,
-        non_pressure_ms: stages[1] / steps,
-        pressure_ms: stages[2] / steps,
-        integrate_ms: stages[3] / steps,
+        surface_ms: stages[1] / steps,
+        non_pressure_ms: stages[2] / steps,
+        pressure_ms: stages[3] / steps,
+        integrate_ms: stages[4] / steps,
         engine_bytes: sim.memory_bytes(),
         peak_rss_bytes: peak,
         peak_rss_bytes_per_particle: peak.map(|p| p as f64 / (info.n_fluid + info.n_boundary) as f64),
@@ -123,8 +126,8 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
             report.max_density_error * 100.0
         );
         println!(
-            "stages (ms/step): neighbours {:.2}, non-pressure {:.2}, pressure {:.2}, integrate {:.2}",
-            report.neighbours_ms, report.non_pressure_ms, report.pressure_ms, report.integrate_ms
+            "stages (ms/step): neighbours {:.2}, surface detection {:.2}, non-pressure {:.2}, pressure {:.2}, integrate {:.2}",
+            report.neighbours_ms, report.surface_ms, report.non_pressure_ms, report.pressure_ms, report.integrate_ms
         );
         if let Some(p) = report.peak_rss_bytes_per_particle {
             println!("peak memory {:.1} MiB, {:.0} bytes per particle", peak.unwrap_or(0) as f64 / 1048576.0, p);

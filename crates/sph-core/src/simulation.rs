@@ -491,7 +491,7 @@ impl Simulation {
             pending_pops,
             scene,
         };
-        sim.detect_surface();
+        sim.detect_surface(false);
         // Bubbles are in scene order, so the index names the entry.
         if let Some((k, b)) = sim.bubbles.iter().enumerate().find(|(_, b)| b.overfull) {
             let key = if sim.scene.bubbles[k].film_volume.is_some() { "film_volume" } else { "film_thickness" };
@@ -514,13 +514,24 @@ impl Simulation {
     }
 
     /// Runs the surface detector on the fluid particles (per body when `per_body`) and, for
-    /// bubbles, shares each film volume among its surface particles (SPEC §7–8).
-    fn detect_surface(&mut self) {
+    /// bubbles, shares each film volume among its surface particles (SPEC §7–8). Inside a
+    /// step (`lists_current`) the cover-vector detector reads the interaction force's R-list
+    /// when it reaches R2, instead of sorting the particles into a grid of its own.
+    fn detect_surface(&mut self, lists_current: bool) {
         let n = self.fluid.len();
         self.surface_flags.clear();
         self.surface_flags.resize(n, false);
         let bodies = self.per_body.then_some(self.fluid.body.as_slice());
-        self.detector.classify(&self.fluid.position, bodies, &mut self.surface_flags);
+        let list_radius = self.interaction.as_ref().map_or(0.0, |f| f.radius());
+        match &mut self.detector {
+            Detector::CoverVector(d) if lists_current && list_radius >= d.params().r2 => d.classify_with_list(
+                &self.fluid.position,
+                &self.fluid_interaction_neighbours,
+                bodies,
+                &mut self.surface_flags,
+            ),
+            d => d.classify(&self.fluid.position, bodies, &mut self.surface_flags),
+        }
         for (s, &f) in self.fluid.surface.iter_mut().zip(&self.surface_flags) {
             *s = f as u8;
         }
@@ -861,7 +872,7 @@ impl Simulation {
         times.neighbours_ms = ms_since(t);
         if self.detect_each_step {
             let t = Instant::now();
-            self.detect_surface();
+            self.detect_surface(true);
             times.surface_ms = ms_since(t);
         }
 
@@ -1062,7 +1073,7 @@ impl Simulation {
             self.time = frame_end;
         }
         if !self.detect_each_step {
-            self.detect_surface();
+            self.detect_surface(false);
         }
         Ok(FrameStats {
             frame: self.frame,

@@ -30,10 +30,10 @@ pub fn mixed_coefficient(a: f32, b: f32, c_film_film: f32, c_film_gas: f32, c_ga
 #[inline]
 pub fn pair_coefficient(c: impl Fn(u16, u16) -> f32, i: Composition, j: Composition) -> f32 {
     let (a, b) = (i.film, j.film);
-    (1.0 - a) * (1.0 - b) * c(i.phase, j.phase)
-        + a * (1.0 - b) * c(i.film_phase, j.phase)
-        + (1.0 - a) * b * c(i.phase, j.film_phase)
-        + a * b * c(i.film_phase, j.film_phase)
+    // The cross terms are summed first: swapping i and j swaps them, and x + y = y + x
+    // exactly, so c̃_ij = c̃_ji to the bit and the pair force stays exactly antisymmetric.
+    let cross = a * (1.0 - b) * c(i.film_phase, j.phase) + (1.0 - a) * b * c(i.phase, j.film_phase);
+    (1.0 - a) * (1.0 - b) * c(i.phase, j.phase) + cross + a * b * c(i.film_phase, j.film_phase)
 }
 
 /// c̃ between a composition and a single-phase particle of phase `q` (a solid).
@@ -80,6 +80,10 @@ mod tests {
                 let (b0, b1) = (b * 0.5, 0.5 + b * 0.5);
                 assert!((m(a, 0.5 * (b0 + b1)) - 0.5 * (m(a, b0) + m(a, b1))).abs() < 1e-5);
                 assert!((pair_coefficient(c, bubble(a), bubble(b)) - m(a, b)).abs() < 1e-6);
+                let water = Composition { phase: 2, film_phase: 2, film: 0.0 };
+                for (x, y) in [(bubble(a), bubble(b)), (bubble(a), water)] {
+                    assert_eq!(pair_coefficient(c, x, y).to_bits(), pair_coefficient(c, y, x).to_bits());
+                }
             }
         }
     }

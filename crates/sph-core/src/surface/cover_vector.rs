@@ -32,6 +32,7 @@
 //! with ±0.1Δx jitter (tests/surface_detection.rs).
 
 use super::{PAR_MIN_LEN, SortedScratch, SurfaceClassifier, SurfaceParamsError, check_length};
+use crate::neighbours::NeighbourList;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::{PI, TAU};
@@ -148,30 +149,117 @@ impl SurfaceClassifier for CoverVectorDetector {
 
     fn classify(&mut self, positions: &[Vec3], bodies: Option<&[u32]>, surface: &mut [bool]) {
         assert_eq!(surface.len(), positions.len(), "one output flag per position");
-        let p = self.params;
-        let (r1_sq, r2_sq) = (p.r1 * p.r1, p.r2 * p.r2);
-        // angle(x_ji, b) ≤ φ/2 ⇔ x_ji·b ≥ |x_ji||b| cos(φ/2), since cos falls on [0, π].
-        let cos_half = (0.5 * p.phi).cos() - CONE_COS_SLACK;
-        let (sorted, flags) = self.scratch.prepare(positions, bodies, p.r2);
+        let test = ConeTest::new(&self.params);
+        let (sorted, flags) = self.scratch.prepare(positions, bodies, self.params.r2);
         flags.par_iter_mut().with_min_len(PAR_MIN_LEN).enumerate().for_each(|(i, is_surface)| {
-            let (b, count) = cover(&sorted, i, r1_sq);
-            if count < p.min_neighbours {
-                *is_surface = true;
-                return;
-            }
-            let b_len = b.length();
-            if b_len <= p.b_tolerance {
-                *is_surface = false;
-                return;
-            }
-            let mut covered = false;
-            sorted.for_each_candidate(i, |_, xji| {
-                let r_sq = xji.length_squared();
-                covered |= r_sq > 0.0 && r_sq < r2_sq && xji.dot(b) >= cos_half * r_sq.sqrt() * b_len;
-            });
-            *is_surface = !covered;
+            *is_surface = test.is_surface(&GridOffsets { sorted: &sorted, i });
         });
         self.scratch.scatter(surface);
+    }
+}
+
+impl CoverVectorDetector {
+    /// [`SurfaceClassifier::classify`] from a neighbour list that a simulation already holds
+    /// (no grid of its own: the interaction force's R-list, R = kh ≥ R2, serves in every
+    /// step). `neighbours` must list, for every particle, at least all others within R2.
+    ///
+    /// # Panics
+    ///
+    /// If the list, `surface` (or `bodies`, when given) does not match `positions`.
+    pub fn classify_with_list(
+        &self,
+        positions: &[Vec3],
+        neighbours: &NeighbourList,
+        bodies: Option<&[u32]>,
+        surface: &mut [bool],
+    ) {
+        assert_eq!(surface.len(), positions.len(), "one output flag per position");
+        let test = ConeTest::new(&self.params);
+        surface.par_iter_mut().with_min_len(PAR_MIN_LEN).enumerate().for_each(|(i, is_surface)| {
+            *is_surface = test.is_surface(&ListOffsets { positions, neighbours, bodies, i });
+        });
+    }
+}
+
+/// The offsets x_j − x_i of particle i's candidate neighbours (a superset of those within R2
+/// is fine), from whichever search the caller has.
+trait NeighbourOffsets {
+    fn for_each(&self, f: impl FnMut(Vec3));
+}
+
+/// Candidates from the detector's own cell sort.
+struct GridOffsets<'a, 'b> {
+    sorted: &'a super::Sorted<'b>,
+    i: usize,
+}
+
+impl NeighbourOffsets for GridOffsets<'_, '_> {
+    #[inline]
+    fn for_each(&self, mut f: impl FnMut(Vec3)) {
+        self.sorted.for_each_candidate(self.i, |_, xji| f(xji));
+    }
+}
+
+/// Candidates from a simulation's neighbour list, within the body of i when `bodies` is given.
+struct ListOffsets<'a> {
+    positions: &'a [Vec3],
+    neighbours: &'a NeighbourList,
+    bodies: Option<&'a [u32]>,
+    i: usize,
+}
+
+impl NeighbourOffsets for ListOffsets<'_> {
+    #[inline]
+    fn for_each(&self, mut f: impl FnMut(Vec3)) {
+        let (i, xi) = (self.i, self.positions[self.i]);
+        for &j in self.neighbours.neighbours(i) {
+            let j = j as usize;
+            if self.bodies.is_none_or(|b| b[j] == b[i]) {
+                f(self.positions[j] - xi);
+            }
+        }
+    }
+}
+
+/// Eqs. 12–13 for one particle, given its neighbours' offsets x_j − x_i.
+struct ConeTest {
+    params: CoverVectorParams,
+    r1_sq: f32,
+    r2_sq: f32,
+    /// angle(x_ji, b) ≤ φ/2 ⇔ x_ji·b ≥ |x_ji||b| cos(φ/2), since cos falls on [0, π].
+    cos_half: f32,
+}
+
+impl ConeTest {
+    fn new(p: &CoverVectorParams) -> Self {
+        Self { params: *p, r1_sq: p.r1 * p.r1, r2_sq: p.r2 * p.r2, cos_half: (0.5 * p.phi).cos() - CONE_COS_SLACK }
+    }
+
+    /// Whether the particle whose candidate neighbours are `neighbours` is surface.
+    #[inline]
+    fn is_surface(&self, neighbours: &impl NeighbourOffsets) -> bool {
+        let (mut b, mut count) = (Vec3::ZERO, 0u32);
+        neighbours.for_each(|xji| {
+            let r_sq = xji.length_squared();
+            // Coincident particles have no direction and cover nothing; x_i − x_j = −x_ji.
+            if r_sq > 0.0 && r_sq < self.r1_sq {
+                b -= xji / r_sq.sqrt();
+                count += 1;
+            }
+        });
+        if count < self.params.min_neighbours {
+            return true;
+        }
+        let b_len = b.length();
+        if b_len <= self.params.b_tolerance {
+            return false;
+        }
+        let mut covered = false;
+        neighbours.for_each(|xji| {
+            let r_sq = xji.length_squared();
+            covered |= r_sq > 0.0 && r_sq < self.r2_sq && xji.dot(b) >= self.cos_half * r_sq.sqrt() * b_len;
+        });
+        !covered
     }
 }
 
@@ -203,6 +291,44 @@ mod tests {
         let mut surface = vec![false; positions.len()];
         detector().classify(positions, None, &mut surface);
         surface
+    }
+
+    #[test]
+    fn a_simulation_neighbour_list_gives_the_same_flags() {
+        use crate::grid::{CellSort, UniformGrid};
+        // A jittered 12³ block cut by a sphere: faces, edges, a curved part and disorder.
+        let mut state = 7u64;
+        let points: Vec<Vec3> = lattice([12, 12, 12])
+            .into_iter()
+            .filter(|p| (*p - Vec3::splat(0.11)).length() < 0.075)
+            .map(|p| {
+                p + 0.15
+                    * DX
+                    * Vec3::new(
+                        crate::rng::unit(&mut state),
+                        crate::rng::unit(&mut state),
+                        crate::rng::unit(&mut state),
+                    )
+                    - Vec3::splat(0.075 * DX)
+            })
+            .collect();
+        let radius = 1.4 * H;
+        let grid = UniformGrid::new(Vec3::splat(-0.05), Vec3::splat(0.2), radius, 2);
+        let mut cells = CellSort::default();
+        cells.sort(&grid, &points);
+        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| points[o as usize]).collect();
+        let mut list = NeighbourList::default();
+        list.build_indices(&sorted, &sorted, &cells, &grid, radius, true);
+        let bodies: Vec<u32> = sorted.iter().map(|p| (p.x > 0.11) as u32).collect();
+        for b in [None, Some(bodies.as_slice())] {
+            let (mut from_grid, mut from_list) = (vec![false; sorted.len()], vec![true; sorted.len()]);
+            let mut d = detector();
+            d.classify(&sorted, b, &mut from_grid);
+            d.classify_with_list(&sorted, &list, b, &mut from_list);
+            let surface = from_grid.iter().filter(|s| **s).count();
+            assert!(surface > 100 && surface < sorted.len(), "{surface} of {}", sorted.len());
+            assert_eq!(from_grid, from_list, "with bodies: {}", b.is_some());
+        }
     }
 
     #[test]

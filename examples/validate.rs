@@ -21,6 +21,8 @@
 
 #[path = "../tests/common/plot.rs"]
 mod plot;
+// The test file uses the shapes' other helpers; this example only prints the table.
+#[allow(dead_code)]
 #[path = "../tests/common/surface_shapes.rs"]
 mod surface_shapes;
 #[path = "../tests/common/validation.rs"]

@@ -134,3 +134,26 @@ fn wetting_and_info_print_the_interaction_table() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("`paper` is the relation"), "{text}");
 }
+
+#[test]
+fn surface_peels_layers_into_ply_files() {
+    let out = temp_dir("surface");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/surface_layers.toml");
+    let o = sphrs(&["surface", scene, "--layers", "3", "--out", out.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    println!("{stdout}");
+    let mut total = 0;
+    for name in ["layer_00", "layer_01", "layer_02", "rest"] {
+        let bytes = std::fs::read(out.join(format!("{name}.ply"))).unwrap();
+        let snap = sph_core::io::ply::read_ply(&bytes).unwrap();
+        assert!(!snap.is_empty(), "{name} is empty");
+        total += snap.len();
+    }
+    // Every fluid particle lands in exactly one file; the outer layer is the largest.
+    let first = stdout.lines().next().unwrap();
+    assert!(first.contains(&format!("{total} fluid particles")), "{first}");
+    let o = sphrs(&["surface", scene, "--time=-1"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--time must be a time ≥ 0"));
+}

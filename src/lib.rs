@@ -3,7 +3,8 @@
 //! SPH fluids that behave right at their interfaces, after Yang et al., *Versatile
 //! Interactions at Interfaces for SPH-Based Simulations* (SCA 2016), on a PCISPH solver.
 //!
-//! This facade re-exports the engine ([`sph_core`]); the `sphrs` binary runs scene files.
+//! This facade re-exports the engine ([`sph_core`]) and adds the preview renderer
+//! ([`render`]); the `sphrs` binary runs scene files.
 //!
 //! ```no_run
 //! let mut sim = sphrs::Simulation::from_file("scenes/dam_break.toml", &[]).unwrap();
@@ -12,5 +13,7 @@
 //!     println!("t = {:.2} s, {:.1} iterations/step", frame.time, frame.avg_iterations);
 //! }
 //! ```
+
+pub mod render;
 
 pub use sph_core::*;

@@ -1,7 +1,9 @@
-//! Command-line interface: `sphrs run`, `sphrs info`, `sphrs wetting`, `sphrs surface`, `sphrs bench`.
+//! Command-line interface: `sphrs run`, `sphrs info`, `sphrs wetting`, `sphrs surface`, `sphrs bench`,
+//! `sphrs render`.
 
 mod bench;
 mod info;
+mod render;
 mod run;
 mod surface;
 mod wetting;
@@ -31,6 +33,8 @@ enum Command {
     Surface(surface::SurfaceArgs),
     /// Time the stepping of a scene.
     Bench(bench::BenchArgs),
+    /// Render the frames of an earlier run to preview PNGs, a contact sheet and (with ffmpeg) an MP4.
+    Render(render::RenderArgs),
 }
 
 /// A scene file and `--set` overrides, shared by every subcommand.
@@ -67,5 +71,6 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
         Command::Wetting(a) => wetting::wetting(a),
         Command::Surface(a) => surface::surface(a),
         Command::Bench(a) => bench::bench(a),
+        Command::Render(a) => render::render(a),
     }
 }

@@ -46,6 +46,10 @@ pub struct Scene {
     /// What a run writes.
     #[serde(default)]
     pub output: OutputSettings,
+    /// The preview renderer's view (`sphrs render`, `sphrs run --preview`); absent = an
+    /// automatic camera framing the scene.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera: Option<CameraSettings>,
 }
 
 /// `[simulation]`.
@@ -472,6 +476,118 @@ impl Default for OutputSettings {
     }
 }
 
+/// `[camera]`: the preview renderer's pinhole camera and what it colours by.
+///
+/// `position` and `look_at` are each optional: without `look_at` the camera looks at the
+/// centre of the scene's bounds; without `position` it stands on the automatic camera's
+/// oblique line through `look_at`, at the distance that frames the scene.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSettings {
+    /// Eye position (m).
+    #[serde(default)]
+    pub position: Option<[f32; 3]>,
+    /// The point the camera looks at (m).
+    #[serde(default)]
+    pub look_at: Option<[f32; 3]>,
+    /// The direction that is up in the image (default +y).
+    #[serde(default = "default_up")]
+    pub up: [f32; 3],
+    /// Vertical field of view in degrees.
+    #[serde(default = "default_fov")]
+    pub fov_deg: f32,
+    /// Image width in pixels.
+    #[serde(default = "default_width")]
+    pub width: u32,
+    /// Image height in pixels.
+    #[serde(default = "default_height")]
+    pub height: u32,
+    /// What the particles are coloured by.
+    #[serde(default)]
+    pub colour_by: ColourBy,
+    /// A fixed `[low, high]` range for an attribute colouring (default: the frame's range).
+    #[serde(default)]
+    pub colour_range: Option<[f32; 2]>,
+    /// Draw boundary (solid) particles.
+    #[serde(default = "default_true")]
+    pub show_boundary: bool,
+}
+
+impl CameraSettings {
+    /// Unit vector from the look-at point towards the automatic camera: 30° round +y from
+    /// +z and 25° up, an oblique view that shows three faces of a box-shaped scene.
+    pub const AUTO_DIRECTION: [f32; 3] = [0.453_153_9, 0.422_618_26, 0.784_885_6];
+
+    /// The smallest image side in pixels.
+    pub const MIN_SIZE: u32 = 16;
+    /// The largest image side in pixels.
+    pub const MAX_SIZE: u32 = 8192;
+}
+
+impl Default for CameraSettings {
+    fn default() -> Self {
+        Self {
+            position: None,
+            look_at: None,
+            up: default_up(),
+            fov_deg: default_fov(),
+            width: default_width(),
+            height: default_height(),
+            colour_by: ColourBy::default(),
+            colour_range: None,
+            show_boundary: true,
+        }
+    }
+}
+
+/// What the preview renderer colours particles by.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ColourBy {
+    /// The phase's `color`.
+    #[default]
+    Phase,
+    /// Density (kg/m³).
+    Density,
+    /// Pressure (Pa).
+    Pressure,
+    /// Speed |v| (m/s).
+    Speed,
+    /// The surface detector's 0/1 flag.
+    Surface,
+    /// A bubble film particle's film fraction in [0, 1].
+    Film,
+}
+
+impl ColourBy {
+    /// Every choice, in documentation order.
+    pub const ALL: [ColourBy; 6] =
+        [ColourBy::Phase, ColourBy::Density, ColourBy::Pressure, ColourBy::Speed, ColourBy::Surface, ColourBy::Film];
+
+    /// The name used in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ColourBy::Phase => "phase",
+            ColourBy::Density => "density",
+            ColourBy::Pressure => "pressure",
+            ColourBy::Speed => "speed",
+            ColourBy::Surface => "surface",
+            ColourBy::Film => "film",
+        }
+    }
+}
+
+impl std::str::FromStr for ColourBy {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL.into_iter().find(|c| c.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|c| c.name()).collect();
+            format!("unknown colouring \"{s}\"; expected one of {}", names.join(", "))
+        })
+    }
+}
+
 /// A frame file format.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -526,6 +642,18 @@ fn default_layers() -> u32 {
 }
 fn default_formats() -> Vec<FrameFormat> {
     vec![FrameFormat::Ply, FrameFormat::Vtk]
+}
+fn default_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn default_fov() -> f32 {
+    40.0
+}
+fn default_width() -> u32 {
+    640
+}
+fn default_height() -> u32 {
+    480
 }
 fn default_true() -> bool {
     true

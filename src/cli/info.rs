@@ -64,6 +64,10 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
     for p in i.phases.iter().filter(|p| p.surface_tension.is_some()) {
         println!("  γ of {:<16} {:.5} N/m (what its c means, SPEC §6.3)", p.name, p.surface_tension.unwrap_or(0.0));
     }
+    println!("capacity         {} fluid particles", i.capacity);
+    if let Some(note) = &i.capacity_note {
+        println!("  warning: {note}");
+    }
     println!("surface          {}", i.surface_detection);
     for b in sim.body_stats() {
         let film = match (b.film_fraction, b.film_volume) {

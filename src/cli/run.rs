@@ -63,6 +63,9 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             out.display()
         );
     }
+    if let Some(note) = &info.capacity_note {
+        eprintln!("warning: {note}");
+    }
     if info.removed_overlapping > 0 {
         eprintln!(
             "warning: {} fluid particles inside solids or within 0.5Δx of a boundary particle were removed",

@@ -5,7 +5,7 @@
 //!
 //! Modules follow the method: [`kernels`], [`grid`] and [`neighbours`] (neighbour search),
 //! [`solver`] (PCISPH), [`forces`] (non-pressure forces), [`boundary`] (solid sampling and
-//! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
+//! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`emitter`] (nozzles), [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
 //! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), [`surface`] (surface particle
 //! detection, §4.3), and [`simulation`], which runs Algorithm 1.
 
@@ -13,6 +13,7 @@ pub mod analysis;
 pub mod boundary;
 pub mod bubble;
 pub mod collide;
+pub mod emitter;
 pub mod error;
 pub mod fill;
 pub mod forces;

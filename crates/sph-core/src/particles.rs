@@ -132,6 +132,19 @@ pub struct PermuteScratch {
     u8: Vec<u8>,
 }
 
+impl PermuteScratch {
+    /// Room for `capacity` particles in every buffer: the buffers rotate through the particle
+    /// arrays, so with this and arrays reserved alike, a growing particle count never
+    /// reallocates.
+    pub fn reserve(&mut self, capacity: usize) {
+        self.vec3.reserve(capacity.saturating_sub(self.vec3.len()));
+        self.f32.reserve(capacity.saturating_sub(self.f32.len()));
+        self.u32.reserve(capacity.saturating_sub(self.u32.len()));
+        self.u16.reserve(capacity.saturating_sub(self.u16.len()));
+        self.u8.reserve(capacity.saturating_sub(self.u8.len()));
+    }
+}
+
 fn retain_by<T>(data: &mut Vec<T>, keep: &[bool]) {
     let mut k = 0;
     data.retain(|_| {

@@ -4,6 +4,7 @@
 use crate::boundary::{akinci_volumes, sample_solid};
 use crate::bubble::{Bubble, FilmScratch, update_films};
 use crate::collide::Collider;
+use crate::emitter::{Emitter, layer_count};
 use crate::error::{SceneError, SimulationError};
 use crate::fill::fill_fluid;
 use crate::forces::interaction::{AkinciCurvature, InteractionShape, PairShape, PairwiseForce, calibration};
@@ -219,6 +220,11 @@ pub struct SimulationInfo {
     pub interaction: Option<InteractionInfo>,
     /// The surface detector and when it runs.
     pub surface_detection: String,
+    /// Fluid particles the run may hold (initial fluid plus emitted streams, or
+    /// `simulation.max_fluid_particles`).
+    pub capacity: usize,
+    /// When the capacity stops an emitter early, which and when.
+    pub capacity_note: Option<String>,
 }
 
 /// A simulation in progress.
@@ -264,6 +270,13 @@ pub struct Simulation {
     film_scratch: FilmScratch,
     /// (time, index into `bubbles`) of pops not yet done.
     pending_pops: Vec<(f64, usize)>,
+    emitters: Vec<Emitter>,
+    /// The fixed capacity of fluid particles (`simulation.max_fluid_particles`).
+    capacity: usize,
+    /// The id the next emitted particle takes.
+    next_id: u32,
+    /// When the capacity will stop an emitter, for `info`.
+    capacity_note: Option<String>,
 }
 
 /// The detector `[simulation.surface]` selects, for spacing `dx` and support `h`.
@@ -407,7 +420,35 @@ impl Simulation {
                 popped: false,
             });
         }
-        if fluid.is_empty() {
+        let mut emitters = Vec::with_capacity(scene.emitters.len());
+        let mut stream_particles = 0u64;
+        for (k, spec) in scene.emitters.iter().enumerate() {
+            let body = (scene.fluids.len() + scene.bubbles.len() + k) as u32;
+            let phase = phases.index_of(&spec.phase).expect("validated phase") as u16;
+            let emitter = Emitter::new(spec, sim, phase, body);
+            stream_particles += layer_count(spec, sim) * emitter.layer_size() as u64;
+            body_names.push(format!("emitter[{k}] ({})", spec.phase));
+            emitters.push(emitter);
+        }
+        let initial = fluid.len() as u64;
+        let capacity = sim.max_fluid_particles.unwrap_or(initial + stream_particles).max(initial);
+        let capacity_note = (initial + stream_particles > capacity).then(|| {
+            // Emitters run side by side; a stream stops when the next layer does not fit.
+            let per_second: f64 = scene
+                .emitters
+                .iter()
+                .zip(&emitters)
+                .map(|(e, em)| e.speed as f64 / dx as f64 * em.layer_size() as f64)
+                .sum();
+            let first_start = scene.emitters.iter().map(|e| e.start).fold(f32::MAX, f32::min) as f64;
+            format!(
+                "the emitters' streams ({stream_particles} particles) do not fit the capacity of {capacity} fluid \
+                 particles ({initial} at the start): they stop at about t = {:.3} s",
+                first_start + (capacity - initial) as f64 / per_second
+            )
+        });
+        let capacity = usize::try_from(capacity).unwrap_or(usize::MAX);
+        if fluid.is_empty() && emitters.is_empty() {
             return Err(SceneError::single(
                 scene.name.clone().unwrap_or_default(),
                 "fluid",
@@ -415,10 +456,14 @@ impl Simulation {
                 "no fluid particle is left: every [[fluid]] volume is empty at this spacing or lies inside a solid",
             ));
         }
-        let n_fluid = fluid.len() as u32;
+        // Boundary ids follow every fluid id the run can give out, emitted ones included.
+        let next_id = fluid.len() as u32;
+        let n_fluid = capacity as u32;
         for (k, id) in boundary.id.iter_mut().enumerate() {
             *id = n_fluid + boundary_cells.order[k];
         }
+        reserve_fluid(&mut fluid, capacity);
+        permute_scratch.reserve(capacity);
 
         let settings = PcisphSettings {
             max_density_error: sim.solver.max_density_error,
@@ -428,11 +473,11 @@ impl Simulation {
             gradient_scale: 1.0 / gradient_normalisation,
         };
         let solver: Box<dyn PressureSolver> = match kernels {
-            Kernels::Poly6Spiky { density, .. } => Box::new(Pcisph::new(settings, density, fluid.len())),
-            Kernels::Cubic(k) => Box::new(Pcisph::new(settings, k, fluid.len())),
+            Kernels::Poly6Spiky { density, .. } => Box::new(Pcisph::new(settings, density, capacity)),
+            Kernels::Cubic(k) => Box::new(Pcisph::new(settings, k, capacity)),
         };
         let bounds = time_step_bounds(&scene);
-        let n = fluid.len();
+        let n = capacity;
         let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
         if scene.simulation.interaction_model == InteractionModel::Akinci2013
             && let Some(curvature) = AkinciCurvature::new(&coefficients, &phases, shape.radius(), n)
@@ -489,6 +534,10 @@ impl Simulation {
             bubbles,
             film_scratch: FilmScratch::default(),
             pending_pops,
+            emitters,
+            capacity,
+            next_id,
+            capacity_note,
             scene,
         };
         sim.detect_surface(false);
@@ -578,6 +627,26 @@ impl Simulation {
             by_id[r] = layers[k];
         }
         by_id
+    }
+
+    /// Adds the particles every open emitter places in the step about to start.
+    fn emit(&mut self, dt: f32) {
+        let (fluid, dx) = (&mut self.fluid, self.dx);
+        for e in &mut self.emitters {
+            let room = self.capacity - fluid.len();
+            let (phase, body) = (e.phase, e.body);
+            let rest_density = self.phases.get(phase as usize).rest_density;
+            let next_id = &mut self.next_id;
+            e.emit(self.time, dt, dx, room, |x, v| {
+                fluid.push(x, v, *next_id, phase, rest_density, body);
+                *next_id += 1;
+            });
+        }
+    }
+
+    /// The emitters, with what they have emitted.
+    pub fn emitters(&self) -> &[Emitter] {
+        &self.emitters
     }
 
     /// The bubbles, with their film bookkeeping as of the last detection.
@@ -762,6 +831,8 @@ impl Simulation {
             frames: self.frame_count(),
             removed_overlapping: self.removed_overlapping,
             interaction: self.interaction.as_ref().map(|force| self.interaction_info(force)),
+            capacity: self.capacity,
+            capacity_note: self.capacity_note.clone(),
             surface_detection: format!(
                 "{} detector{}, {}",
                 self.detector.name(),
@@ -862,6 +933,7 @@ impl Simulation {
             self.pending_pops.remove(0);
             self.pop(k);
         }
+        self.emit(dt);
         let t = Instant::now();
         self.fluid_cells.sort(&self.grid, &self.fluid.position);
         self.fluid.permute(&self.fluid_cells.order, &mut self.permute_scratch);
@@ -1144,6 +1216,21 @@ impl Simulation {
         }
         rank
     }
+}
+
+/// Reserves every fluid array for `capacity` particles, so emitting never reallocates.
+fn reserve_fluid(fluid: &mut FluidParticles, capacity: usize) {
+    let extra = capacity.saturating_sub(fluid.len());
+    fluid.position.reserve_exact(extra);
+    fluid.velocity.reserve_exact(extra);
+    fluid.id.reserve_exact(extra);
+    fluid.phase.reserve_exact(extra);
+    fluid.density.reserve_exact(extra);
+    fluid.pressure.reserve_exact(extra);
+    fluid.body.reserve_exact(extra);
+    fluid.surface.reserve_exact(extra);
+    fluid.film.reserve_exact(extra);
+    fluid.film_phase.reserve_exact(extra);
 }
 
 fn ms_since(t: Instant) -> f64 {

@@ -43,6 +43,9 @@ pub struct Scene {
     /// Scheduled bubble pops.
     #[serde(default, rename = "pop")]
     pub pops: Vec<PopSpec>,
+    /// Circular nozzles that add fluid during the run.
+    #[serde(default, rename = "emitter")]
+    pub emitters: Vec<EmitterSpec>,
     /// What a run writes.
     #[serde(default)]
     pub output: OutputSettings,
@@ -110,6 +113,10 @@ pub struct SimulationSettings {
     /// The surface particle detector (SPEC §7).
     #[serde(default)]
     pub surface: SurfaceSettings,
+    /// The most fluid particles the run may hold (the fixed capacity); default: the initial
+    /// fluid plus every emitter's whole stream. Emitters stop when it is reached.
+    #[serde(default)]
+    pub max_fluid_particles: Option<u64>,
     /// PCISPH settings.
     #[serde(default)]
     pub solver: SolverSettings,
@@ -330,6 +337,29 @@ impl BubbleSpec {
             velocity: self.velocity,
         }
     }
+}
+
+/// `[[emitter]]`: a circular nozzle that emits fluid along `direction` at `speed` from
+/// `start` to `end` (crate::emitter).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EmitterSpec {
+    /// Phase of the emitted particles (a fluid phase).
+    pub phase: String,
+    /// Centre of the nozzle's disc (m).
+    pub centre: [f32; 3],
+    /// Direction of the stream (normalised by the simulator).
+    pub direction: [f32; 3],
+    /// Nozzle radius (m).
+    pub radius: f32,
+    /// Stream speed (m/s).
+    pub speed: f32,
+    /// When it opens (s).
+    #[serde(default)]
+    pub start: f32,
+    /// When it closes (s; default: the end of the run).
+    #[serde(default)]
+    pub end: Option<f32>,
 }
 
 /// `[[pop]]`: removes a bubble's particles at a time, so that a cluster rearranges (Fig. 10).

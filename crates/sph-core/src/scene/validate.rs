@@ -83,6 +83,7 @@ pub fn time_step_bounds(scene: &Scene) -> TimeStepBounds {
         .map(|f| f.velocity)
         .chain(scene.bubbles.iter().map(|b| b.velocity))
         .map(|v| glam::Vec3::from(v).length())
+        .chain(scene.emitters.iter().map(|e| e.speed))
         .fold(0.0f32, f32::max);
     let speed = initial + (2.0 * g.length() * height).sqrt();
     let cfl_dt = if speed > 0.0 { sim.cfl_number * sim.particle_spacing / speed } else { f32::INFINITY };
@@ -93,7 +94,9 @@ pub fn time_step_bounds(scene: &Scene) -> TimeStepBounds {
 pub fn scene_bounds(scene: &Scene) -> (glam::Vec3, glam::Vec3) {
     let mut lo = glam::Vec3::splat(f32::MAX);
     let mut hi = glam::Vec3::splat(f32::MIN);
-    let bubbles: Vec<Shape> = scene.bubbles.iter().map(|b| b.as_fluid().shape).collect();
+    let mut bubbles: Vec<Shape> = scene.bubbles.iter().map(|b| b.as_fluid().shape).collect();
+    // An emitter's nozzle is part of the scene; its stream goes where the solids are.
+    bubbles.extend(scene.emitters.iter().map(|e| Shape::Sphere { centre: e.centre, radius: e.radius }));
     let shapes = scene.fluids.iter().map(|f| &f.shape).chain(scene.solids.iter().map(|s| &s.shape)).chain(&bubbles);
     for shape in shapes {
         let (a, b) = shape_bounds(shape);
@@ -275,8 +278,11 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     };
     let mut estimated = 0.0f64;
     let dx = sim.particle_spacing.max(1e-9) as f64;
-    if scene.fluids.is_empty() && scene.bubbles.is_empty() {
-        bad(vec![key("fluid")], "the scene has no [[fluid]] or [[bubble]] entry: nothing to simulate".into());
+    if scene.fluids.is_empty() && scene.bubbles.is_empty() && scene.emitters.is_empty() {
+        bad(
+            vec![key("fluid")],
+            "the scene has no [[fluid]], [[bubble]] or [[emitter]] entry: nothing to simulate".into(),
+        );
     }
     for (i, f) in scene.fluids.iter().enumerate() {
         let at = |k: &str| vec![key("fluid"), Segment::Index(i), key(k)];
@@ -315,6 +321,47 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         check_phase(at("gas_phase"), &b.gas_phase, PhaseKind::Fluid, &mut issues);
         estimated += approx_volume(&b.as_fluid().shape) / dx.powi(3);
     }
+
+    check_interactions(scene, &phase_kinds, &mut issues);
+    check_surface(&sim.surface, &mut issues);
+    check_bubbles(scene, &mut issues);
+    for (i, e) in scene.emitters.iter().enumerate() {
+        let at = |k: &str| vec![key("emitter"), Segment::Index(i), key(k)];
+        check_phase(at("phase"), &e.phase, PhaseKind::Fluid, &mut issues);
+        let mut bad = |k: &str, message: String| issues.push(Issue { path: at(k), message });
+        if e.centre.iter().any(|c| !c.is_finite()) {
+            bad("centre", "must be three finite numbers in m".into());
+        }
+        let d = glam::Vec3::from(e.direction);
+        if !(d.is_finite() && d.length() > 1e-6) {
+            bad("direction", format!("must be a finite, non-zero vector, got {:?}", e.direction));
+        }
+        if !(e.radius.is_finite() && e.radius >= 0.5 * sim.particle_spacing) {
+            bad(
+                "radius",
+                format!(
+                    "must be at least half a particle spacing ({} m) so a layer holds a particle, got {}",
+                    0.5 * sim.particle_spacing,
+                    e.radius
+                ),
+            );
+        }
+        if !positive(e.speed) {
+            bad("speed", format!("must be a positive speed in m/s, got {}", e.speed));
+        }
+        if !(e.start.is_finite() && e.start >= 0.0 && e.start < sim.duration) {
+            bad("start", format!("must be a time within [0, duration = {} s), got {}", sim.duration, e.start));
+        }
+        if let Some(end) = e.end
+            && !(end.is_finite() && end > e.start)
+        {
+            bad("end", format!("must be after start ({} s), got {end}", e.start));
+        }
+        if positive(e.radius) && positive(e.speed) && positive(sim.particle_spacing) && e.start.is_finite() {
+            estimated += crate::emitter::layer_count(e, sim) as f64
+                * crate::emitter::disc_offsets(e.radius, sim.particle_spacing).len() as f64;
+        }
+    }
     if positive(sim.particle_spacing) && estimated > MAX_PARTICLES {
         issues.push(Issue {
             path: vec![key("simulation"), key("particle_spacing")],
@@ -323,10 +370,16 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
             ),
         });
     }
-
-    check_interactions(scene, &phase_kinds, &mut issues);
-    check_surface(&sim.surface, &mut issues);
-    check_bubbles(scene, &mut issues);
+    if let Some(m) = sim.max_fluid_particles
+        && !(1..=MAX_PARTICLES as u64).contains(&m)
+    {
+        issues.push(Issue {
+            path: vec![key("simulation"), key("max_fluid_particles")],
+            message: format!(
+                "must be within 1..={MAX_PARTICLES:.0e} (or absent: the initial fluid plus every emitter's stream), got {m}"
+            ),
+        });
+    }
     if let Some(camera) = &scene.camera {
         check_camera(camera, scene_bounds(scene), &mut issues);
     }

@@ -14,6 +14,8 @@
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
 //! `--kernel poly6_spiky` and `--xsph 0.2` change every run's kernel pair and XSPH;
 //! `--radii 8,12`, `--spacings 0.01` and `--jitter 0.2` pick the Young–Laplace drops;
+//! `--melt 0.25 --kick 0.3` melts them first (random kicks of 0.3Δx per frame over the first
+//! quarter of the run);
 //! `--ratios 0.25,0.5` the contact sweep's coefficients; `--models akinci2013` the cube's
 //! models. The full
 //! contact sweep writes docs/bench/contact_sweep.csv and docs/contact_angle.png; `plot` redraws

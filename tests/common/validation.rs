@@ -170,6 +170,26 @@ fn run(sim: &mut Simulation, mut each: impl FnMut(&Simulation)) -> Result<Histor
     Ok(history)
 }
 
+fn run_mut(
+    sim: &mut Simulation,
+    before: &mut impl FnMut(&mut Simulation),
+    mut each: impl FnMut(&Simulation),
+) -> Result<History, String> {
+    let mut history = History::default();
+    history.record(sim);
+    for _ in 0..sim.frame_count() {
+        sim.advance_frame().map_err(|e| e.to_string())?;
+        history.record(sim);
+        each(sim);
+        before(sim);
+    }
+    Ok(history)
+}
+
+fn scalar_argument(flag: &str) -> Option<f32> {
+    list_argument(flag).and_then(|v| v.first().copied())
+}
+
 fn positions(sim: &Simulation) -> Vec<Vec3> {
     sim.fluid().position.clone()
 }
@@ -315,12 +335,36 @@ fn relaxed_droplet(setup: &Setup, cells: f32) -> Result<Droplet, String> {
     let setup = Setup { body: lattice_sphere(cells * dx, jitter_argument().unwrap_or(0.15)), ..setup.clone() };
     let mut sim = setup.simulation();
     let frames = sim.frame_count();
+    // `--melt F`: random, momentum-free velocity kicks of `--kick` Δx per frame (default 0.3)
+    // over the first fraction F of the run, so the drop forgets its initial packing.
+    let melt_fraction = scalar_argument("--melt").unwrap_or(0.0) as f64;
+    let kick = scalar_argument("--kick").unwrap_or(0.3) * dx / 0.04;
+    let melt_frames = (melt_fraction * frames as f64).round() as u64;
+    let mut state = 0x5eed_u64 ^ cells.to_bits() as u64;
     let n0 = sim.info().rest_number_density as f64;
     let particles = sim.fluid().len();
     let radius = (3.0 * particles as f64 / (4.0 * std::f64::consts::PI * n0)).cbrt();
     let depth = 2.0 * setup.k as f64 * sim.support_radius() as f64;
     let (mut sum, mut samples, mut interior) = (0.0f64, 0usize, 0usize);
-    let history = run(&mut sim, |sim| {
+    let mut melted = |sim: &mut Simulation| {
+        if sim.frame() < melt_frames {
+            // A random kick each frame, momentum-free, melts the initial packing.
+            let mut v: Vec<Vec3> = sim.snapshot(false).velocity.iter().map(|v| Vec3::from(*v)).collect();
+            let kicks: Vec<Vec3> = (0..v.len())
+                .map(|_| {
+                    let mut u = || sph_core::rng::unit(&mut state) * 2.0 - 1.0;
+                    kick * Vec3::new(u(), u(), u())
+                })
+                .collect();
+            let mean = kicks.iter().copied().sum::<Vec3>() / kicks.len() as f32;
+            for (v, k) in v.iter_mut().zip(&kicks) {
+                *v += *k - mean;
+            }
+            sim.set_velocities(&v).expect("one per particle");
+        }
+    };
+    melted(&mut sim);
+    let history = run_mut(&mut sim, &mut melted, |sim| {
         if sim.frame() * 2 > frames {
             let f = sim.fluid();
             let c = analysis::centroid(&f.position);

@@ -159,17 +159,12 @@ impl History {
 }
 
 /// Runs every frame of `sim`, recording the history and calling `each` after each frame.
-fn run(sim: &mut Simulation, mut each: impl FnMut(&Simulation)) -> Result<History, String> {
-    let mut history = History::default();
-    history.record(sim);
-    for _ in 0..sim.frame_count() {
-        sim.advance_frame().map_err(|e| e.to_string())?;
-        history.record(sim);
-        each(sim);
-    }
-    Ok(history)
+fn run(sim: &mut Simulation, each: impl FnMut(&Simulation)) -> Result<History, String> {
+    run_mut(sim, &mut |_| {}, each)
 }
 
+/// [`run`], with `before(sim)` after each frame's measurement to change the state (the
+/// melting kicks).
 fn run_mut(
     sim: &mut Simulation,
     before: &mut impl FnMut(&mut Simulation),

@@ -310,6 +310,13 @@ impl PySimulation {
         self.fluid_array(py, |f| &f.phase, u32::from)
     }
 
+    /// Particle kind, uint8 (n,): 0 (fluid) for every particle of these arrays, which cover
+    /// the fluid; `particles(include_boundary=True)` adds the boundary particles with kind 1.
+    #[getter]
+    fn kinds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<u8>>> {
+        self.fluid_array(py, |f| &f.phase, |_| sph_core::io::KIND_FLUID)
+    }
+
     /// Density (kg/m³) of the last PCISPH iteration, float32 (n,).
     #[getter]
     fn densities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f32>>> {
@@ -336,7 +343,8 @@ impl PySimulation {
     }
 
     /// The body each particle was created in, uint32 (n,): the index of its `[[fluid]]` entry,
-    /// then of its `[[bubble]]` entry after all fluids (the order of `stats()["bodies"]`).
+    /// then of its `[[bubble]]` entry after all fluids, then of its `[[emitter]]` (the order
+    /// of `stats()["bodies"]`).
     #[getter]
     fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<u32>>> {
         self.fluid_array(py, |f| &f.body, |v| v)

@@ -88,6 +88,7 @@ def test_arrays_have_their_shapes_dtypes_and_id_order(tank: sphrs.Simulation) ->
     np.testing.assert_array_equal(tank.ids, np.arange(n))
     assert tank.phase_names == ["water", "tank"]
     assert set(np.unique(tank.phases)) == {0}
+    assert tank.kinds.dtype == np.uint8 and tank.kinds.shape == (n,) and not tank.kinds.any()
     # The engine's own id-order snapshot (a sort) agrees with the arrays (a counting pass),
     # although the engine keeps its particles in grid order.
     snap = tank.particles()

@@ -144,6 +144,9 @@ class Simulation:
     def phases(self) -> npt.NDArray[np.uint32]:
         """Phase index per particle."""
     @property
+    def kinds(self) -> npt.NDArray[np.uint8]:
+        """Particle kind: 0 (fluid) for every particle of these arrays."""
+    @property
     def densities(self) -> npt.NDArray[np.float32]:
         """Density (kg/m³) of the last PCISPH iteration."""
     @property

@@ -11,7 +11,10 @@ pub fn fill_fluid(fluid: &FluidSpec, dx: f32, seed: u64, out: &mut Vec<Vec3>) {
     match &fluid.shape {
         Shape::Box { min, max } => {
             let (lo, hi) = (Vec3::from(*min), Vec3::from(*max));
-            let counts = ((hi - lo) / dx).round().as_ivec3().max(glam::IVec3::ONE);
+            // Never denser than the rest spacing: a box 12.5Δx wide gets 12 particles, not 13
+            // squeezed into it (4 % over rest density against a wall, which the first pressure
+            // solve turns into a blow-up). The tolerance keeps exact multiples exact.
+            let counts = ((hi - lo) / dx + Vec3::splat(1e-3)).floor().as_ivec3().max(glam::IVec3::ONE);
             // Centre the lattice in the box, so a box that is not a multiple of Δx keeps
             // equal margins.
             let start = lo + 0.5 * ((hi - lo) - counts.as_vec3() * dx) + Vec3::splat(0.5 * dx);
@@ -58,6 +61,12 @@ mod tests {
         let fluid = |shape| FluidSpec { phase: "w".into(), shape, jitter: 0.0, velocity: [0.0; 3] };
         fill_fluid(&fluid(Shape::Box { min: [0.0; 3], max: [1.45, 2.9, 1.45] }), 0.05, 1, &mut pts);
         assert_eq!(pts.len(), 29 * 58 * 29);
+        // Not a multiple of Δx: 12.5 and 12.9 spacings hold 12, never more than fit.
+        pts.clear();
+        fill_fluid(&fluid(Shape::Box { min: [0.0; 3], max: [0.5, 0.516, 0.5] }), 0.04, 1, &mut pts);
+        assert_eq!(pts.len(), 12 * 12 * 12);
+        let gap = pts.iter().map(|p| p.x.min(0.5 - p.x)).fold(f32::MAX, f32::min);
+        assert!(gap >= 0.5 * 0.04 - 1e-6, "a particle sits {gap} m from a face");
         pts.clear();
         fill_fluid(&fluid(Shape::Sphere { centre: [0.0; 3], radius: 10.0 }), 1.0, 1, &mut pts);
         let ideal = 4.0 / 3.0 * std::f32::consts::PI * 1000.0;

@@ -123,3 +123,41 @@ fn bad_emitters_are_named() {
     let e = load(&scene("max_fluid_particles = 0", "")).err().unwrap();
     assert!(e.contains("simulation.max_fluid_particles"), "{e}");
 }
+
+#[test]
+fn ids_stay_unique_and_below_the_boundary_when_a_bubble_pops_during_emission() {
+    // A bubble popped at 0.05 s frees array room, not ids: the stream must not hand out ids
+    // past the capacity (the boundary's range).
+    let bubble = r#"
+[[phase]]
+name = "soap"
+kind = "fluid"
+[[phase]]
+name = "air"
+kind = "fluid"
+[[bubble]]
+name = "b"
+centre = [0.1, 0.2, 0.1]
+radius = 0.04
+film_phase = "soap"
+gas_phase = "air"
+film_thickness = 0.005
+[[pop]]
+bubble = "b"
+time = 0.05
+"#;
+    let text = scene("max_fluid_particles = 600", "").replace("[[solid]]", &format!("{bubble}\n[[solid]]"));
+    let mut sim = load(&text).unwrap();
+    let capacity = sim.info().capacity;
+    while sim.time() < 0.4 - 1e-9 {
+        sim.step().unwrap();
+    }
+    assert!(sim.bubbles()[0].popped);
+    let snap = sim.snapshot(true);
+    let n = sim.fluid().len();
+    let fluid_ids = &snap.id[..n];
+    assert!(fluid_ids.windows(2).all(|w| w[0] < w[1]), "fluid ids repeat");
+    assert!(fluid_ids.iter().all(|&id| (id as usize) < capacity), "a fluid id reached the boundary's range");
+    assert!(snap.id[n..].iter().all(|&b| b as usize >= capacity));
+    println!("{n} fluid particles after the pop and the stream, capacity {capacity}");
+}

@@ -633,7 +633,9 @@ impl Simulation {
     fn emit(&mut self, dt: f32) {
         let (fluid, dx) = (&mut self.fluid, self.dx);
         for e in &mut self.emitters {
-            let room = self.capacity - fluid.len();
+            // Ids are never reused (pops retire theirs) and must stay below the boundary's,
+            // so the room is what is left of the id range, not of the arrays.
+            let room = self.capacity.saturating_sub(self.next_id as usize);
             let (phase, body) = (e.phase, e.body);
             let rest_density = self.phases.get(phase as usize).rest_density;
             let next_id = &mut self.next_id;

@@ -89,7 +89,7 @@ pub fn update_films(bubbles: &mut [Bubble], fluid: &mut FluidParticles, scratch:
         if let Some(&a) = fraction.get(body)
             && !a.is_nan()
         {
-            fluid.film[i] = if fluid.surface[i] != 0 { a } else { 0.0 };
+            fluid.film[i] = if fluid.surface[i] { a } else { 0.0 };
         }
     }
 }
@@ -114,7 +114,7 @@ mod tests {
         }
     }
 
-    fn particles(bodies: &[u32], surface: &[u8]) -> FluidParticles {
+    fn particles(bodies: &[u32], surface: &[bool]) -> FluidParticles {
         let mut f = FluidParticles::default();
         for (k, (&b, &s)) in bodies.iter().zip(surface).enumerate() {
             f.push(Vec3::ZERO, Vec3::ZERO, k as u32, 1, 1.0, b);
@@ -126,7 +126,7 @@ mod tests {
     #[test]
     fn the_film_volume_is_shared_by_the_surface_particles() {
         // Body 0 is a plain fluid; bodies 1 and 2 are bubbles.
-        let mut f = particles(&[0, 1, 1, 1, 1, 2, 2], &[1, 1, 1, 1, 0, 1, 0]);
+        let mut f = particles(&[0, 1, 1, 1, 1, 2, 2], &[true, true, true, true, false, true, false]);
         let mut b = vec![bubble(1, 1.5e-6), bubble(2, 0.25e-6)];
         let mut scratch = FilmScratch::default();
         update_films(&mut b, &mut f, &mut scratch);
@@ -136,7 +136,7 @@ mod tests {
             assert!((bubble.held_volume() - bubble.film_volume).abs() < 1e-15);
         }
         // The surface grows: a thinner film over more particles, the same volume.
-        f.surface[4] = 1;
+        f.surface[4] = true;
         update_films(&mut b, &mut f, &mut scratch);
         assert_eq!(f.film[1..5], [0.375; 4]);
         assert!((b[0].held_volume() - 1.5e-6).abs() < 1e-15);
@@ -144,7 +144,7 @@ mod tests {
 
     #[test]
     fn a_surface_too_small_for_the_film_is_reported() {
-        let mut f = particles(&[0, 0], &[1, 0]);
+        let mut f = particles(&[0, 0], &[true, false]);
         let mut b = vec![bubble(0, 3e-6)];
         update_films(&mut b, &mut f, &mut FilmScratch::default());
         assert!(b[0].overfull);

@@ -24,8 +24,8 @@ pub struct FluidParticles {
     /// The body the particle was created in: the index of its `[[fluid]]` entry, then of its
     /// `[[bubble]]` entry after all fluids. Surface detection can be restricted to one body.
     pub body: Vec<u32>,
-    /// 1 when the last surface detection flagged the particle (SPEC §7), else 0.
-    pub surface: Vec<u8>,
+    /// Whether the last surface detection flagged the particle (SPEC §7).
+    pub surface: Vec<bool>,
     /// Film fraction a: the volume fraction of `film_phase` in a two-phase surface particle
     /// of a bubble (SPEC §8); 0 for every other particle.
     pub film: Vec<f32>,
@@ -53,7 +53,7 @@ impl FluidParticles {
         self.density.push(rest_density);
         self.pressure.push(0.0);
         self.body.push(body);
-        self.surface.push(0);
+        self.surface.push(false);
         self.film.push(0.0);
         self.film_phase.push(phase);
     }
@@ -83,7 +83,7 @@ impl FluidParticles {
         permute_into(&mut self.density, order, &mut scratch.f32);
         permute_into(&mut self.pressure, order, &mut scratch.f32);
         permute_into(&mut self.body, order, &mut scratch.u32);
-        permute_into(&mut self.surface, order, &mut scratch.u8);
+        permute_into(&mut self.surface, order, &mut scratch.bool);
         permute_into(&mut self.film, order, &mut scratch.f32);
         permute_into(&mut self.film_phase, order, &mut scratch.u16);
     }
@@ -129,7 +129,7 @@ pub struct PermuteScratch {
     f32: Vec<f32>,
     u32: Vec<u32>,
     u16: Vec<u16>,
-    u8: Vec<u8>,
+    bool: Vec<bool>,
 }
 
 impl PermuteScratch {
@@ -141,7 +141,7 @@ impl PermuteScratch {
         self.f32.reserve(capacity.saturating_sub(self.f32.len()));
         self.u32.reserve(capacity.saturating_sub(self.u32.len()));
         self.u16.reserve(capacity.saturating_sub(self.u16.len()));
-        self.u8.reserve(capacity.saturating_sub(self.u8.len()));
+        self.bool.reserve(capacity.saturating_sub(self.bool.len()));
     }
 }
 

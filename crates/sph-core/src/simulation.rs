@@ -264,7 +264,6 @@ pub struct Simulation {
     /// Detect in every step (bubbles, or `every_step`), not only at load and after each frame.
     detect_each_step: bool,
     per_body: bool,
-    surface_flags: Vec<bool>,
     body_names: Vec<String>,
     bubbles: Vec<Bubble>,
     film_scratch: FilmScratch,
@@ -529,7 +528,6 @@ impl Simulation {
             detector,
             detect_each_step,
             per_body,
-            surface_flags: Vec::with_capacity(n),
             body_names,
             bubbles,
             film_scratch: FilmScratch::default(),
@@ -567,22 +565,14 @@ impl Simulation {
     /// step (`lists_current`) the cover-vector detector reads the interaction force's R-list
     /// when it reaches R2, instead of sorting the particles into a grid of its own.
     fn detect_surface(&mut self, lists_current: bool) {
-        let n = self.fluid.len();
-        self.surface_flags.clear();
-        self.surface_flags.resize(n, false);
-        let bodies = self.per_body.then_some(self.fluid.body.as_slice());
+        let fluid = &mut self.fluid;
+        let bodies = self.per_body.then_some(fluid.body.as_slice());
         let list_radius = self.interaction.as_ref().map_or(0.0, |f| f.radius());
         match &mut self.detector {
-            Detector::CoverVector(d) if lists_current && list_radius >= d.params().r2 => d.classify_with_list(
-                &self.fluid.position,
-                &self.fluid_interaction_neighbours,
-                bodies,
-                &mut self.surface_flags,
-            ),
-            d => d.classify(&self.fluid.position, bodies, &mut self.surface_flags),
-        }
-        for (s, &f) in self.fluid.surface.iter_mut().zip(&self.surface_flags) {
-            *s = f as u8;
+            Detector::CoverVector(d) if lists_current && list_radius >= d.params().r2 => {
+                d.classify_with_list(&fluid.position, &self.fluid_interaction_neighbours, bodies, &mut fluid.surface)
+            }
+            d => d.classify(&fluid.position, bodies, &mut fluid.surface),
         }
         update_films(&mut self.bubbles, &mut self.fluid, &mut self.film_scratch);
     }
@@ -1188,15 +1178,14 @@ impl Simulation {
             s.pressure[i] = f.pressure[k];
             s.id[i] = f.id[k];
             s.phase[i] = f.phase[k] as u32;
-            s.surface[i] = f.surface[k];
+            s.surface[i] = f.surface[k] as u8;
             s.film[i] = f.film[k];
         }
         if include_boundary {
             let b = &self.boundary;
-            // Boundary ids are contiguous from the first one (fluid ids at load come before).
-            let first = b.id.iter().copied().min().unwrap_or(0);
+            // Boundary ids are contiguous from the capacity (every fluid id comes before).
             for k in 0..b.len() {
-                let i = nf + (b.id[k] - first) as usize;
+                let i = nf + (b.id[k] as usize - self.capacity);
                 s.position[i] = b.position[k].into();
                 s.density[i] = self.phases.get(b.phase[k] as usize).rest_density;
                 s.id[i] = b.id[k];

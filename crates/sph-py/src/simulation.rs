@@ -333,7 +333,7 @@ impl PySimulation {
     /// step with bubbles or `simulation.surface.every_step`).
     #[getter]
     fn surface<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        self.fluid_array(py, |f| &f.surface, |s| s != 0)
+        self.fluid_array(py, |f| &f.surface, |s| s)
     }
 
     /// Film fraction a ∈ [0, 1] of bubble surface particles, float32 (n,); 0 elsewhere.

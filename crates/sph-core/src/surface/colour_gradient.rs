@@ -97,18 +97,6 @@ mod tests {
 
     const DX: f32 = 0.01;
 
-    fn cube(n: i32) -> Vec<Vec3> {
-        let mut points = Vec::new();
-        for k in 0..n {
-            for j in 0..n {
-                for i in 0..n {
-                    points.push(Vec3::new(i as f32, j as f32, k as f32) * DX);
-                }
-            }
-        }
-        points
-    }
-
     #[test]
     fn a_lattice_face_reads_the_calibration_value_and_the_bulk_zero() {
         let face = flat_face_colour_gradient(DX, 2.0 * DX);
@@ -116,7 +104,7 @@ mod tests {
         assert!(face > 0.0 && (face * DX - flat_face_colour_gradient(1.0, 2.0)).abs() < 1e-4, "{face}");
         let mut d = ColourGradientDetector::for_lattice(DX, 2.0 * DX).expect("valid");
         assert!((d.threshold() - 0.5 * face).abs() <= 1e-6 * face);
-        let block = cube(6);
+        let block = crate::surface::test_lattice([6; 3], DX);
         let mut surface = vec![false; block.len()];
         d.classify(&block, None, &mut surface);
         assert_eq!(surface.iter().filter(|&&s| s).count(), 6 * 6 * 6 - 4 * 4 * 4);

@@ -274,17 +274,8 @@ mod tests {
         CoverVectorDetector::new(CoverVectorParams::for_support(H)).expect("defaults are valid")
     }
 
-    /// An n_x × n_y × n_z lattice of spacing DX from the origin, x fastest.
     fn lattice(n: [i32; 3]) -> Vec<Vec3> {
-        let mut points = Vec::new();
-        for k in 0..n[2] {
-            for j in 0..n[1] {
-                for i in 0..n[0] {
-                    points.push(Vec3::new(i as f32, j as f32, k as f32) * DX);
-                }
-            }
-        }
-        points
+        crate::surface::test_lattice(n, DX)
     }
 
     fn classify(positions: &[Vec3]) -> Vec<bool> {

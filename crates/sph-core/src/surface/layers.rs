@@ -67,23 +67,11 @@ mod tests {
     use super::*;
     use crate::surface::{CoverVectorDetector, CoverVectorParams};
 
-    fn cube(n: i32, dx: f32) -> Vec<Vec3> {
-        let mut points = Vec::new();
-        for k in 0..n {
-            for j in 0..n {
-                for i in 0..n {
-                    points.push(Vec3::new(i as f32, j as f32, k as f32) * dx);
-                }
-            }
-        }
-        points
-    }
-
     #[test]
     fn a_6_cube_peels_into_shells_and_the_rest_is_marked() {
         let dx = 0.01;
         let mut d = CoverVectorDetector::new(CoverVectorParams::for_support(2.0 * dx)).expect("valid");
-        let points = cube(6, dx);
+        let points = crate::surface::test_lattice([6; 3], dx);
         let layers = peel_layers(&mut d, &points, None, 8);
         let size = |l: u32| layers.iter().filter(|&&x| x == l).count();
         assert_eq!([size(0), size(1), size(2)], [216 - 64, 64 - 8, 8]);

@@ -320,6 +320,21 @@ impl SortedScratch {
 /// over a scan of ~100 candidates each.
 pub(crate) const PAR_MIN_LEN: usize = 128;
 
+/// An n_x × n_y × n_z simple-cubic lattice of spacing `dx` from the origin, x fastest (the
+/// detectors' unit tests).
+#[cfg(test)]
+pub(crate) fn test_lattice(n: [i32; 3], dx: f32) -> Vec<Vec3> {
+    let mut points = Vec::new();
+    for k in 0..n[2] {
+        for j in 0..n[1] {
+            for i in 0..n[0] {
+                points.push(Vec3::new(i as f32, j as f32, k as f32) * dx);
+            }
+        }
+    }
+    points
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

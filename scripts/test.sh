@@ -40,7 +40,10 @@ fi
 # As if activated: maturin's build hook runs `maturin` from PATH.
 export VIRTUAL_ENV="$PWD/$venv"
 export PATH="$VIRTUAL_ENV/bin:$PATH"
-"$venv/bin/python" -m pip install --quiet --disable-pip-version-check "maturin>=1.9.4,<2" "numpy>=1.21" pytest
+# meshio, plyfile and vtk are the third-party readers test_roundtrip.py checks the exported
+# frames with (vtk's wheel is self-contained: its XML reader imports without a GPU or X server).
+"$venv/bin/python" -m pip install --quiet --disable-pip-version-check "maturin>=1.9.4,<2" "numpy>=1.21" pytest \
+  "meshio>=5.3.5,<6" "plyfile>=1.1.5,<2" "vtk>=9.7.1,<10"
 # The package as a user installs it (pip builds the wheel with maturin and cargo, in release
 # mode, into the workspace's target/); no build isolation, so the maturin above is used.
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-build-isolation --force-reinstall --no-deps ./crates/sph-py

@@ -15,5 +15,6 @@
 //! ```
 
 pub mod render;
+pub mod runner;
 
 pub use sph_core::*;

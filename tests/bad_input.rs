@@ -256,3 +256,82 @@ fn a_film_the_surface_cannot_hold_fails_at_load() {
     println!("{msg}");
     assert!(msg.contains("bubble[0].film_volume") && msg.contains("surface particles hold at most"), "{msg}");
 }
+
+/// GOOD with one more solid entry.
+fn with_solid(entry: &str) -> String {
+    format!("{GOOD}\n[[solid]]\nphase = \"wall\"\n{entry}\n")
+}
+
+#[test]
+fn bad_mesh_files_are_named_with_the_entry() {
+    let dir = std::env::temp_dir().join(format!("sphrs-bad-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Missing file: the entry, the path and the OS error.
+    let missing = dir.join("missing.obj");
+    let msg = load_error(&with_solid(&format!("shape = {{ type = \"mesh\", path = \"{}\" }}", missing.display())));
+    assert!(msg.contains("solid[1].shape") && msg.contains("missing.obj") && msg.contains("No such file"), "{msg}");
+    // An open mesh (a cube without its top) cannot be a container or a fluid volume.
+    let open = dir.join("open.obj");
+    let cube = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+                f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 4 8 7 3\nf 1 5 8 4\n";
+    let without_top = cube.replace("f 4 8 7 3\n", "");
+    std::fs::write(&open, without_top).unwrap();
+    let entry = format!("shape = {{ type = \"mesh\", path = \"{}\" }}\ninside = true", open.display());
+    let msg = load_error(&with_solid(&entry));
+    assert!(msg.contains("solid[1].shape") && msg.contains("open"), "{msg}");
+    let fluid = GOOD.replace(
+        "shape = { type = \"box\", min = [0.0, 0.0, 0.0], max = [0.5, 0.5, 0.5] }",
+        &format!("shape = {{ type = \"mesh\", path = \"{}\", scale = 0.5 }}", open.display()),
+    );
+    let msg = load_error(&fluid);
+    assert!(msg.contains("fluid[0].shape") && msg.contains("open"), "{msg}");
+    // A malformed file: its line.
+    let broken = dir.join("broken.obj");
+    std::fs::write(&broken, "v 0 0 0\nv 1 0 x\nf 1 2 3\n").unwrap();
+    let msg = load_error(&with_solid(&format!("shape = {{ type = \"mesh\", path = \"{}\" }}", broken.display())));
+    assert!(msg.contains("solid[1].shape") && msg.contains("line 2"), "{msg}");
+    // The closed cube loads, relative to the scene file's directory.
+    std::fs::write(dir.join("cube.obj"), cube).unwrap();
+    let scene_file = dir.join("scene.toml");
+    std::fs::write(&scene_file, with_solid("shape = { type = \"mesh\", path = \"cube.obj\", scale = 0.2 }")).unwrap();
+    SceneSource::from_file(&scene_file).and_then(|s| s.load(&[])).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_keyframes_and_cuts_are_named() {
+    let sphere = "shape = { type = \"sphere\", centre = [0.5, 0.8, 0.5], radius = 0.1 }";
+    let msg = load_error(&with_solid(&format!("{sphere}\nkeyframes = [{{ time = 1.0 }}, {{ time = 0.5 }}]")));
+    assert!(msg.contains("solid[1].keyframes[1].time") && msg.contains("increasing time order"), "{msg}");
+    let msg = load_error(&with_solid(&format!(
+        "{sphere}\nkeyframes = [{{ time = 0.0, angle_deg = 30.0, axis = [0.0, 0.0, 0.0] }}]"
+    )));
+    assert!(msg.contains("solid[1].keyframes[0].axis"), "{msg}");
+    let msg =
+        load_error(&with_solid(&format!("{sphere}\nkeep = [{{ point = [0.0, 0.0, 0.0], normal = [0.0, 0.0, 0.0] }}]")));
+    assert!(msg.contains("solid[1].keep[0]"), "{msg}");
+    let msg = load_error(&with_solid(
+        "shape = { type = \"cylinder\", base = [0.5, 0.5, 0.5], axis = [0.0, 0.0, 0.0], radius = 0.1 }",
+    ));
+    assert!(msg.contains("solid[1].shape") && msg.contains("non-zero axis"), "{msg}");
+    let msg =
+        load_error(&with_solid("shape = { type = \"ellipsoid\", centre = [0.5, 0.5, 0.5], radii = [0.1, -0.1, 0.1] }"));
+    assert!(msg.contains("solid[1].shape") && msg.contains("positive radii"), "{msg}");
+    let msg = load_error(
+        &GOOD.replace("substeps = 20", "substeps = 20\ndomain = { min = [0.0, 0.0, 0.0], max = [1.0, 0.0, 1.0] }"),
+    );
+    assert!(msg.contains("simulation.domain"), "{msg}");
+}
+
+#[test]
+fn a_film_forming_emitter_needs_its_fraction_and_phase() {
+    let emitter = "[[emitter]]\nphase = \"water\"\ncentre = [0.5, 0.8, 0.5]\ndirection = [0.0, -1.0, 0.0]\nradius = 0.1\nspeed = 0.5\n";
+    let msg = load_error(&format!("{GOOD}\n{emitter}film_phase = \"water\"\n"));
+    assert!(msg.contains("emitter[0].film_fraction"), "{msg}");
+    let msg = load_error(&format!("{GOOD}\n{emitter}film_fraction = 0.5\n"));
+    assert!(msg.contains("emitter[0].film_phase"), "{msg}");
+    let msg = load_error(&format!("{GOOD}\n{emitter}film_phase = \"water\"\nfilm_fraction = 1.5\n"));
+    assert!(msg.contains("emitter[0].film_fraction") && msg.contains("(0, 1]"), "{msg}");
+    let msg = load_error(&format!("{GOOD}\n{emitter}film_phase = \"wall\"\nfilm_fraction = 0.5\n"));
+    assert!(msg.contains("emitter[0].film_phase"), "{msg}");
+}

@@ -102,12 +102,7 @@ fn frame_line(index: u64, time: f64, frame: &Rendered, ms: f64) -> String {
 
 /// The closing lines: where the previews went and what became of the video.
 pub(super) fn report(summary: &PreviewSummary, dir: &Path, quiet: bool) {
-    if !quiet {
-        let sheet = summary.sheet.as_ref().map(|p| format!(", contact sheet {}", p.display())).unwrap_or_default();
-        eprintln!("wrote {} preview frames to {}{sheet}", summary.frames, dir.join(preview::PREVIEW_DIR).display());
-    }
-    // One line, even when quiet: whether there is a video is part of the result.
-    eprintln!("video: {}", summary.video);
+    sphrs::runner::report_preview(summary, dir, quiet)
 }
 
 pub fn render(args: RenderArgs) -> Result<(), String> {

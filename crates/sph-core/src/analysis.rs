@@ -191,15 +191,28 @@ pub fn isolated_count(points: &[Vec3], distance: f64) -> usize {
 /// Sizes of the connected components when two points are linked if closer than `link`
 /// (strictly), largest first.
 pub fn component_sizes(points: &[Vec3], link: f64) -> Vec<usize> {
+    let labels = component_labels(points, link);
+    let mut count = vec![0usize; points.len()];
+    for &l in &labels {
+        count[l as usize] += 1;
+    }
+    let mut sizes: Vec<usize> = count.into_iter().filter(|&c| c > 0).collect();
+    sizes.sort_unstable_by(|a, b| b.cmp(a));
+    sizes
+}
+
+/// For each point, a label of its connected component (links as in [`component_sizes`]):
+/// points share a label exactly when they are connected. Labels lie in 0..points.len().
+pub fn component_labels(points: &[Vec3], link: f64) -> Vec<u32> {
     let n = points.len();
     if n == 0 {
         return Vec::new();
     }
     if link.is_nan() || link <= 0.0 {
-        return vec![1; n];
+        return (0..n as u32).collect();
     }
     if link == f64::INFINITY {
-        return vec![n];
+        return vec![0; n];
     }
     let pts = to_dvec(points);
     let (lo, hi) = bounds(&pts);
@@ -253,13 +266,7 @@ pub fn component_sizes(points: &[Vec3], link: f64) -> Vec<usize> {
             }
         }
     }
-    let mut count = vec![0usize; n];
-    for i in 0..n as u32 {
-        count[sets.find(i) as usize] += 1;
-    }
-    let mut sizes: Vec<usize> = count.into_iter().filter(|&c| c > 0).collect();
-    sizes.sort_unstable_by(|a, b| b.cmp(a));
-    sizes
+    (0..n as u32).map(|i| sets.find(i)).collect()
 }
 
 /// Number of points outside the largest component at link length `link` (ejected particles and

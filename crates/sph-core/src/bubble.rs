@@ -36,12 +36,18 @@ pub struct Bubble {
     pub overfull: bool,
     /// Popped: its particles have left the simulation.
     pub popped: bool,
+    /// A constant film fraction for every surface particle instead of a conserved volume (a
+    /// film-forming emitter's stream, whose film grows with it).
+    pub fixed_fraction: Option<f32>,
 }
 
 impl Bubble {
     /// The film fraction V_film/(N·V) the bubble's surface particles need, unclamped (∞ for
     /// no surface particle).
     pub fn required_fraction(&self, surface_count: usize) -> f64 {
+        if let Some(a) = self.fixed_fraction {
+            return a as f64;
+        }
         self.film_volume / (surface_count as f64 * self.particle_volume)
     }
 
@@ -111,6 +117,7 @@ mod tests {
             film_fraction: 0.0,
             overfull: false,
             popped: false,
+            fixed_fraction: None,
         }
     }
 

@@ -29,9 +29,13 @@ pub enum Collider {
 }
 
 impl Collider {
-    /// The collider of a solid entry.
-    pub fn of(solid: &SolidSpec) -> Self {
-        match &solid.shape {
+    /// The collider of a static, uncut plane, box or sphere; None for the other shapes and for
+    /// solids that move or have parts cut away (their particle layers alone hold the fluid).
+    pub fn of(solid: &SolidSpec) -> Option<Self> {
+        if !solid.keep.is_empty() || !solid.keyframes.is_empty() {
+            return None;
+        }
+        Some(match &solid.shape {
             Shape::Plane { point, normal, size } => {
                 let n = Vec3::from(*normal).normalize();
                 let (t1, t2) = n.any_orthonormal_pair();
@@ -45,7 +49,8 @@ impl Collider {
                 Collider::SphereContainer { centre: (*centre).into(), radius: *radius }
             }
             Shape::Sphere { centre, radius } => Collider::SphereObstacle { centre: (*centre).into(), radius: *radius },
-        }
+            Shape::Ellipsoid { .. } | Shape::Cylinder { .. } | Shape::Mesh { .. } => return None,
+        })
     }
 
     /// True when `x` lies behind the surface, inside the solid.
@@ -136,7 +141,7 @@ mod tests {
     use super::*;
 
     fn solid(shape: Shape, inside: bool) -> SolidSpec {
-        SolidSpec { phase: "s".into(), shape, inside, layers: 2 }
+        SolidSpec::new("s", shape, inside, 2)
     }
 
     #[test]
@@ -161,7 +166,7 @@ mod tests {
             ),
         ];
         for (s, start, expect) in cases {
-            let c = Collider::of(&s);
+            let c = Collider::of(&s).expect("a collider");
             let n = (expect - start).normalize();
             let (mut x, mut v) = (start, Vec3::new(0.2, 0.1, -0.3) - n);
             assert!(c.resolve(&mut x, &mut v), "{c:?}");
@@ -173,7 +178,8 @@ mod tests {
         }
         // Beside a finite plane, nothing happens.
         let c =
-            Collider::of(&solid(Shape::Plane { point: [0.0; 3], normal: [0.0, 1.0, 0.0], size: [2.0, 2.0] }, false));
+            Collider::of(&solid(Shape::Plane { point: [0.0; 3], normal: [0.0, 1.0, 0.0], size: [2.0, 2.0] }, false))
+                .expect("a collider");
         let (mut x, mut v) = (Vec3::new(1.5, -0.1, 0.0), -Vec3::Y);
         assert!(!c.resolve(&mut x, &mut v));
     }

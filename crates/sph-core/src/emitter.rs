@@ -57,6 +57,8 @@ pub struct Emitter {
     travelled: Option<f64>,
     /// Particles emitted so far.
     pub emitted: u64,
+    /// The film phase its particles carry (a film-forming emitter), else their own phase.
+    pub film_phase: Option<u16>,
     /// True once the capacity stopped it.
     pub stopped_by_capacity: bool,
 }
@@ -80,6 +82,7 @@ impl Emitter {
             layer,
             travelled: None,
             emitted: 0,
+            film_phase: None,
             stopped_by_capacity: false,
         }
     }

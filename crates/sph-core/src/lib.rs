@@ -5,7 +5,9 @@
 //!
 //! Modules follow the method: [`kernels`], [`grid`] and [`neighbours`] (neighbour search),
 //! [`solver`] (PCISPH), [`forces`] (non-pressure forces), [`boundary`] (solid sampling and
-//! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`emitter`] (nozzles), [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
+//! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`sdf`] and
+//! [`mesh`] (curved and OBJ shapes), [`kinematics`] (keyframed solids), [`emitter`] (nozzles),
+//! [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
 //! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), [`surface`] (surface particle
 //! detection, §4.3), and [`simulation`], which runs Algorithm 1.
 
@@ -20,11 +22,14 @@ pub mod forces;
 pub mod grid;
 pub mod io;
 pub mod kernels;
+pub mod kinematics;
+pub mod mesh;
 pub mod neighbours;
 pub mod particles;
 pub mod phase;
 pub mod rng;
 pub mod scene;
+pub mod sdf;
 pub mod simulation;
 pub mod solver;
 pub mod surface;

@@ -100,6 +100,12 @@ pub struct BoundaryParticles {
     pub id: Vec<u32>,
     /// Index into the phase table (a solid phase).
     pub phase: Vec<u16>,
+    /// Velocity (m/s): zero for static solids, the keyframed motion's for kinematic ones.
+    pub velocity: Vec<Vec3>,
+    /// Index of the `[[solid]]` entry the particle was sampled from.
+    pub solid: Vec<u16>,
+    /// Position in the solid's rest pose (m); empty when no solid moves.
+    pub rest_position: Vec<Vec3>,
 }
 
 impl BoundaryParticles {
@@ -119,6 +125,11 @@ impl BoundaryParticles {
         permute_into(&mut self.volume, order, &mut scratch.f32);
         permute_into(&mut self.id, order, &mut scratch.u32);
         permute_into(&mut self.phase, order, &mut scratch.u16);
+        permute_into(&mut self.velocity, order, &mut scratch.vec3);
+        permute_into(&mut self.solid, order, &mut scratch.u16);
+        if !self.rest_position.is_empty() {
+            permute_into(&mut self.rest_position, order, &mut scratch.vec3);
+        }
     }
 }
 

@@ -16,12 +16,15 @@ use crate::kernels::{
     CubicSpline, Kernel, Poly6, Spiky, lattice_gradient_normalisation, lattice_neighbourhood, lattice_number_density,
     pcisph_delta,
 };
+use crate::kinematics::Motion;
 use crate::neighbours::NeighbourList;
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
 use crate::phase::PhaseTable;
 use crate::phase::coefficients::CoefficientTable;
+use crate::scene::Shape;
 use crate::scene::validate::{TimeStepBounds, scene_bounds, time_step_bounds};
 use crate::scene::{InteractionModel, KernelChoice, PhaseKind, Scene, TimeStepMode};
+use crate::sdf::{LoadedMesh, Sdf};
 use crate::solver::pcisph::{Pcisph, PcisphSettings};
 use crate::solver::{PressureOutput, PressureSolver, SolveStats};
 use crate::surface::{
@@ -72,6 +75,8 @@ pub struct StepStats {
     pub max_speed: f32,
     /// Fluid particles the wall guard put back on a solid's surface in this step.
     pub wall_corrections: u32,
+    /// Fluid particles removed in this step because they left `simulation.domain`.
+    pub left_domain: u32,
     /// Total pressure force of the boundary on the fluid in this step (N).
     pub wall_force: [f64; 3],
     /// Stage timings.
@@ -99,6 +104,8 @@ pub struct FrameStats {
     pub ms_per_step: f64,
     /// Wall-guard interventions in this frame (particle-steps).
     pub wall_corrections: u64,
+    /// Fluid particles removed in the frame because they left `simulation.domain`.
+    pub left_domain: u64,
     /// Per body (each `[[fluid]]`, then each `[[bubble]]`): particles and surface particles
     /// at the end of the frame.
     pub bodies: Vec<BodyStats>,
@@ -249,6 +256,14 @@ pub struct Simulation {
     solver: Box<dyn PressureSolver>,
     forces: Vec<Box<dyn NonPressureForce>>,
     colliders: Vec<Collider>,
+    /// Each solid's keyframed motion (None = static).
+    motions: Vec<Option<Motion>>,
+    /// True when some solid has keyframes.
+    kinematic: bool,
+    /// Per solid: whether it moves in the current step.
+    solid_moving: Vec<bool>,
+    /// Which fluid particles stay, for removals (reserved at the capacity).
+    keep_scratch: Vec<bool>,
     accel: Vec<Vec3>,
     permute_scratch: PermuteScratch,
     xsph_scratch: Vec<Vec3>,
@@ -329,11 +344,12 @@ impl Simulation {
             Kernels::Cubic(k) => (pcisph_delta(&k, dx, 1.0, 1.0 / n0, 1.0), lattice_gradient_normalisation(&k, dx, n0)),
         };
         let delta_dt2 = raw_delta_dt2 * gradient_normalisation;
+        let has_films = !scene.bubbles.is_empty() || scene.emitters.iter().any(|e| e.film_phase.is_some());
         let shape = InteractionShape::for_settings(sim, h);
         let coefficients = CoefficientTable::new(&scene, &phases, &shape);
         let solid_shape = InteractionShape::solid_for_settings(sim, h);
         let interaction = PairwiseForce::new(shape, solid_shape, &coefficients, &phases)
-            .map(|f| if scene.bubbles.is_empty() { f } else { f.with_films() });
+            .map(|f| if has_films { f.with_films() } else { f });
         // One grid serves both lists: its cell is the larger radius.
         let reach = interaction.as_ref().map_or(h, |f| f.radius().max(h));
 
@@ -345,13 +361,44 @@ impl Simulation {
         let cells_per_radius = if interaction.is_some() { 2 } else { 1 };
         let grid = UniformGrid::new(lo - pad, hi + pad, reach, cells_per_radius);
 
-        // Boundary particles, sorted once: they are static.
+        let origin = scene.name.clone().unwrap_or_default();
+        let load_mesh = |shape: &crate::scene::Shape, section: &str, index: usize| {
+            LoadedMesh::of(shape).map_err(|e| {
+                SceneError::single(origin.clone(), format!("{section}[{index}].shape"), None, e.to_string())
+            })
+        };
+        let solid_meshes = scene
+            .solids
+            .iter()
+            .enumerate()
+            .map(|(i, s)| load_mesh(&s.shape, "solid", i))
+            .collect::<Result<Vec<_>, _>>()?;
+        let fluid_meshes = scene
+            .fluids
+            .iter()
+            .enumerate()
+            .map(|(i, f)| load_mesh(&f.shape, "fluid", i))
+            .collect::<Result<Vec<_>, _>>()?;
+
+        // Boundary particles in their rest pose, sorted by cell (again after each move of a
+        // kinematic solid).
         let mut boundary = BoundaryParticles::default();
-        for solid in &scene.solids {
-            sample_solid(solid, dx, &mut boundary.position);
+        let mut motions = Vec::with_capacity(scene.solids.len());
+        for (i, solid) in scene.solids.iter().enumerate() {
+            sample_solid(solid, dx, solid_meshes[i].as_ref(), &mut boundary.position);
             let phase = phases.index_of(&solid.phase).expect("validated phase") as u16;
             boundary.phase.resize(boundary.position.len(), phase);
+            boundary.solid.resize(boundary.position.len(), i as u16);
+            motions.push((!solid.keyframes.is_empty()).then(|| {
+                let (lo, hi) = crate::scene::validate::shape_bounds(&solid.shape);
+                Motion::new(&solid.keyframes, solid.pivot.map_or(0.5 * (lo + hi), Vec3::from))
+            }));
         }
+        let kinematic = motions.iter().any(Option::is_some);
+        if kinematic {
+            boundary.rest_position = boundary.position.clone();
+        }
+        boundary.velocity = vec![Vec3::ZERO; boundary.position.len()];
         let mut boundary_cells = CellSort::default();
         boundary_cells.sort(&grid, &boundary.position);
         boundary.volume = vec![0.0; boundary.position.len()];
@@ -369,19 +416,45 @@ impl Simulation {
         let mut fluid = FluidParticles::default();
         let mut removed_overlapping = 0;
         let min_gap2 = (0.5 * dx) * (0.5 * dx);
-        let colliders: Vec<Collider> = scene.solids.iter().map(Collider::of).collect();
+        let colliders: Vec<Collider> = scene.solids.iter().filter_map(Collider::of).collect();
+        let obstacles: Vec<(usize, Option<Sdf>)> = scene
+            .solids
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| {
+                !s.inside && matches!(s.shape, Shape::Ellipsoid { .. } | Shape::Cylinder { .. } | Shape::Mesh { .. })
+            })
+            .map(|(i, s)| (i, Sdf::of(&s.shape)))
+            .collect();
+        let inside_obstacle = |x: Vec3| {
+            obstacles.iter().any(|&(i, sdf)| {
+                let inside = match (sdf, &solid_meshes[i]) {
+                    (Some(sdf), _) => sdf.distance(x) < 0.0,
+                    (None, Some(mesh)) => mesh.query.contains(x),
+                    (None, None) => false,
+                };
+                inside && scene.solids[i].keeps(x)
+            })
+        };
         for (f, spec) in scene.fluids.iter().enumerate() {
             let mut positions = Vec::new();
-            fill_fluid(spec, dx, sim.seed.wrapping_add(f as u64), &mut positions);
+            fill_fluid(spec, dx, sim.seed.wrapping_add(f as u64), fluid_meshes[f].as_ref(), &mut positions);
             let phase = phases.index_of(&spec.phase).expect("validated phase");
             let rest_density = phases.get(phase).rest_density;
+            // Where volumes overlap the later entry wins (a yolk inside the white).
+            let later = &scene.fluids[f + 1..];
+            let later_meshes = &fluid_meshes[f + 1..];
             for x in positions {
                 let mut overlaps = false;
                 boundary_cells.for_each_candidate(&grid, x, |b| {
                     overlaps |= (x - boundary.position[b]).length_squared() < min_gap2;
                 });
                 // Inside a solid (behind its surface) is as wrong as on top of its particles.
-                overlaps |= colliders.iter().any(|c| c.is_behind(x));
+                overlaps |= colliders.iter().any(|c| c.is_behind(x)) || inside_obstacle(x);
+                let covered = later.iter().zip(later_meshes).any(|(g, mesh)| g.shape.contains(x, mesh.as_ref()));
+                if covered {
+                    continue;
+                }
                 if overlaps {
                     removed_overlapping += 1;
                     continue;
@@ -396,7 +469,7 @@ impl Simulation {
         for (k, spec) in scene.bubbles.iter().enumerate() {
             let body = (scene.fluids.len() + k) as u32;
             let mut positions = Vec::new();
-            fill_fluid(&spec.as_fluid(), dx, sim.seed.wrapping_add(body as u64), &mut positions);
+            fill_fluid(&spec.as_fluid(), dx, sim.seed.wrapping_add(body as u64), None, &mut positions);
             let gas = phases.index_of(&spec.gas_phase).expect("validated phase");
             let film = phases.index_of(&spec.film_phase).expect("validated phase") as u16;
             let rest_density = phases.get(gas).rest_density;
@@ -417,6 +490,7 @@ impl Simulation {
                 film_fraction: 0.0,
                 overfull: false,
                 popped: false,
+                fixed_fraction: None,
             });
         }
         let mut emitters = Vec::with_capacity(scene.emitters.len());
@@ -424,7 +498,24 @@ impl Simulation {
         for (k, spec) in scene.emitters.iter().enumerate() {
             let body = (scene.fluids.len() + scene.bubbles.len() + k) as u32;
             let phase = phases.index_of(&spec.phase).expect("validated phase") as u16;
-            let emitter = Emitter::new(spec, sim, phase, body);
+            let mut emitter = Emitter::new(spec, sim, phase, body);
+            if let (Some(film), Some(a)) = (&spec.film_phase, spec.film_fraction) {
+                let film = phases.index_of(film).expect("validated phase") as u16;
+                emitter.film_phase = Some(film);
+                bubbles.push(Bubble {
+                    name: format!("emitter[{k}]"),
+                    body,
+                    film_phase: film,
+                    gas_phase: phase,
+                    film_volume: 0.0,
+                    particle_volume: (phases.get(phase as usize).mass / phases.get(phase as usize).rest_density) as f64,
+                    surface_count: 0,
+                    film_fraction: a,
+                    overfull: false,
+                    popped: false,
+                    fixed_fraction: Some(a),
+                });
+            }
             stream_particles += layer_count(spec, sim) * emitter.layer_size() as u64;
             body_names.push(format!("emitter[{k}] ({})", spec.phase));
             emitters.push(emitter);
@@ -492,7 +583,7 @@ impl Simulation {
             .map(|p| (p.time as f64, bubbles.iter().position(|b| b.name == p.bubble).expect("validated bubble")))
             .collect();
         pending_pops.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let detect_each_step = !scene.bubbles.is_empty() || scene.simulation.surface.every_step;
+        let detect_each_step = has_films || scene.simulation.surface.every_step;
         let per_body = scene.simulation.surface.per_body;
         let mut sim = Self {
             phases,
@@ -514,6 +605,10 @@ impl Simulation {
             solver,
             forces,
             colliders: if scene.simulation.wall_guard { colliders } else { Vec::new() },
+            solid_moving: vec![false; motions.len()],
+            keep_scratch: Vec::with_capacity(capacity),
+            motions,
+            kinematic,
             accel: Vec::with_capacity(n),
             permute_scratch,
             xsph_scratch: Vec::with_capacity(n),
@@ -626,11 +721,12 @@ impl Simulation {
             // Ids are never reused (pops retire theirs) and must stay below the boundary's,
             // so the room is what is left of the id range, not of the arrays.
             let room = self.capacity.saturating_sub(self.next_id as usize);
-            let (phase, body) = (e.phase, e.body);
+            let (phase, body, film) = (e.phase, e.body, e.film_phase.unwrap_or(e.phase));
             let rest_density = self.phases.get(phase as usize).rest_density;
             let next_id = &mut self.next_id;
             e.emit(self.time, dt, dx, room, |x, v| {
                 fluid.push(x, v, *next_id, phase, rest_density, body);
+                *fluid.film_phase.last_mut().expect("just pushed") = film;
                 *next_id += 1;
             });
         }
@@ -884,7 +980,8 @@ impl Simulation {
     /// Bytes held by particle state, grid, neighbour lists and solver buffers.
     pub fn memory_bytes(&self) -> usize {
         let fluid = self.fluid.position.capacity() * (12 + 12 + 4 + 2 + 4 + 4);
-        let boundary = self.boundary.position.capacity() * (12 + 4 + 4 + 2);
+        let boundary =
+            self.boundary.position.capacity() * (12 + 4 + 4 + 2 + 12 + 2) + self.boundary.rest_position.capacity() * 12;
         fluid
             + boundary
             + self.fluid_neighbours.memory_bytes()
@@ -927,6 +1024,9 @@ impl Simulation {
         }
         self.emit(dt);
         let t = Instant::now();
+        if self.kinematic {
+            self.move_solids(dt);
+        }
         self.fluid_cells.sort(&self.grid, &self.fluid.position);
         self.fluid.permute(&self.fluid_cells.order, &mut self.permute_scratch);
         match self.kernels {
@@ -1011,6 +1111,7 @@ impl Simulation {
                 .map(|(x, v)| colliders.iter().fold(false, |crossed, c| c.resolve(x, v) | crossed) as u32)
                 .sum()
         };
+        let left_domain = self.remove_outside_domain();
         let max_speed = self.check_stability(dt)?;
         times.integrate_ms = ms_since(t);
 
@@ -1022,6 +1123,7 @@ impl Simulation {
             mean_density_error: solve.mean_density_error,
             max_speed,
             wall_corrections,
+            left_domain,
             wall_force: solve.wall_force,
             times,
         };
@@ -1033,6 +1135,51 @@ impl Simulation {
             TimeStepMode::Adaptive => self.time + dt as f64,
         };
         Ok(&self.last)
+    }
+
+    /// Retires the fluid particles outside `simulation.domain` (their ids are not reused).
+    fn remove_outside_domain(&mut self) -> u32 {
+        let Some(domain) = &self.scene.simulation.domain else { return 0 };
+        let (lo, hi) = (Vec3::from(domain.min), Vec3::from(domain.max));
+        let inside = |x: &Vec3| x.cmpge(lo).all() && x.cmple(hi).all();
+        if self.fluid.position.par_iter().all(inside) {
+            return 0;
+        }
+        let before = self.fluid.len();
+        self.keep_scratch.clear();
+        self.keep_scratch.extend(self.fluid.position.iter().map(inside));
+        self.fluid.retain(&self.keep_scratch);
+        (before - self.fluid.len()) as u32
+    }
+
+    /// Puts kinematic solids at their pose at the step's start, with the velocity that takes
+    /// them to the next pose at its end, and sorts the boundary again if anything moved.
+    fn move_solids(&mut self, dt: f32) {
+        let (t0, t1) = (self.time, self.time + dt as f64);
+        for (moving, motion) in self.solid_moving.iter_mut().zip(&self.motions) {
+            *moving = motion.as_ref().is_some_and(|m| !m.still_between(t0, t1));
+        }
+        let moving = &self.solid_moving;
+        let b = &mut self.boundary;
+        let motions = &self.motions;
+        let moved: usize = b
+            .position
+            .par_iter_mut()
+            .zip(b.velocity.par_iter_mut())
+            .zip(b.rest_position.par_iter().zip(b.solid.par_iter()))
+            .map(|((x, v), (rest, &solid))| {
+                let Some(motion) = &motions[solid as usize] else { return 0 };
+                let at_start = motion.place(*rest, t0);
+                let moves = at_start != *x || moving[solid as usize];
+                *x = at_start;
+                *v = if moving[solid as usize] { (motion.place(*rest, t1) - at_start) / dt } else { Vec3::ZERO };
+                moves as usize
+            })
+            .sum();
+        if moved > 0 {
+            self.boundary_cells.sort(&self.grid, &self.boundary.position);
+            self.boundary.permute(&self.boundary_cells.order, &mut self.permute_scratch);
+        }
     }
 
     fn build_neighbours<G: Kernel>(&mut self, gradient: &G) {
@@ -1118,8 +1265,8 @@ impl Simulation {
         let fixed = self.scene.simulation.time_step == TimeStepMode::Fixed;
         let substeps = self.scene.simulation.substeps;
         let start = Instant::now();
-        let (mut steps, mut iterations, mut max_err, mut mean_err, mut corrections) =
-            (0u32, 0u64, 0.0f32, 0.0f64, 0u64);
+        let (mut steps, mut iterations, mut max_err, mut mean_err, mut corrections, mut left) =
+            (0u32, 0u64, 0.0f32, 0.0f64, 0u64, 0u64);
         loop {
             let s = *self.step()?;
             steps += 1;
@@ -1127,6 +1274,7 @@ impl Simulation {
             max_err = max_err.max(s.max_density_error);
             mean_err += s.mean_density_error as f64;
             corrections += s.wall_corrections as u64;
+            left += s.left_domain as u64;
             let done = if fixed { steps >= substeps } else { self.time >= frame_end - 1e-9 };
             if done {
                 break;
@@ -1149,6 +1297,7 @@ impl Simulation {
             mean_density_error: (mean_err / steps as f64) as f32,
             ms_per_step: start.elapsed().as_secs_f64() * 1e3 / steps as f64,
             wall_corrections: corrections,
+            left_domain: left,
             bodies: self.body_stats(),
         })
     }

@@ -53,7 +53,9 @@ impl NonPressureForce for Viscosity {
                     continue;
                 }
                 let xib = xi - ctx.boundary.position[b];
-                sum += gradient * (nu * ctx.boundary.volume[b] * vi.dot(xib) / (xib.length_squared() + eps));
+                // Relative to the wall, which moves for a kinematic solid.
+                let vib = vi - ctx.boundary.velocity[b];
+                sum += gradient * (nu * ctx.boundary.volume[b] * vib.dot(xib) / (xib.length_squared() + eps));
             }
             *a += 10.0 * sum;
         });

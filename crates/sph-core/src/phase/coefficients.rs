@@ -62,10 +62,13 @@ impl CoefficientTable {
             let b = phases.index_of(&names[1]).expect("validated phase");
             (a, b)
         };
+        let sim = &scene.simulation;
+        let given_scale =
+            sim.coefficient_spacing.map_or(1.0, |reference| (reference as f64 / sim.particle_spacing as f64).powi(5));
         for entry in scene.interactions.iter().filter(|e| e.contact_angle_deg.is_none()) {
             let (a, b) = pair(&entry.phases);
             let (c, source) = match (entry.c, entry.surface_tension) {
-                (Some(c), _) => (c as f64, CoefficientSource::Given),
+                (Some(c), _) => (c as f64 * given_scale, CoefficientSource::Given),
                 (None, Some(gamma)) => {
                     let rho0 = phases.get(a).rest_density as f64;
                     let model = scene.simulation.interaction_model;

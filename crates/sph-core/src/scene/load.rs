@@ -77,6 +77,11 @@ impl SceneSource {
         if scene.name.is_none() {
             scene.name = Path::new(&self.origin).file_stem().and_then(|s| s.to_str()).map(str::to_owned);
         }
+        // Mesh paths are relative to the scene file (a text with no file: to the working
+        // directory).
+        if let Some(dir) = Path::new(&self.origin).parent().filter(|_| Path::new(&self.origin).is_file()) {
+            scene.resolve_paths(dir);
+        }
         let warnings = validate::validate(&scene)
             .map_err(|issues| validate::issues_error(&self.origin, issues, &locate))
             .map_err(attribute)?;

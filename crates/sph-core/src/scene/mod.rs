@@ -55,6 +55,20 @@ pub struct Scene {
     pub camera: Option<CameraSettings>,
 }
 
+impl Scene {
+    /// Makes relative mesh paths relative to `dir` (the scene file's directory).
+    pub fn resolve_paths(&mut self, dir: &std::path::Path) {
+        let shapes = self.fluids.iter_mut().map(|f| &mut f.shape).chain(self.solids.iter_mut().map(|s| &mut s.shape));
+        for shape in shapes {
+            if let Shape::Mesh { path, .. } = shape
+                && std::path::Path::new(path.as_str()).is_relative()
+            {
+                *path = dir.join(path.as_str()).to_string_lossy().into_owned();
+            }
+        }
+    }
+}
+
 /// `[simulation]`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -104,6 +118,12 @@ pub struct SimulationSettings {
     /// Shape of the pairwise interaction force.
     #[serde(default)]
     pub interaction_model: InteractionModel,
+    /// The particle spacing (m) at which the scene's `c` entries were chosen. At any other
+    /// spacing every given c is multiplied by (this/Δx)⁵, which keeps the surface energies they
+    /// mean (γ ∝ c·(kh)⁵, SPEC §6.3) and so the behaviour, when a scene is run coarser or
+    /// finer. Absent: c is used as given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coefficient_spacing: Option<f32>,
     /// Which contact-angle relation `contact_angle_deg` entries are converted with.
     #[serde(default)]
     pub wetting_relation: crate::phase::wetting::WettingRelation,
@@ -117,9 +137,23 @@ pub struct SimulationSettings {
     /// fluid plus every emitter's whole stream. Emitters stop when it is reached.
     #[serde(default)]
     pub max_fluid_particles: Option<u64>,
+    /// Fluid particles that leave this box are removed (drops that fall off a plate or out of
+    /// the view); absent = none are.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub domain: Option<Domain>,
     /// PCISPH settings.
     #[serde(default)]
     pub solver: SolverSettings,
+}
+
+/// `simulation.domain`: an axis-aligned box.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// Lower corner (m).
+    pub min: [f32; 3],
+    /// Upper corner (m).
+    pub max: [f32; 3],
 }
 
 /// `[simulation.solver]`: the PCISPH loop of SPEC §5.
@@ -360,6 +394,14 @@ pub struct EmitterSpec {
     /// When it closes (s; default: the end of the run).
     #[serde(default)]
     pub end: Option<f32>,
+    /// Blowing bubbles (Fig. 9): the stream is a gas whose surface particles carry a film of
+    /// this fluid phase at the constant fraction `film_fraction` (the paper's "constant
+    /// fraction", §5), so the stream pinches into bubbles as a jet pinches into drops.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub film_phase: Option<String>,
+    /// The film fraction a of the stream's surface particles, in (0, 1].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub film_fraction: Option<f32>,
 }
 
 /// `[[pop]]`: removes a bubble's particles at a time, so that a cluster rearranges (Fig. 10).
@@ -430,6 +472,39 @@ pub enum Shape {
         /// Radius (m).
         radius: f32,
     },
+    /// Ellipsoid with semi-axes along x, y and z; as a solid with `inside = true`, a shell
+    /// (an egg).
+    Ellipsoid {
+        /// Centre (m).
+        centre: [f32; 3],
+        /// Semi-axes along x, y, z (m).
+        radii: [f32; 3],
+    },
+    /// Circular cylinder from `base` along `axis` (its length is the height); as a solid with
+    /// `capped = false`, an open tube (a tap's nozzle).
+    Cylinder {
+        /// Centre of the base disc (m).
+        base: [f32; 3],
+        /// From the base centre to the top centre (m).
+        axis: [f32; 3],
+        /// Radius (m).
+        radius: f32,
+        /// Closed by two flat discs (default); false = the side wall only, open at both ends.
+        #[serde(default = "default_true")]
+        capped: bool,
+    },
+    /// A closed triangle mesh read from a Wavefront OBJ file (crate::mesh), scaled about the
+    /// origin and then translated.
+    Mesh {
+        /// The OBJ file; relative paths are relative to the scene file.
+        path: String,
+        /// Uniform scale applied to the file's coordinates.
+        #[serde(default = "default_scale")]
+        scale: f32,
+        /// Translation applied after scaling (m).
+        #[serde(default)]
+        translation: [f32; 3],
+    },
     /// A finite rectangular piece of a plane (solids only).
     Plane {
         /// A point on the plane, the centre of the sampled rectangle (m).
@@ -442,11 +517,27 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// True when `p` lies inside the shape; `mesh` is the loaded mesh of a mesh shape.
+    pub fn contains(&self, p: glam::Vec3, mesh: Option<&crate::sdf::LoadedMesh>) -> bool {
+        match self {
+            Shape::Box { min, max } => p.cmpge((*min).into()).all() && p.cmple((*max).into()).all(),
+            Shape::Sphere { centre, radius } => p.distance(glam::Vec3::from(*centre)) < *radius,
+            Shape::Ellipsoid { .. } | Shape::Cylinder { .. } => {
+                crate::sdf::Sdf::of(self).is_some_and(|sdf| sdf.distance(p) < 0.0)
+            }
+            Shape::Mesh { .. } => mesh.is_some_and(|m| m.query.contains(p)),
+            Shape::Plane { .. } => false,
+        }
+    }
+
     /// The name used in scene files.
     pub fn type_name(&self) -> &'static str {
         match self {
             Shape::Box { .. } => "box",
             Shape::Sphere { .. } => "sphere",
+            Shape::Ellipsoid { .. } => "ellipsoid",
+            Shape::Cylinder { .. } => "cylinder",
+            Shape::Mesh { .. } => "mesh",
             Shape::Plane { .. } => "plane",
         }
     }
@@ -483,6 +574,56 @@ pub struct SolidSpec {
     /// one layer, fluid under pressure squeezes between the particles.
     #[serde(default = "default_layers")]
     pub layers: u32,
+    /// Half-spaces that cut the sampled solid: only particles on the side each normal points
+    /// to are kept (an egg shell's crack, a bottle's opening).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub keep: Vec<HalfSpace>,
+    /// Kinematic motion (crate::kinematics): poses at times, strictly increasing; none = static.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub keyframes: Vec<KeyframeSpec>,
+    /// The centre of the keyframes' rotations (default: the centre of the shape's bounds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pivot: Option<[f32; 3]>,
+}
+
+impl SolidSpec {
+    /// A static solid of one shape, nothing cut away.
+    pub fn new(phase: &str, shape: Shape, inside: bool, layers: u32) -> Self {
+        Self { phase: phase.into(), shape, inside, layers, keep: Vec::new(), keyframes: Vec::new(), pivot: None }
+    }
+
+    /// True when a point of the sampled solid survives the `keep` cuts.
+    pub fn keeps(&self, p: glam::Vec3) -> bool {
+        self.keep.iter().all(|h| (p - glam::Vec3::from(h.point)).dot(glam::Vec3::from(h.normal)) >= 0.0)
+    }
+}
+
+/// A half-space `(x − point)·normal ≥ 0`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HalfSpace {
+    /// A point on the cutting plane (m).
+    pub point: [f32; 3],
+    /// Points into the kept side.
+    pub normal: [f32; 3],
+}
+
+/// One pose of a kinematic solid: at `time`, translated by `translation` and turned by
+/// `angle_deg` about `axis` through the solid's pivot, both from the rest pose.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct KeyframeSpec {
+    /// Time (s).
+    pub time: f32,
+    /// Displacement from the rest pose (m).
+    #[serde(default)]
+    pub translation: [f32; 3],
+    /// Rotation axis (normalised by the simulator).
+    #[serde(default = "default_up")]
+    pub axis: [f32; 3],
+    /// Rotation angle in degrees (right-handed about `axis`).
+    #[serde(default)]
+    pub angle_deg: f32,
 }
 
 /// `[output]`.
@@ -666,6 +807,9 @@ fn default_rest_density() -> f32 {
 }
 fn default_color() -> [f32; 3] {
     [0.3, 0.5, 0.9]
+}
+fn default_scale() -> f32 {
+    1.0
 }
 fn default_layers() -> u32 {
     2

@@ -97,18 +97,64 @@ pub fn scene_bounds(scene: &Scene) -> (glam::Vec3, glam::Vec3) {
     let mut bubbles: Vec<Shape> = scene.bubbles.iter().map(|b| b.as_fluid().shape).collect();
     // An emitter's nozzle is part of the scene; its stream goes where the solids are.
     bubbles.extend(scene.emitters.iter().map(|e| Shape::Sphere { centre: e.centre, radius: e.radius }));
-    let shapes = scene.fluids.iter().map(|f| &f.shape).chain(scene.solids.iter().map(|s| &s.shape)).chain(&bubbles);
+    let shapes = scene.fluids.iter().map(|f| &f.shape).chain(&bubbles);
     for shape in shapes {
         let (a, b) = shape_bounds(shape);
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    for solid in &scene.solids {
+        let (a, b) = solid_bounds(solid);
         lo = lo.min(a);
         hi = hi.max(b);
     }
     if lo.x > hi.x { (glam::Vec3::ZERO, glam::Vec3::ZERO) } else { (lo, hi) }
 }
 
-/// Axis-aligned bounds of one shape.
+/// Axis-aligned bounds of the region a solid occupies over the run: its rest pose, and every
+/// keyframe's pose of that box's corners (a moving solid sweeps between them; with rotations
+/// below a half turn per segment the corners' hull holds the sweep closely enough for the
+/// neighbour grid, which clamps anything outside into its border cells).
+pub fn solid_bounds(solid: &super::SolidSpec) -> (glam::Vec3, glam::Vec3) {
+    let (lo, hi) = shape_bounds(&solid.shape);
+    if solid.keyframes.is_empty() || lo.x > hi.x {
+        return (lo, hi);
+    }
+    let pivot = solid.pivot.map_or(0.5 * (lo + hi), glam::Vec3::from);
+    let motion = crate::kinematics::Motion::new(&solid.keyframes, pivot);
+    let corners: Vec<glam::Vec3> = (0..8)
+        .map(|c| {
+            glam::Vec3::new(
+                if c & 1 == 0 { lo.x } else { hi.x },
+                if c & 2 == 0 { lo.y } else { hi.y },
+                if c & 4 == 0 { lo.z } else { hi.z },
+            )
+        })
+        .collect();
+    let (mut a, mut b) = (lo, hi);
+    for (translation, rotation) in motion.poses() {
+        for &c in &corners {
+            let p = pivot + translation + rotation * (c - pivot);
+            a = a.min(p);
+            b = b.max(p);
+        }
+    }
+    (a, b)
+}
+
+/// Axis-aligned bounds of one shape (a mesh's from its file; an unreadable one has none).
 pub fn shape_bounds(shape: &Shape) -> (glam::Vec3, glam::Vec3) {
     match shape {
+        Shape::Ellipsoid { .. } | Shape::Cylinder { .. } => {
+            let (_, lo, hi) = crate::sdf::Sdf::of(shape).expect("an analytic shape").frame();
+            (lo, hi)
+        }
+        Shape::Mesh { path, scale, translation } => {
+            match crate::mesh::TriMesh::from_obj_file(std::path::Path::new(path)) {
+                Ok(mesh) => mesh.transformed(*scale, glam::Vec3::from(*translation)).bounds(),
+                Err(_) => (glam::Vec3::splat(f32::MAX), glam::Vec3::splat(f32::MIN)),
+            }
+        }
         Shape::Box { min, max } => (glam::Vec3::from(*min), glam::Vec3::from(*max)),
         Shape::Sphere { centre, radius } => {
             let c = glam::Vec3::from(*centre);
@@ -126,8 +172,19 @@ fn approx_volume(shape: &Shape) -> f64 {
     match shape {
         Shape::Box { min, max } => (0..3).map(|a| (max[a] - min[a]).max(0.0) as f64).product(),
         Shape::Sphere { radius, .. } => 4.0 / 3.0 * std::f64::consts::PI * (*radius as f64).powi(3),
+        Shape::Ellipsoid { radii, .. } => {
+            4.0 / 3.0 * std::f64::consts::PI * radii.iter().map(|r| *r as f64).product::<f64>()
+        }
+        Shape::Cylinder { axis, radius, .. } => {
+            std::f64::consts::PI * (*radius as f64).powi(2) * glam::Vec3::from(*axis).length() as f64
+        }
+        Shape::Mesh { .. } => box_volume(shape_bounds(shape)),
         Shape::Plane { .. } => 0.0,
     }
+}
+
+fn box_volume((lo, hi): (glam::Vec3, glam::Vec3)) -> f64 {
+    (0..3).map(|a| (hi[a] - lo[a]).max(0.0) as f64).product()
 }
 
 fn approx_area(shape: &Shape) -> f64 {
@@ -138,6 +195,21 @@ fn approx_area(shape: &Shape) -> f64 {
         }
         Shape::Sphere { radius, .. } => 4.0 * std::f64::consts::PI * (*radius as f64).powi(2),
         Shape::Plane { size, .. } => size[0] as f64 * size[1] as f64,
+        Shape::Ellipsoid { radii, .. } => {
+            // Knud Thomsen's approximation (within 1.1 %).
+            let p = 1.6075;
+            let [a, b, c] = radii.map(|r| (r as f64).powf(p));
+            4.0 * std::f64::consts::PI * ((a * b + a * c + b * c) / 3.0).powf(1.0 / p)
+        }
+        Shape::Cylinder { axis, radius, .. } => {
+            let r = *radius as f64;
+            2.0 * std::f64::consts::PI * r * (glam::Vec3::from(*axis).length() as f64 + r)
+        }
+        Shape::Mesh { .. } => {
+            let (lo, hi) = shape_bounds(shape);
+            let d: Vec<f64> = (0..3).map(|a| (hi[a] - lo[a]).max(0.0) as f64).collect();
+            2.0 * (d[0] * d[1] + d[1] * d[2] + d[0] * d[2])
+        }
     }
 }
 
@@ -167,6 +239,14 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
                 sim.support_ratio
             ),
         );
+    }
+    if sim.coefficient_spacing.is_some_and(|s| !positive(s)) {
+        bad(at("coefficient_spacing"), "must be a positive length in m (the spacing the c values were set at)".into());
+    }
+    if let Some(d) = &sim.domain
+        && !(d.min.iter().chain(&d.max).all(|c| c.is_finite()) && (0..3).all(|a| d.min[a] < d.max[a]))
+    {
+        bad(at("domain"), format!("needs finite min < max on every axis, got min {:?} max {:?}", d.min, d.max));
     }
     if !positive(sim.fps) {
         bad(at("fps"), format!("must be positive, got {}", sim.fps));
@@ -313,6 +393,23 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         if matches!(s.shape, Shape::Plane { .. }) && s.inside {
             issues.push(Issue { path: at("inside"), message: "a plane has no inside; remove `inside`".into() });
         }
+        for (k, h) in s.keep.iter().enumerate() {
+            let n = glam::Vec3::from(h.normal);
+            if !(h.point.iter().all(|c| c.is_finite()) && n.is_finite() && n.length() > 1e-6) {
+                issues.push(Issue {
+                    path: vec![key("solid"), Segment::Index(i), key("keep"), Segment::Index(k)],
+                    message: "needs a finite point and a finite, non-zero normal pointing into the kept side".into(),
+                });
+            }
+        }
+        check_keyframes(
+            &s.keyframes,
+            |k, field| vec![key("solid"), Segment::Index(i), key("keyframes"), Segment::Index(k), key(field)],
+            &mut issues,
+        );
+        if s.pivot.is_some_and(|p| p.iter().any(|c| !c.is_finite())) {
+            issues.push(Issue { path: at("pivot"), message: "must be three finite numbers in m".into() });
+        }
         estimated += approx_area(&s.shape) * s.layers as f64 / dx.powi(2);
     }
     for (i, b) in scene.bubbles.iter().enumerate() {
@@ -328,6 +425,24 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     for (i, e) in scene.emitters.iter().enumerate() {
         let at = |k: &str| vec![key("emitter"), Segment::Index(i), key(k)];
         check_phase(at("phase"), &e.phase, PhaseKind::Fluid, &mut issues);
+        match (&e.film_phase, e.film_fraction) {
+            (Some(film), Some(a)) => {
+                check_phase(at("film_phase"), film, PhaseKind::Fluid, &mut issues);
+                if !(a.is_finite() && a > 0.0 && a <= 1.0) {
+                    issues
+                        .push(Issue { path: at("film_fraction"), message: format!("must be within (0, 1], got {a}") });
+                }
+            }
+            (None, None) => {}
+            (Some(_), None) => issues.push(Issue {
+                path: at("film_fraction"),
+                message: "a film-forming emitter needs film_fraction, in (0, 1], with its film_phase".into(),
+            }),
+            (None, Some(_)) => issues.push(Issue {
+                path: at("film_phase"),
+                message: "film_fraction needs the film_phase (a fluid phase) it is a fraction of".into(),
+            }),
+        }
         let mut bad = |k: &str, message: String| issues.push(Issue { path: at(k), message });
         if e.centre.iter().any(|c| !c.is_finite()) {
             bad("centre", "must be three finite numbers in m".into());
@@ -683,9 +798,62 @@ fn check_interactions(scene: &Scene, kinds: &HashMap<&str, PhaseKind>, issues: &
     }
 }
 
+/// Keyframes: finite values, a rotation axis when there is an angle, times strictly
+/// increasing and not negative.
+fn check_keyframes(keys: &[super::KeyframeSpec], at: impl Fn(usize, &str) -> Vec<Segment>, issues: &mut Vec<Issue>) {
+    for (k, key) in keys.iter().enumerate() {
+        if !(key.time.is_finite() && key.time >= 0.0) {
+            issues.push(Issue { path: at(k, "time"), message: format!("must be a time ≥ 0 in s, got {}", key.time) });
+        } else if k > 0 && key.time <= keys[k - 1].time {
+            issues.push(Issue {
+                path: at(k, "time"),
+                message: format!(
+                    "keyframes must be in increasing time order: {} s follows {} s",
+                    key.time,
+                    keys[k - 1].time
+                ),
+            });
+        }
+        if key.translation.iter().any(|c| !c.is_finite()) {
+            issues.push(Issue { path: at(k, "translation"), message: "must be three finite numbers in m".into() });
+        }
+        if !key.angle_deg.is_finite() {
+            issues.push(Issue { path: at(k, "angle_deg"), message: format!("must be finite, got {}", key.angle_deg) });
+        }
+        let axis = glam::Vec3::from(key.axis);
+        if !(axis.is_finite() && (axis.length() > 1e-6 || key.angle_deg == 0.0)) {
+            issues.push(Issue { path: at(k, "axis"), message: "must be a finite, non-zero vector".into() });
+        }
+    }
+}
+
 fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {
     let finite = |v: &[f32]| v.iter().all(|x| x.is_finite());
     match shape {
+        Shape::Ellipsoid { centre, radii } => {
+            if !(finite(centre) && radii.iter().all(|r| r.is_finite() && *r > 0.0)) {
+                return Err(format!("ellipsoid needs a finite centre and three positive radii, got radii {radii:?}"));
+            }
+        }
+        Shape::Cylinder { base, axis, radius, .. } => {
+            if !(finite(base) && finite(axis) && glam::Vec3::from(*axis).length() > 0.0) {
+                return Err(format!(
+                    "cylinder needs a finite base and a non-zero axis (base to top), got axis {axis:?}"
+                ));
+            }
+            if !(radius.is_finite() && *radius > 0.0) {
+                return Err(format!("cylinder needs a positive radius, got {radius}"));
+            }
+        }
+        Shape::Mesh { path, scale, translation } => {
+            if !(scale.is_finite() && *scale > 0.0 && finite(translation)) {
+                return Err(format!("mesh needs a positive scale and a finite translation, got scale {scale}"));
+            }
+            // Containers and fluid volumes need an inside, and a mesh solid's band is placed
+            // by inside/outside queries too: every mesh must be closed.
+            let mesh = crate::mesh::TriMesh::from_obj_file(std::path::Path::new(path)).map_err(|e| e.to_string())?;
+            mesh.check_closed(path).map_err(|e| e.to_string())?;
+        }
         Shape::Box { min, max } => {
             if !finite(min) || !finite(max) || (0..3).any(|a| max[a] <= min[a]) {
                 return Err(format!("box needs finite min < max on every axis, got min {min:?} max {max:?}"));
@@ -698,7 +866,7 @@ fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {
         }
         Shape::Plane { point, normal, size } => {
             if !solid {
-                return Err("a fluid cannot be a plane; use a box or a sphere".into());
+                return Err("a fluid cannot be a plane; use a box, sphere, ellipsoid, cylinder or mesh".into());
             }
             if !finite(point) || !finite(normal) || glam::Vec3::from(*normal).length() < 1e-6 {
                 return Err("plane needs a finite point and a non-zero normal".into());

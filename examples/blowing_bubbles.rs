@@ -1,0 +1,7 @@
+//! The paper's Fig. 9: air blown through a nozzle with a soap film on its surface pinches into
+//! bubbles (scenes/blowing_bubbles.toml). `cargo run --release --example blowing_bubbles`.
+
+fn main() -> std::process::ExitCode {
+    // The paper's size (0–7k particles) is already two-core work: the scene as written.
+    sphrs::runner::example_main("blowing_bubbles", &[])
+}

@@ -1,0 +1,7 @@
+//! The paper's Fig. 1: an egg shell cracks open and the white and the yolk flow onto a plate
+//! (scenes/egg.toml). `cargo run --release --example egg [-- --full]`.
+
+fn main() -> std::process::ExitCode {
+    // Δx = 12 mm: ~6.5k fluid and ~30k boundary particles, a few minutes on two cores.
+    sphrs::runner::example_main("egg", &["simulation.particle_spacing=0.012"])
+}

@@ -1,0 +1,252 @@
+//! Running a scene to its end: frames, stats, previews and progress. The `sphrs run` command
+//! and the paper-scene examples (`cargo run --release --example egg`) share this loop.
+
+use crate::render::preview::PreviewSummary;
+use crate::render::{self, Preview, preview};
+use indicatif::{ProgressBar, ProgressStyle};
+use sph_core::Simulation;
+use sph_core::io::Snapshot;
+use sph_core::io::output::FrameWriter;
+use sph_core::scene::{Override, Scene, SceneSource, Warning};
+use std::path::{Path, PathBuf};
+
+/// How a run writes and reports.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Output directory (default: the scene's output.directory, else out/<scene name>).
+    pub out: Option<PathBuf>,
+    /// Number of frames (default: duration × fps).
+    pub frames: Option<u64>,
+    /// No progress bar and no per-frame lines.
+    pub quiet: bool,
+    /// Render each frame to DIR/preview/, a contact sheet and (with ffmpeg) a video.
+    pub preview: bool,
+}
+
+/// What a finished run produced.
+#[derive(Debug)]
+pub struct RunSummary {
+    /// Where the frames are.
+    pub out: PathBuf,
+    /// Frames written after frame 0.
+    pub frames: u64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall-clock seconds of the stepping alone, and per frame in ms.
+    pub seconds: f64,
+    /// The previews, when asked for.
+    pub preview: Option<PreviewSummary>,
+}
+
+/// Loads a scene file with overrides, printing its validation warnings to stderr.
+pub fn load_scene(path: &Path, overrides: &[Override]) -> Result<Scene, String> {
+    let (scene, warnings) = SceneSource::from_file(path).and_then(|s| s.load(overrides)).map_err(|e| e.to_string())?;
+    for Warning(w) in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(scene)
+}
+
+/// Runs a validated scene and writes its frames (PLY/VTK, stats.jsonl, scene.json and, when
+/// asked, previews).
+pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, String> {
+    let out = options
+        .out
+        .clone()
+        .or_else(|| scene.output.directory.clone().map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("out").join(scene.name.as_deref().unwrap_or("scene")));
+    let output = scene.output.clone();
+    let mut sim = Simulation::new(scene).map_err(|e| e.to_string())?;
+    let frames = options.frames.unwrap_or_else(|| sim.frame_count());
+    if frames == 0 {
+        return Err("--frames must be at least 1".into());
+    }
+    let info = sim.info();
+    let mut writer = FrameWriter::create(&out, &output.formats).map_err(|e| e.to_string())?;
+    // The scene as run (overrides applied), so that `sphrs render DIR` needs no other file.
+    let scene_copy = out.join("scene.json");
+    let json = serde_json::to_string_pretty(sim.scene()).expect("a scene serializes");
+    std::fs::write(&scene_copy, json + "\n").map_err(|e| format!("{}: {e}", scene_copy.display()))?;
+    let mut preview = if options.preview { Some(start_preview(&sim, &out, frames)?) } else { None };
+    let snap = sim.snapshot(output.include_boundary);
+    writer.write_frame(0, &snap).map_err(|e| e.to_string())?;
+    if let Some(p) = &mut preview {
+        preview_frame(p, &sim, 0, snap, output.include_boundary)
+            .map_err(|e| format!("{e}\n(frame 0 is in {})", out.display()))?;
+    }
+    if !options.quiet {
+        eprintln!(
+            "{}: {} fluid + {} boundary particles, Δt = {:.3e} s, {} frames → {}",
+            info.name,
+            info.n_fluid,
+            info.n_boundary,
+            info.dt,
+            frames,
+            out.display()
+        );
+    }
+    if let Some(note) = &info.capacity_note {
+        eprintln!("warning: {note}");
+    }
+    if info.removed_overlapping > 0 {
+        eprintln!(
+            "warning: {} fluid particles inside solids or within 0.5Δx of a boundary particle were removed",
+            info.removed_overlapping
+        );
+    }
+    let bar = if options.quiet { ProgressBar::hidden() } else { ProgressBar::new(frames) };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {elapsed_precise} (eta {eta})  {msg}")
+            .expect("valid template"),
+    );
+    let mut stepping = 0.0;
+    for _ in 0..frames {
+        let started = std::time::Instant::now();
+        let stats = sim.advance_frame();
+        stepping += started.elapsed().as_secs_f64();
+        let stats = match stats {
+            Ok(s) => s,
+            Err(e) => {
+                bar.abandon();
+                return Err(format!("{e}\n(frames up to {} are in {})", sim.frame(), out.display()));
+            }
+        };
+        let snap = sim.snapshot(output.include_boundary);
+        writer.write_frame(stats.frame, &snap).map_err(|e| e.to_string())?;
+        writer.write_stats(&stats).map_err(|e| e.to_string())?;
+        if let Some(p) = &mut preview
+            && let Err(e) = preview_frame(p, &sim, stats.frame, snap, output.include_boundary)
+        {
+            bar.abandon();
+            return Err(format!("{e}\n(frames up to {} are in {})", stats.frame, out.display()));
+        }
+        let line = format!(
+            "frame {:>5}  t = {:.3} s  {} steps  {:.2} it/step  max ρ err {:.2} %  mean {:.3} %  {:.1} ms/step",
+            stats.frame,
+            stats.time,
+            stats.steps,
+            stats.avg_iterations,
+            stats.max_density_error * 100.0,
+            stats.mean_density_error * 100.0,
+            stats.ms_per_step
+        );
+        bar.set_message(format!("{:.1} ms/step", stats.ms_per_step));
+        if !options.quiet {
+            // A hidden bar (stderr not a terminal, e.g. a CI log) drops println; print plainly.
+            if bar.is_hidden() { eprintln!("{line}") } else { bar.println(line) }
+        }
+        bar.inc(1);
+    }
+    bar.finish();
+    if !options.quiet {
+        eprintln!("wrote {} frames to {}", frames, out.display());
+    }
+    let preview = match preview {
+        Some(p) => {
+            let summary = p.finish(sim.scene().simulation.fps).map_err(|e| e.to_string())?;
+            report_preview(&summary, &out, options.quiet);
+            Some(summary)
+        }
+        None => None,
+    };
+    Ok(RunSummary { out, frames, steps: sim.steps(), seconds: stepping, preview })
+}
+
+/// The closing lines: where the previews went and what became of the video.
+pub fn report_preview(summary: &PreviewSummary, dir: &Path, quiet: bool) {
+    if !quiet {
+        let sheet = summary.sheet.as_ref().map(|p| format!(", contact sheet {}", p.display())).unwrap_or_default();
+        eprintln!("wrote {} preview frames to {}{sheet}", summary.frames, dir.join(preview::PREVIEW_DIR).display());
+    }
+    // One line, even when quiet: whether there is a video is part of the result.
+    eprintln!("video: {}", summary.video);
+}
+
+/// The previews of this run, with the scene's `[camera]` (or the automatic one).
+fn start_preview(sim: &Simulation, out: &Path, frames: u64) -> Result<Preview, String> {
+    let settings = sim.scene().camera.clone().unwrap_or_default();
+    let (camera, style) = render::setup(Some(sim.scene()), &settings, None).map_err(|e| e.to_string())?;
+    Preview::create(out, camera, style, frames as usize + 1).map_err(|e| e.to_string())
+}
+
+/// Renders frame `index`. The preview shows boundary particles (unless the camera hides
+/// them) even when the frames leave them out, so it takes its own snapshot then.
+fn preview_frame(
+    preview: &mut Preview,
+    sim: &Simulation,
+    index: u64,
+    written: Snapshot,
+    frames_have_boundary: bool,
+) -> Result<(), String> {
+    let snap = if preview.style().show_boundary && !frames_have_boundary { sim.snapshot(true) } else { written };
+    preview.add(index, &snap).map_err(|e| format!("preview of frame {index}: {e}"))?;
+    Ok(())
+}
+
+/// The command line of a paper-scene example: `cargo run --release --example NAME -- [--full]
+/// [--set KEY=VALUE]... [--out DIR] [--frames N] [--no-preview] [--quiet]`.
+///
+/// The example runs `scenes/NAME.toml` with the `reduced` overrides (a resolution that
+/// finishes in minutes on two cores) unless `--full` is given (the scene as written, at the
+/// paper's particle count), writes frames and previews under out/NAME/ and prints the
+/// measured cost per frame.
+pub fn example_main(name: &str, reduced: &[&str]) -> std::process::ExitCode {
+    match example(name, reduced, std::env::args().skip(1).collect()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), String> {
+    let usage = format!(
+        "usage: cargo run --release --example {name} -- [--full] [--set KEY=VALUE]... [--out DIR] [--frames N] \
+         [--no-preview] [--quiet]\n  default: the reduced size ({}); --full: scenes/{name}.toml as written",
+        reduced.join(", ")
+    );
+    let (mut full, mut sets, mut options) = (false, Vec::new(), RunOptions { preview: true, ..Default::default() });
+    let mut it = args.into_iter();
+    while let Some(arg) = it.next() {
+        let mut value = |flag: &str| it.next().ok_or_else(|| format!("{flag} needs a value\n{usage}"));
+        match arg.as_str() {
+            "--full" => full = true,
+            "--set" => sets.push(value("--set")?),
+            "--out" => options.out = Some(PathBuf::from(value("--out")?)),
+            "--frames" => {
+                let v = value("--frames")?;
+                options.frames = Some(v.parse().map_err(|_| format!("--frames takes a whole number, got `{v}`"))?);
+            }
+            "--no-preview" => options.preview = false,
+            "--quiet" => options.quiet = true,
+            "-h" | "--help" => {
+                println!("{usage}");
+                return Ok(());
+            }
+            other => return Err(format!("unknown argument `{other}`\n{usage}")),
+        }
+    }
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(format!("{name}.toml"));
+    let size: &[&str] = if full { &[] } else { reduced };
+    let overrides = size
+        .iter()
+        .map(|s| s.to_string())
+        .chain(sets)
+        .map(|s| s.parse::<Override>().map_err(|e| format!("--set: {e}")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let scene = load_scene(&path, &overrides)?;
+    let fps = scene.simulation.fps as f64;
+    options.out.get_or_insert_with(|| PathBuf::from("out").join(name));
+    let summary = run_scene(scene, &options)?;
+    let per_frame = summary.seconds * 1e3 / summary.frames as f64;
+    eprintln!(
+        "{name} ({}): {} frames, {:.1} steps/frame, {per_frame:.1} ms/frame ({:.2}× real time at {fps} fps) → {}",
+        if full { "full size" } else { "reduced size" },
+        summary.frames,
+        summary.steps as f64 / summary.frames as f64,
+        per_frame / (1e3 / fps),
+        summary.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,331 @@
+//! The paper's scenes end to end (issue 6): every shipped scene starts at a reduced size, the
+//! egg cracks and its white spreads wider than its yolk, the tap drips at a steady rate, and a
+//! closed OBJ container holds a poured fluid.
+
+use sph_core::glam::Vec3;
+use sph_core::scene::Override;
+use sph_core::sdf::Sdf;
+use sph_core::{Simulation, analysis};
+use std::collections::HashSet;
+
+fn scene_path(name: &str) -> String {
+    format!("{}/scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn load(name: &str, sets: &[&str]) -> Simulation {
+    let overrides: Vec<Override> = sets.iter().map(|s| s.parse().expect("a valid override")).collect();
+    Simulation::from_file(scene_path(name), &overrides).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Fluid positions and ids in id order.
+fn fluid_by_id(sim: &Simulation) -> Vec<(u32, Vec3, u16)> {
+    let f = sim.fluid();
+    let mut v: Vec<_> = (0..f.len()).map(|i| (f.id[i], f.position[i], f.phase[i])).collect();
+    v.sort_by_key(|p| p.0);
+    v
+}
+
+#[test]
+fn every_shipped_scene_starts_at_a_reduced_size() {
+    // The coarsest spacing at which each scene still makes sense, and a few steps.
+    let coarse: &[(&str, &[&str])] = &[
+        ("egg", &["simulation.particle_spacing=0.02"]),
+        ("water_crown", &["simulation.particle_spacing=0.02"]),
+        ("cherry_sauce", &["simulation.particle_spacing=0.012"]),
+        ("dripping_tap", &[]),
+        ("blowing_bubbles", &[]),
+        ("wetting", &[]),
+        ("popping_bubbles", &[]),
+        ("cube_to_sphere", &[]),
+        ("two_fluids", &[]),
+        ("dam_break", &["simulation.particle_spacing=0.05"]),
+        ("hydrostatic_tank", &[]),
+        ("surface_layers", &[]),
+    ];
+    let dir = format!("{}/scenes", env!("CARGO_MANIFEST_DIR"));
+    let shipped: HashSet<String> = std::fs::read_dir(&dir)
+        .expect("scenes/")
+        .filter_map(|e| e.ok()?.path().file_stem()?.to_str().map(str::to_owned))
+        .filter(|n| n != "meshes")
+        .collect();
+    let listed: HashSet<String> = coarse.iter().map(|(n, _)| n.to_string()).collect();
+    assert_eq!(shipped, listed, "every scene in scenes/ is listed here (and nothing else)");
+    for (name, sets) in coarse {
+        let mut sim = load(name, sets);
+        let mut steps = 0;
+        while steps < 5 || sim.fluid().is_empty() && steps < 200 {
+            sim.step().unwrap_or_else(|e| panic!("{name}: {e}"));
+            steps += 1;
+        }
+        println!(
+            "{name}: {} fluid + {} boundary particles, {steps} steps to t = {:.4} s",
+            sim.fluid().len(),
+            sim.boundary().len(),
+            sim.time()
+        );
+        assert!(!sim.fluid().is_empty(), "{name}: no fluid after {steps} steps");
+    }
+}
+
+#[test]
+fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
+    let dx = 0.015f32;
+    let mut sim = load("egg", &["simulation.particle_spacing=0.015", "simulation.duration=2.0"]);
+    let scene = sim.scene().clone();
+    let white = sim.phases().index_of("white").expect("white") as u16;
+    let yolk = sim.phases().index_of("yolk").expect("yolk") as u16;
+    let shell = Sdf::of(&scene.solids[0].shape).expect("an ellipsoid shell");
+    let crack_opens = scene.solids[0].keyframes[0].time as f64;
+    let plate_half = 0.65 - 2.0 * dx;
+    let mut below: HashSet<u32> = HashSet::new();
+    let mut last_above: std::collections::HashMap<u32, bool> = Default::default();
+    let mut outside_before_crack = 0;
+    for _ in 0..sim.frame_count() {
+        sim.advance_frame().unwrap_or_else(|e| panic!("egg: {e}"));
+        for (id, x, _) in fluid_by_id(&sim) {
+            // Before the crack opens the shell is closed: nothing is outside it.
+            if sim.time() <= crack_opens && shell.distance(x) > 0.5 * dx {
+                outside_before_crack += 1;
+            }
+            // Through the plate: a particle above its surface in one frame and past its first
+            // particle layer (0.5Δx down) in the next, over the plate (not round its edge).
+            let over_plate = x.x.abs() < plate_half && x.z.abs() < plate_half;
+            let above = x.y > -0.5 * dx;
+            if over_plate && !above && last_above.get(&id) == Some(&true) {
+                below.insert(id);
+            }
+            last_above.insert(id, above);
+        }
+    }
+    let fluid = fluid_by_id(&sim);
+    let on_plate = |phase: u16| -> Vec<Vec3> {
+        fluid.iter().filter(|p| p.2 == phase && p.1.y < 4.0 * dx && p.1.y > -dx).map(|p| p.1).collect()
+    };
+    let left_shell = fluid.iter().filter(|p| p.1.y < 0.035).count() as f64 / fluid.len() as f64;
+    // Footprint: the area of the plate's Δx cells the phase covers.
+    let footprint = |pts: &[Vec3]| {
+        let cells: HashSet<(i32, i32)> =
+            pts.iter().map(|p| ((p.x / dx).floor() as i32, (p.z / dx).floor() as i32)).collect();
+        cells.len() as f64 * (dx * dx) as f64
+    };
+    let (white_area, yolk_area) = (footprint(&on_plate(white)), footprint(&on_plate(yolk)));
+    let yolk_total = fluid.iter().filter(|p| p.2 == yolk).count();
+    println!(
+        "egg at Δx = {dx}: {:.1} % of the fluid below the shell at t = {:.2} s; footprint white {white_area:.4} m², \
+         yolk {yolk_area:.4} m² ({} yolk particles on the plate of {yolk_total}); {outside_before_crack} outside \
+         the shell before the crack, {} through the plate",
+        100.0 * left_shell,
+        sim.time(),
+        on_plate(yolk).len(),
+        below.len()
+    );
+    assert_eq!(outside_before_crack, 0, "fluid passed through the closed shell");
+    assert!(below.is_empty(), "fluid passed through the plate: ids {:?}", below.iter().take(5).collect::<Vec<_>>());
+    assert!(left_shell > 0.8, "the fluid did not leave the shell");
+    assert!(white_area > 1.5 * yolk_area, "the white does not spread wider than the yolk");
+}
+
+#[test]
+fn the_tap_drips_at_a_steady_rate() {
+    let mut sim = load("dripping_tap", &["simulation.duration=8.0"]);
+    let dx = sim.scene().simulation.particle_spacing;
+    let link = 1.5 * dx as f64;
+    let mut seen_in_drops: HashSet<u32> = HashSet::new();
+    let mut detachments: Vec<(f64, usize)> = Vec::new();
+    for _ in 0..sim.frame_count() {
+        sim.advance_frame().unwrap_or_else(|e| panic!("dripping_tap: {e}"));
+        let fluid = fluid_by_id(&sim);
+        let points: Vec<Vec3> = fluid.iter().map(|p| p.1).collect();
+        let labels = analysis::component_labels(&points, link);
+        // The component still in the nozzle (above its mouth at y = 0) is the hanging water.
+        let attached: HashSet<u32> =
+            points.iter().zip(&labels).filter(|(x, _)| x.y > -0.5 * dx).map(|(_, &l)| l).collect();
+        let mut drops: std::collections::HashMap<u32, Vec<u32>> = Default::default();
+        for (k, &l) in labels.iter().enumerate() {
+            if !attached.contains(&l) {
+                drops.entry(l).or_default().push(fluid[k].0);
+            }
+        }
+        for members in drops.values() {
+            // A drop is new when none of its particles was in a drop before; lone particles
+            // shed by a pinch are not drops.
+            if members.len() >= 30 && !members.iter().any(|id| seen_in_drops.contains(id)) {
+                detachments.push((sim.time(), members.len()));
+            }
+            seen_in_drops.extend(members);
+        }
+    }
+    let times: Vec<f64> = detachments.iter().map(|d| d.0).collect();
+    let gaps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    let mean = gaps.iter().sum::<f64>() / gaps.len().max(1) as f64;
+    let sd = (gaps.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / gaps.len().max(1) as f64).sqrt();
+    println!(
+        "tap: {} drops at t = {times:.2?} s (sizes {:?}); interval {mean:.3} ± {sd:.3} s",
+        times.len(),
+        detachments.iter().map(|d| d.1).collect::<Vec<_>>()
+    );
+    assert!(detachments.len() >= 4, "the tap must drip: {} drops", detachments.len());
+    assert!(sd < 0.5 * mean, "drops must come at a steady rate: interval {mean:.3} ± {sd:.3} s");
+}
+
+#[test]
+fn a_closed_obj_container_holds_a_poured_fluid() {
+    let jar = format!("{}/scenes/meshes/jar.obj", env!("CARGO_MANIFEST_DIR"));
+    let text = format!(
+        r#"
+format = "sphrs-scene/1"
+name = "jar"
+[simulation]
+particle_spacing = 0.01
+kernel = "cubic"
+fps = 50
+substeps = 20
+time_step = "adaptive"
+duration = 2.0
+[[phase]]
+name = "water"
+kind = "fluid"
+viscosity = 1e-4
+[[phase]]
+name = "glass"
+kind = "solid"
+[[fluid]]
+phase = "water"
+shape = {{ type = "cylinder", base = [0.0, 0.08, 0.0], axis = [0.0, 0.1, 0.0], radius = 0.07 }}
+velocity = [0.0, -1.0, 0.0]
+[[solid]]
+phase = "glass"
+shape = {{ type = "mesh", path = "{jar}" }}
+inside = true
+layers = 2
+"#
+    );
+    let source = sph_core::scene::SceneSource::from_text("<jar>", sph_core::scene::load::SourceFormat::Toml, text);
+    let (scene, _) = source.load(&[]).unwrap_or_else(|e| panic!("{e}"));
+    let mesh = sph_core::sdf::LoadedMesh::of(&scene.solids[0].shape).expect("loads").expect("a mesh");
+    let mut sim = Simulation::new(scene).unwrap_or_else(|e| panic!("{e}"));
+    let n = sim.fluid().len();
+    // The wall's first particle layer lies within one spacing behind the surface (lattice
+    // points of the band (0, 2Δx]): a particle less than Δx outside is pressed against it,
+    // one past the two layers (2Δx) has leaked.
+    let dx = 0.01f32;
+    let (mut deepest, mut escaped) = (0.0f32, 0usize);
+    for _ in 0..sim.frame_count() {
+        sim.advance_frame().unwrap_or_else(|e| panic!("jar: {e}"));
+        for x in &sim.fluid().position {
+            if !mesh.query.contains(*x) {
+                match mesh.query.distance_within(*x, 2.0 * dx) {
+                    Some(d) => deepest = deepest.max(d),
+                    None => escaped += 1,
+                }
+            }
+        }
+    }
+    println!(
+        "jar: {n} particles poured into a closed OBJ jar over {:.1} s: deepest {:.2}Δx outside its surface, {escaped} \
+         particle-frames past its two layers",
+        sim.time(),
+        deepest / dx
+    );
+    assert_eq!(sim.fluid().len(), n);
+    assert_eq!(escaped, 0, "fluid leaked out of the closed container");
+    assert!(deepest < dx, "fluid went a whole spacing into the wall");
+}
+
+#[test]
+fn a_keyframed_solid_moves_its_particles_and_carries_the_fluid() {
+    // A tank half full of water rises 5 cm in 0.5 s (0.1 m/s) while it turns 10° about y.
+    let text = r#"
+format = "sphrs-scene/1"
+[simulation]
+particle_spacing = 0.02
+kernel = "cubic"
+fps = 50
+substeps = 20
+duration = 1.0
+[[phase]]
+name = "water"
+kind = "fluid"
+viscosity = 1e-4
+[[phase]]
+name = "tank"
+kind = "solid"
+[[fluid]]
+phase = "water"
+shape = { type = "box", min = [-0.16, 0.0, -0.16], max = [0.16, 0.12, 0.16] }
+[[solid]]
+phase = "tank"
+shape = { type = "box", min = [-0.16, 0.0, -0.16], max = [0.16, 0.3, 0.16] }
+inside = true
+pivot = [0.0, 0.0, 0.0]
+keyframes = [{ time = 0.0 }, { time = 0.5, translation = [0.0, 0.05, 0.0], axis = [0.0, 1.0, 0.0], angle_deg = 10.0 }]
+"#;
+    let source = sph_core::scene::SceneSource::from_text("<tank>", sph_core::scene::load::SourceFormat::Toml, text);
+    let (scene, _) = source.load(&[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut sim = Simulation::new(scene).unwrap_or_else(|e| panic!("{e}"));
+    let rest: std::collections::HashMap<u32, Vec3> =
+        sim.boundary().id.iter().copied().zip(sim.boundary().position.iter().copied()).collect();
+    let dt = 1.0 / 1000.0;
+    let omega = Vec3::new(0.0, 10f32.to_radians() / 0.5, 0.0);
+    let mut worst_velocity = 0.0f32;
+    for step in 0..1000 {
+        let t = sim.time() as f32;
+        sim.step().unwrap_or_else(|e| panic!("{e}"));
+        // Inside the motion: v = (x(t + Δt) − x(t))/Δt, 0.1 m/s up plus ω × r; after it, 0.
+        let moving = t + dt <= 0.5 - 1e-6;
+        if step == 0 || !(moving || t >= 0.5 + 1e-6) {
+            continue;
+        }
+        let b = sim.boundary();
+        for k in 0..b.len() {
+            let expected = if moving { Vec3::new(0.0, 0.1, 0.0) + omega.cross(b.position[k]) } else { Vec3::ZERO };
+            worst_velocity = worst_velocity.max((b.velocity[k] - expected).length() / 0.1);
+        }
+    }
+    let b = sim.boundary();
+    let turn = sph_core::glam::Quat::from_rotation_y(10f32.to_radians());
+    let lift = Vec3::new(0.0, 0.05, 0.0);
+    let worst_pose =
+        (0..b.len()).map(|k| (b.position[k] - (turn * rest[&b.id[k]] + lift)).length()).fold(0.0f32, f32::max);
+    // Every fluid particle, seen from the tank, is still inside it.
+    let outside = sim
+        .fluid()
+        .position
+        .iter()
+        .map(|x| turn.inverse() * (*x - lift))
+        .filter(|p| p.x.abs() > 0.16 + 0.01 || p.z.abs() > 0.16 + 0.01 || p.y < -0.01 || p.y > 0.31)
+        .count();
+    let lowest = sim.fluid().position.iter().map(|x| x.y).fold(f32::MAX, f32::min);
+    println!(
+        "moving tank: boundary velocity within {:.2e} × 0.1 m/s of the motion's, final pose within {worst_pose:.2e} m; \
+         {outside} of {} fluid particles outside the tank, the lowest at y = {lowest:.4} m (its floor is at 0.05 m)",
+        worst_velocity,
+        sim.fluid().len()
+    );
+    assert!(worst_velocity < 0.02, "boundary velocities are not the motion's");
+    assert!(worst_pose < 1e-5, "the tank is not at its last keyframe's pose");
+    assert_eq!(outside, 0, "fluid left the moving tank");
+    assert!(lowest > 0.05, "the fluid was not carried up with the tank");
+}
+
+#[test]
+fn a_closed_obj_fills_a_fluid_volume() {
+    let ball = format!("{}/scenes/meshes/ball.obj", env!("CARGO_MANIFEST_DIR"));
+    let text = format!(
+        "format = \"sphrs-scene/1\"\n[simulation]\nparticle_spacing = 0.005\ngravity = [0.0, 0.0, 0.0]\n\
+         [[phase]]\nname = \"water\"\nkind = \"fluid\"\n\
+         [[fluid]]\nphase = \"water\"\nshape = {{ type = \"mesh\", path = \"{ball}\", translation = [0.3, 0.0, 0.0] }}\n"
+    );
+    let source = sph_core::scene::SceneSource::from_text("<ball>", sph_core::scene::load::SourceFormat::Toml, text);
+    let (scene, _) = source.load(&[]).unwrap_or_else(|e| panic!("{e}"));
+    let sim = Simulation::new(scene).unwrap_or_else(|e| panic!("{e}"));
+    let n = sim.fluid().len() as f64;
+    let ideal = 4.0 / 3.0 * std::f64::consts::PI * 0.05f64.powi(3) / 0.005f64.powi(3);
+    let far = sim.fluid().position.iter().map(|x| (*x - Vec3::new(0.3, 0.0, 0.0)).length()).fold(0.0f32, f32::max);
+    println!(
+        "OBJ ball as a fluid: {n} particles, volume/Δx³ = {ideal:.0} ({:+.2} %), farthest {far:.4} m from its centre",
+        100.0 * (n / ideal - 1.0)
+    );
+    assert!((n / ideal - 1.0).abs() < 0.03);
+    assert!(far < 0.05);
+}

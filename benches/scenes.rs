@@ -27,9 +27,9 @@ struct Case {
 const CASES: &[Case] = &[
     Case {
         scene: "egg",
-        overrides: &["simulation.particle_spacing=0.012"],
-        skip: 0.9,
-        frames: 10,
+        overrides: &["simulation.particle_spacing=0.0025", "simulation.substeps=35"],
+        skip: 0.5,
+        frames: 5,
         paper: ("180k", 3, 30.0),
     },
     Case {

@@ -242,7 +242,7 @@ fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), String
     let per_frame = summary.seconds * 1e3 / summary.frames as f64;
     eprintln!(
         "{name} ({}): {} frames, {:.1} steps/frame, {per_frame:.1} ms/frame ({:.2}× real time at {fps} fps) → {}",
-        if full { "full size" } else { "reduced size" },
+        if full || reduced.is_empty() { "the scene as written" } else { "reduced size" },
         summary.frames,
         summary.steps as f64 / summary.frames as f64,
         per_frame / (1e3 / fps),

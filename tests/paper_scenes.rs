@@ -17,6 +17,12 @@ fn load(name: &str, sets: &[&str]) -> Simulation {
     Simulation::from_file(scene_path(name), &overrides).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// A scene given as TOML text, loaded and validated.
+fn scene_from_text(origin: &str, text: &str) -> sph_core::scene::Scene {
+    let source = sph_core::scene::SceneSource::from_text(origin, sph_core::scene::load::SourceFormat::Toml, text);
+    source.load(&[]).unwrap_or_else(|e| panic!("{e}")).0
+}
+
 /// Fluid positions and ids in id order.
 fn fluid_by_id(sim: &Simulation) -> Vec<(u32, Vec3, u16)> {
     let f = sim.fluid();
@@ -29,7 +35,7 @@ fn fluid_by_id(sim: &Simulation) -> Vec<(u32, Vec3, u16)> {
 fn every_shipped_scene_starts_at_a_reduced_size() {
     // The coarsest spacing at which each scene still makes sense, and a few steps.
     let coarse: &[(&str, &[&str])] = &[
-        ("egg", &["simulation.particle_spacing=0.02"]),
+        ("egg", &["simulation.particle_spacing=0.004", "simulation.substeps=20"]),
         ("water_crown", &["simulation.particle_spacing=0.02"]),
         ("cherry_sauce", &["simulation.particle_spacing=0.012"]),
         ("dripping_tap", &[]),
@@ -69,14 +75,17 @@ fn every_shipped_scene_starts_at_a_reduced_size() {
 
 #[test]
 fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
-    let dx = 0.015f32;
-    let mut sim = load("egg", &["simulation.particle_spacing=0.015", "simulation.duration=2.0"]);
+    let dx = 0.003f32;
+    let mut sim =
+        load("egg", &["simulation.particle_spacing=0.003", "simulation.substeps=25", "simulation.duration=1.5"]);
     let scene = sim.scene().clone();
     let white = sim.phases().index_of("white").expect("white") as u16;
     let yolk = sim.phases().index_of("yolk").expect("yolk") as u16;
     let shell = Sdf::of(&scene.solids[0].shape).expect("an ellipsoid shell");
     let crack_opens = scene.solids[0].keyframes[0].time as f64;
-    let plate_half = 0.65 - 2.0 * dx;
+    let plate_half = 0.15 - 2.0 * dx;
+    let sph_core::scene::Shape::Ellipsoid { centre, radii } = scene.solids[0].shape else { panic!("an ellipsoid") };
+    let egg_bottom = centre[1] - radii[1];
     let mut below: HashSet<u32> = HashSet::new();
     let mut last_above: std::collections::HashMap<u32, bool> = Default::default();
     let mut outside_before_crack = 0;
@@ -101,7 +110,7 @@ fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
     let on_plate = |phase: u16| -> Vec<Vec3> {
         fluid.iter().filter(|p| p.2 == phase && p.1.y < 4.0 * dx && p.1.y > -dx).map(|p| p.1).collect()
     };
-    let left_shell = fluid.iter().filter(|p| p.1.y < 0.035).count() as f64 / fluid.len() as f64;
+    let left_shell = fluid.iter().filter(|p| p.1.y < egg_bottom).count() as f64 / fluid.len() as f64;
     // Footprint: the area of the plate's Δx cells the phase covers.
     let footprint = |pts: &[Vec3]| {
         let cells: HashSet<(i32, i32)> =
@@ -111,7 +120,7 @@ fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
     let (white_area, yolk_area) = (footprint(&on_plate(white)), footprint(&on_plate(yolk)));
     let yolk_total = fluid.iter().filter(|p| p.2 == yolk).count();
     println!(
-        "egg at Δx = {dx}: {:.1} % of the fluid below the shell at t = {:.2} s; footprint white {white_area:.4} m², \
+        "egg at Δx = {dx}: {:.1} % of the fluid below the egg's bottom at t = {:.2} s (the rest wets the shell); footprint white {white_area:.4} m², \
          yolk {yolk_area:.4} m² ({} yolk particles on the plate of {yolk_total}); {outside_before_crack} outside \
          the shell before the crack, {} through the plate",
         100.0 * left_shell,
@@ -121,8 +130,8 @@ fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
     );
     assert_eq!(outside_before_crack, 0, "fluid passed through the closed shell");
     assert!(below.is_empty(), "fluid passed through the plate: ids {:?}", below.iter().take(5).collect::<Vec<_>>());
-    assert!(left_shell > 0.8, "the fluid did not leave the shell");
-    assert!(white_area > 1.5 * yolk_area, "the white does not spread wider than the yolk");
+    assert!(left_shell > 0.5, "the fluid did not leave the shell");
+    assert!(white_area > 3.0 * yolk_area, "the white does not spread wider than the yolk");
 }
 
 #[test]
@@ -200,8 +209,7 @@ inside = true
 layers = 2
 "#
     );
-    let source = sph_core::scene::SceneSource::from_text("<jar>", sph_core::scene::load::SourceFormat::Toml, text);
-    let (scene, _) = source.load(&[]).unwrap_or_else(|e| panic!("{e}"));
+    let scene = scene_from_text("<jar>", &text);
     let mesh = sph_core::sdf::LoadedMesh::of(&scene.solids[0].shape).expect("loads").expect("a mesh");
     let mut sim = Simulation::new(scene).unwrap_or_else(|e| panic!("{e}"));
     let n = sim.fluid().len();
@@ -260,8 +268,7 @@ inside = true
 pivot = [0.0, 0.0, 0.0]
 keyframes = [{ time = 0.0 }, { time = 0.5, translation = [0.0, 0.05, 0.0], axis = [0.0, 1.0, 0.0], angle_deg = 10.0 }]
 "#;
-    let source = sph_core::scene::SceneSource::from_text("<tank>", sph_core::scene::load::SourceFormat::Toml, text);
-    let (scene, _) = source.load(&[]).unwrap_or_else(|e| panic!("{e}"));
+    let scene = scene_from_text("<tank>", text);
     let mut sim = Simulation::new(scene).unwrap_or_else(|e| panic!("{e}"));
     let rest: std::collections::HashMap<u32, Vec3> =
         sim.boundary().id.iter().copied().zip(sim.boundary().position.iter().copied()).collect();
@@ -316,8 +323,7 @@ fn a_closed_obj_fills_a_fluid_volume() {
          [[phase]]\nname = \"water\"\nkind = \"fluid\"\n\
          [[fluid]]\nphase = \"water\"\nshape = {{ type = \"mesh\", path = \"{ball}\", translation = [0.3, 0.0, 0.0] }}\n"
     );
-    let source = sph_core::scene::SceneSource::from_text("<ball>", sph_core::scene::load::SourceFormat::Toml, text);
-    let (scene, _) = source.load(&[]).unwrap_or_else(|e| panic!("{e}"));
+    let scene = scene_from_text("<ball>", &text);
     let sim = Simulation::new(scene).unwrap_or_else(|e| panic!("{e}"));
     let n = sim.fluid().len() as f64;
     let ideal = 4.0 / 3.0 * std::f64::consts::PI * 0.05f64.powi(3) / 0.005f64.powi(3);

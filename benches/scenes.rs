@@ -27,7 +27,7 @@ struct Case {
 const CASES: &[Case] = &[
     Case {
         scene: "egg",
-        overrides: &["simulation.particle_spacing=0.0025", "simulation.substeps=35"],
+        overrides: &["simulation.particle_spacing=0.0025"],
         skip: 0.5,
         frames: 5,
         paper: ("180k", 3, 30.0),

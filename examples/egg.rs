@@ -2,7 +2,7 @@
 //! (scenes/egg.toml). `cargo run --release --example egg [-- --full]`.
 
 fn main() -> std::process::ExitCode {
-    // Δx = 2.5 mm (twice the paper-size spacing): ~3.3k fluid and ~33k boundary particles, about
-    // four minutes on two cores; Δt = 0.95 ms stays below the yolk's capillary step (~1.4 ms).
-    sphrs::runner::example_main("egg", &["simulation.particle_spacing=0.0025", "simulation.substeps=35"])
+    // Δx = 2.5 mm (twice the paper-size spacing): ~3.3k fluid and ~33k boundary particles, a
+    // few minutes on two cores.
+    sphrs::runner::example_main("egg", &["simulation.particle_spacing=0.0025"])
 }

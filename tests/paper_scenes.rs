@@ -35,7 +35,7 @@ fn fluid_by_id(sim: &Simulation) -> Vec<(u32, Vec3, u16)> {
 fn every_shipped_scene_starts_at_a_reduced_size() {
     // The coarsest spacing at which each scene still makes sense, and a few steps.
     let coarse: &[(&str, &[&str])] = &[
-        ("egg", &["simulation.particle_spacing=0.004", "simulation.substeps=20"]),
+        ("egg", &["simulation.particle_spacing=0.004"]),
         ("water_crown", &["simulation.particle_spacing=0.02"]),
         ("cherry_sauce", &["simulation.particle_spacing=0.012"]),
         ("dripping_tap", &[]),
@@ -76,8 +76,7 @@ fn every_shipped_scene_starts_at_a_reduced_size() {
 #[test]
 fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
     let dx = 0.003f32;
-    let mut sim =
-        load("egg", &["simulation.particle_spacing=0.003", "simulation.substeps=25", "simulation.duration=1.5"]);
+    let mut sim = load("egg", &["simulation.particle_spacing=0.003", "simulation.duration=1.5"]);
     let scene = sim.scene().clone();
     let white = sim.phases().index_of("white").expect("white") as u16;
     let yolk = sim.phases().index_of("yolk").expect("yolk") as u16;

@@ -1003,7 +1003,11 @@ impl Simulation {
                 let remaining = (frame_end - self.time).max(1e-9);
                 let v = self.last.max_speed.max(if self.steps == 0 { self.bounds.speed_estimate } else { 0.0 });
                 let cfl = if v > 0.0 { sim.cfl_number as f64 * self.dx as f64 / v as f64 } else { f64::INFINITY };
-                let largest = cfl.min(frame_dt / sim.substeps as f64);
+                // Surface tension is explicit: its capillary bound holds whatever the speeds. At
+                // the full bound the egg (scenes/egg.toml, Δx = 2.5 mm) blew up in its first
+                // steps; at 0.65 of it, it ran; half leaves a margin.
+                let capillary = 0.5 * self.capillary_time_step().unwrap_or(f64::INFINITY);
+                let largest = cfl.min(frame_dt / sim.substeps as f64).min(capillary);
                 // The tolerance (f32 precision: Δt is f32) keeps rounding from adding a step when `largest` divides the
                 // frame exactly.
                 (remaining / (remaining / largest * (1.0 - 1e-6)).ceil().max(1.0)) as f32

@@ -88,6 +88,9 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Strin
     if let Some(note) = &info.capacity_note {
         eprintln!("warning: {note}");
     }
+    if let Some(note) = &info.time_step_note {
+        eprintln!("warning: {note}");
+    }
     if info.removed_overlapping > 0 {
         eprintln!(
             "warning: {} fluid particles inside solids or within 0.5Δx of a boundary particle were removed",

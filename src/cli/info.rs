@@ -68,6 +68,9 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
     if let Some(note) = &i.capacity_note {
         println!("  warning: {note}");
     }
+    if let Some(note) = &i.time_step_note {
+        println!("warning: {note}");
+    }
     println!("surface          {}", i.surface_detection);
     for b in sim.body_stats() {
         let film = match (b.film_fraction, b.film_volume) {

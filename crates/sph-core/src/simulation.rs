@@ -232,6 +232,9 @@ pub struct SimulationInfo {
     pub capacity: usize,
     /// When the capacity stops an emitter early, which and when.
     pub capacity_note: Option<String>,
+    /// When a fixed Δt is above the capillary step of the strongest surface tension (the
+    /// interaction force's stability bound), what Δt would be stable.
+    pub time_step_note: Option<String>,
 }
 
 /// A simulation in progress.
@@ -921,6 +924,7 @@ impl Simulation {
             interaction: self.interaction.as_ref().map(|force| self.interaction_info(force)),
             capacity: self.capacity,
             capacity_note: self.capacity_note.clone(),
+            time_step_note: self.time_step_note(),
             surface_detection: format!(
                 "{} detector{}, {}",
                 self.detector.name(),
@@ -928,6 +932,24 @@ impl Simulation {
                 if self.detect_each_step { "every step (Algorithm 1)" } else { "at load and after each frame" }
             ),
         }
+    }
+
+    /// The warning for a fixed Δt above the capillary step (the adaptive step keeps half of it
+    /// by itself).
+    fn time_step_note(&self) -> Option<String> {
+        let sim = &self.scene.simulation;
+        let capillary = self.capillary_time_step()?;
+        let dt = self.bounds.dt as f64;
+        (sim.time_step == TimeStepMode::Fixed && dt > capillary).then(|| {
+            let substeps = (1.0 / (sim.fps as f64 * 0.5 * capillary)).ceil();
+            format!(
+                "Δt = {dt:.3e} s is above the capillary step √(ρ0Δx³/(2πγ)) = {capillary:.3e} s of the strongest \
+                 surface tension the coefficients mean, where the interaction forces can blow up (scenes/egg.toml \
+                 does at 1.0×); Δt ≤ {:.3e} s (simulation.substeps ≥ {substeps:.0}) has a margin, and \
+                 time_step = \"adaptive\" keeps it",
+                0.5 * capillary
+            )
+        })
     }
 
     /// The shortest capillary time step √(ρ0Δx³/(2πγ)) over fluids with surface tension: the

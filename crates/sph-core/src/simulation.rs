@@ -692,13 +692,23 @@ impl Simulation {
 
     fn pop(&mut self, k: usize) -> usize {
         let body = self.bubbles[k].body;
-        let before = self.fluid.len();
-        let keep: Vec<bool> = self.fluid.body.iter().map(|&b| b != body).collect();
-        self.fluid.retain(&keep);
+        let removed = self.retain_fluid(|f, i| f.body[i] != body);
         let bubble = &mut self.bubbles[k];
         bubble.popped = true;
         bubble.surface_count = 0;
         bubble.film_fraction = 0.0;
+        removed
+    }
+
+    /// Keeps the fluid particles whose flag is true (in array order), through the reserved
+    /// scratch; returns how many were removed. Their ids are retired, never handed out again.
+    fn retain_fluid(&mut self, keep: impl Fn(&FluidParticles, usize) -> bool) -> usize {
+        let before = self.fluid.len();
+        let mut flags = std::mem::take(&mut self.keep_scratch);
+        flags.clear();
+        flags.extend((0..before).map(|i| keep(&self.fluid, i)));
+        self.fluid.retain(&flags);
+        self.keep_scratch = flags;
         before - self.fluid.len()
     }
 
@@ -1171,11 +1181,7 @@ impl Simulation {
         if self.fluid.position.par_iter().all(inside) {
             return 0;
         }
-        let before = self.fluid.len();
-        self.keep_scratch.clear();
-        self.keep_scratch.extend(self.fluid.position.iter().map(inside));
-        self.fluid.retain(&self.keep_scratch);
-        (before - self.fluid.len()) as u32
+        self.retain_fluid(|f, i| inside(&f.position[i])) as u32
     }
 
     /// Puts kinematic solids at their pose at the step's start, with the velocity that takes

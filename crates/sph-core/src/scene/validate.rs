@@ -170,7 +170,7 @@ pub fn shape_bounds(shape: &Shape) -> (glam::Vec3, glam::Vec3) {
 
 fn approx_volume(shape: &Shape) -> f64 {
     match shape {
-        Shape::Box { min, max } => (0..3).map(|a| (max[a] - min[a]).max(0.0) as f64).product(),
+        Shape::Box { min, max } => box_volume(((*min).into(), (*max).into())),
         Shape::Sphere { radius, .. } => 4.0 / 3.0 * std::f64::consts::PI * (*radius as f64).powi(3),
         Shape::Ellipsoid { radii, .. } => {
             4.0 / 3.0 * std::f64::consts::PI * radii.iter().map(|r| *r as f64).product::<f64>()
@@ -187,12 +187,14 @@ fn box_volume((lo, hi): (glam::Vec3, glam::Vec3)) -> f64 {
     (0..3).map(|a| (hi[a] - lo[a]).max(0.0) as f64).product()
 }
 
+fn box_area((lo, hi): (glam::Vec3, glam::Vec3)) -> f64 {
+    let d = (hi - lo).max(glam::Vec3::ZERO).as_dvec3();
+    2.0 * (d.x * d.y + d.y * d.z + d.x * d.z)
+}
+
 fn approx_area(shape: &Shape) -> f64 {
     match shape {
-        Shape::Box { min, max } => {
-            let d: Vec<f64> = (0..3).map(|a| (max[a] - min[a]).max(0.0) as f64).collect();
-            2.0 * (d[0] * d[1] + d[1] * d[2] + d[0] * d[2])
-        }
+        Shape::Box { min, max } => box_area(((*min).into(), (*max).into())),
         Shape::Sphere { radius, .. } => 4.0 * std::f64::consts::PI * (*radius as f64).powi(2),
         Shape::Plane { size, .. } => size[0] as f64 * size[1] as f64,
         Shape::Ellipsoid { radii, .. } => {
@@ -205,11 +207,8 @@ fn approx_area(shape: &Shape) -> f64 {
             let r = *radius as f64;
             2.0 * std::f64::consts::PI * r * (glam::Vec3::from(*axis).length() as f64 + r)
         }
-        Shape::Mesh { .. } => {
-            let (lo, hi) = shape_bounds(shape);
-            let d: Vec<f64> = (0..3).map(|a| (hi[a] - lo[a]).max(0.0) as f64).collect();
-            2.0 * (d[0] * d[1] + d[1] * d[2] + d[0] * d[2])
-        }
+        // The bounding box's area: an upper bound, enough for the particle budget.
+        Shape::Mesh { .. } => box_area(shape_bounds(shape)),
     }
 }
 

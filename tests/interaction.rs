@@ -86,6 +86,53 @@ fn momentum_is_conserved_with_every_pair_force_on() {
     assert!(worst_drift < 1e-4);
 }
 
+/// A spinning drop with neither viscosity nor XSPH: every force left is central at x(t), so
+/// the angular momentum about the centre of mass is conserved (Algorithm 1 evaluates the pair
+/// force at the predicted positions; its direction must still be the pair's at x(t)).
+#[test]
+fn a_spinning_drop_keeps_its_angular_momentum() {
+    let text = r#"format = "sphrs-scene/1"
+[simulation]
+particle_spacing = 0.01
+gravity = [0.0, 0.0, 0.0]
+fps = 50
+substeps = 10
+xsph = 0.0
+[[phase]]
+name = "water"
+kind = "fluid"
+rest_density = 1000.0
+viscosity = 0.0
+[[interaction]]
+phases = ["water", "water"]
+surface_tension = 0.5
+[[fluid]]
+phase = "water"
+shape = { type = "sphere", centre = [0.0, 0.0, 0.0], radius = 0.06 }
+"#;
+    let mut sim = load(text);
+    let n = sim.fluid().len();
+    let spin = Vec3::new(0.3, 1.0, 0.2) * 2.0;
+    let velocities: Vec<Vec3> = sim.fluid().position.iter().map(|&x| spin.cross(x)).collect();
+    sim.set_velocities(&velocities).unwrap();
+    let mass = |sim: &Simulation, k: usize| sim.phases().get(sim.fluid().phase[k] as usize).mass as f64;
+    let angular_momentum = |sim: &Simulation| -> DVec3 {
+        let f = sim.fluid();
+        let total: f64 = (0..n).map(|k| mass(sim, k)).sum();
+        let centre: DVec3 = (0..n).map(|k| f.position[k].as_dvec3() * mass(sim, k)).sum::<DVec3>() / total;
+        (0..n).map(|k| (f.position[k].as_dvec3() - centre).cross(f.velocity[k].as_dvec3()) * mass(sim, k)).sum()
+    };
+    let l0 = angular_momentum(&sim);
+    let steps = 500;
+    let mut worst = 0.0f64;
+    for _ in 0..steps {
+        sim.step().unwrap();
+        worst = worst.max((angular_momentum(&sim) - l0).length() / l0.length());
+    }
+    println!("spinning drop, {n} particles, ν = 0, {steps} steps (1 s): worst |ΔL|/|L| {worst:.2e}");
+    assert!(worst < 1e-4, "|ΔL|/|L| = {worst:.2e}");
+}
+
 #[test]
 fn negative_coefficients_pull_a_cube_together() {
     let text = TWO_PHASES.replace("c = 300.0", "c = -1200.0");

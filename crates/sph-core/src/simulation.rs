@@ -1101,7 +1101,7 @@ impl Simulation {
         times.non_pressure_ms = ms_since(t);
 
         let t = Instant::now();
-        let interaction = self.interaction.as_ref().map(|f| f as &dyn PredictedForce);
+        let interaction = self.interaction.as_mut().map(|f| f as &mut dyn PredictedForce);
         let solve: SolveStats = self.solver.solve(
             &ctx,
             &self.accel,

@@ -53,6 +53,7 @@ pub trait PredictedForce: Send + Sync {
     /// The largest distance at which it acts (m): the neighbour lists it reads reach this far.
     fn radius(&self) -> f32;
     /// Overwrites `accel[i]` with this force divided by the mass, for every fluid particle at
-    /// the positions `x` (in the order of `ctx.fluid`).
-    fn acceleration(&self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]);
+    /// the predicted positions `x` (in the order of `ctx.fluid`). Takes `&mut self` so that a
+    /// force can keep scratch buffers.
+    fn acceleration(&mut self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]);
 }

@@ -30,7 +30,7 @@ pub trait PressureSolver: Send {
         &mut self,
         ctx: &FluidContext<'_>,
         nonpressure: &[Vec3],
-        predicted: Option<&dyn PredictedForce>,
+        predicted: Option<&mut dyn PredictedForce>,
         dt: f32,
         out: PressureOutput<'_>,
     ) -> SolveStats;

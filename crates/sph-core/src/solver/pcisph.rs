@@ -103,7 +103,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
         &mut self,
         ctx: &FluidContext<'_>,
         nonpressure: &[Vec3],
-        predicted_force: Option<&dyn PredictedForce>,
+        mut predicted_force: Option<&mut dyn PredictedForce>,
         dt: f32,
         out: PressureOutput<'_>,
     ) -> SolveStats {
@@ -168,7 +168,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                 .par_extend(self.error.par_chunks(SUM_CHUNK).map(|c| c.iter().map(|&e| e as f64).sum::<f64>()));
             let mean_error = if n > 0 { self.chunk_sums.iter().sum::<f64>() / n as f64 } else { 0.0 };
 
-            if let Some(force) = predicted_force {
+            if let Some(force) = predicted_force.as_deref_mut() {
                 force.acceleration(ctx, &self.predicted, &mut self.predicted_accel);
             }
 

@@ -136,6 +136,9 @@ pub struct PairwiseForce {
     uniform_fluid_factor: Option<f32>,
     fluid_pairs: bool,
     solid_pairs: bool,
+    /// [x(t), x*] of every fluid particle, rebuilt per evaluation: a pair reads both from one
+    /// place.
+    positions: Vec<[Vec3; 2]>,
 }
 
 impl PairwiseForce {
@@ -185,6 +188,7 @@ impl PairwiseForce {
             uniform_fluid_factor,
             fluid_pairs,
             solid_pairs,
+            positions: Vec::new(),
         })
     }
 
@@ -237,11 +241,13 @@ impl PredictedForce for PairwiseForce {
         self.shape.radius()
     }
 
-    fn acceleration(&self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
+    fn acceleration(&mut self, ctx: &FluidContext<'_>, x: &[Vec3], accel: &mut [Vec3]) {
+        self.positions.clear();
+        self.positions.par_extend(ctx.fluid.position.par_iter().zip(x).map(|(&now, &pred)| [now, pred]));
         match (self.films, self.uniform_fluid_factor) {
-            (true, _) => self.accumulate::<true, false>(ctx, x, accel),
-            (false, Some(_)) => self.accumulate::<false, true>(ctx, x, accel),
-            (false, None) => self.accumulate::<false, false>(ctx, x, accel),
+            (true, _) => self.accumulate::<true, false>(ctx, accel),
+            (false, Some(_)) => self.accumulate::<false, true>(ctx, accel),
+            (false, None) => self.accumulate::<false, false>(ctx, accel),
         }
     }
 }
@@ -250,39 +256,36 @@ impl PairwiseForce {
     /// The force sum; `FILMS` selects Eq. 11's mixed coefficients over the table's entries,
     /// `UNIFORM` one factor for every fluid pair (compile-time switches, so that scenes
     /// without bubbles pay nothing for them).
-    fn accumulate<const FILMS: bool, const UNIFORM: bool>(
-        &self,
-        ctx: &FluidContext<'_>,
-        x: &[Vec3],
-        accel: &mut [Vec3],
-    ) {
+    fn accumulate<const FILMS: bool, const UNIFORM: bool>(&self, ctx: &FluidContext<'_>, accel: &mut [Vec3]) {
         let fluid = ctx.fluid;
         let boundary = ctx.boundary;
         let (table, solid_table) = (&self.table, &self.solid_table);
         let n = self.phases;
         let uniform = self.uniform_fluid_factor.unwrap_or(0.0);
         accel.par_iter_mut().enumerate().for_each(|(i, a)| {
-            let xi = x[i];
+            let xi = self.positions[i];
+            let fluid_position = |j: usize| self.positions[j];
+            let wall_position = |b: usize| [boundary.position[b]; 2];
             let row = fluid.phase[i] as usize * n;
             let mut force = Vec3::ZERO;
             if self.fluid_pairs {
                 let neighbours = ctx.fluid_interaction_neighbours.neighbours(i);
                 force += if FILMS {
-                    table.pair_sum(xi, x, neighbours, |j| self.film_factor(fluid, i, j))
+                    table.pair_sum(xi, neighbours, fluid_position, |j| self.film_factor(fluid, i, j))
                 } else if UNIFORM {
-                    table.pair_sum(xi, x, neighbours, |_| uniform)
+                    table.pair_sum(xi, neighbours, fluid_position, |_| uniform)
                 } else {
-                    table.pair_sum(xi, x, neighbours, |j| self.factor[row + fluid.phase[j] as usize])
+                    table.pair_sum(xi, neighbours, fluid_position, |j| self.factor[row + fluid.phase[j] as usize])
                 };
             }
             if self.solid_pairs {
                 let walls = ctx.boundary_interaction_neighbours.neighbours(i);
                 force += if FILMS {
-                    solid_table.pair_sum(xi, &boundary.position, walls, |b| {
+                    solid_table.pair_sum(xi, walls, wall_position, |b| {
                         self.film_solid_factor(fluid, i, boundary.phase[b]) * boundary.volume[b]
                     })
                 } else {
-                    solid_table.pair_sum(xi, &boundary.position, walls, |b| {
+                    solid_table.pair_sum(xi, walls, wall_position, |b| {
                         self.factor[row + boundary.phase[b] as usize] * boundary.volume[b]
                     })
                 };

@@ -84,31 +84,43 @@ impl ShapeTable {
         }
     }
 
-    /// Σ_j weight(j) · S(r_ij)/r_ij · (x_j − x_i) over the `neighbours` j of the particle at
-    /// `xi` among `positions`. Each pair's term is the exact negative of its mirror's (the
-    /// same r², the negated difference), whatever the order of the sum.
+    /// Σ_j weight(j) · S(r*_ij) · (x_j − x_i)/r_ij over the `neighbours` j of particle i: the
+    /// magnitude at the predicted distance r*_ij = |x*_j − x*_i|, the direction that of the
+    /// pair at x(t). `xi` is [x_i, x*_i] and `position(j)` gives [x_j, x*_j]. A force along
+    /// x(t) is central where it acts, so the pair's torque vanishes and angular momentum is
+    /// conserved; along x* it would not be, since the solver moves particles from x(t). Each
+    /// pair's term is the exact negative of its mirror's (the same r² and r*², the negated
+    /// difference), whatever the order of the sum.
     #[inline]
-    pub fn pair_sum(&self, xi: Vec3, positions: &[Vec3], neighbours: &[u32], weight: impl Fn(usize) -> f32) -> Vec3 {
+    pub fn pair_sum(
+        &self,
+        xi: [Vec3; 2],
+        neighbours: &[u32],
+        position: impl Fn(usize) -> [Vec3; 2],
+        weight: impl Fn(usize) -> f32,
+    ) -> Vec3 {
         let mut acc = [[0.0f32; LANES]; 3];
         let mut chunks = neighbours.chunks_exact(LANES);
         for chunk in &mut chunks {
-            let (mut d, mut w) = ([[0.0f32; LANES]; 3], [0.0f32; LANES]);
+            let (mut d, mut w, mut r2_pred) = ([[0.0f32; LANES]; 3], [0.0f32; LANES], [0.0f32; LANES]);
             for (l, &j) in chunk.iter().enumerate() {
-                let dj = positions[j as usize] - xi;
+                let [now, pred] = position(j as usize);
+                let dj = now - xi[0];
                 (d[0][l], d[1][l], d[2][l]) = (dj.x, dj.y, dj.z);
+                r2_pred[l] = (pred - xi[1]).length_squared();
                 w[l] = weight(j as usize);
             }
             let r2: [f32; LANES] = std::array::from_fn(|l| d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l]);
-            let mut s: [f32; LANES] = std::array::from_fn(|l| self.interpolate(r2[l]));
-            if r2.iter().any(|&r2| r2 < self.near2) {
-                for (s, &r2) in s.iter_mut().zip(&r2) {
+            let mut s: [f32; LANES] = std::array::from_fn(|l| self.interpolate(r2_pred[l]));
+            if r2_pred.iter().any(|&r2| r2 < self.near2) {
+                for (s, &r2) in s.iter_mut().zip(&r2_pred) {
                     if r2 < self.near2 {
                         *s = self.near_value_over_r(r2);
                     }
                 }
             }
             for l in 0..LANES {
-                let ws = w[l] * s[l];
+                let ws = w[l] * s[l] * rescale(r2_pred[l], r2[l]);
                 for (acc, d) in acc.iter_mut().zip(&d) {
                     acc[l] += d[l] * ws;
                 }
@@ -116,11 +128,21 @@ impl ShapeTable {
         }
         let mut sum = Vec3::new(acc[0].iter().sum(), acc[1].iter().sum(), acc[2].iter().sum());
         for &j in chunks.remainder() {
-            let d = positions[j as usize] - xi;
-            sum += d * (weight(j as usize) * self.value_over_r(d.length_squared()));
+            let [now, pred] = position(j as usize);
+            let d = now - xi[0];
+            let r2_pred = (pred - xi[1]).length_squared();
+            sum += d * (weight(j as usize) * self.value_over_r(r2_pred) * rescale(r2_pred, d.length_squared()));
         }
         sum
     }
+}
+
+/// r*/r, which turns S(r*)/r* into S(r*)/r for a direction of length r. A pair at one point
+/// has no direction: its difference is 0, and the floor keeps the factor finite (below 1e22
+/// for r*² < R²) so that the product stays 0. Branch-free, so that the lanes vectorise.
+#[inline(always)]
+fn rescale(r2_pred: f32, r2: f32) -> f32 {
+    (r2_pred / r2.max(f32::MIN_POSITIVE)).sqrt()
 }
 
 #[cfg(test)]
@@ -193,16 +215,53 @@ mod tests {
                     let d = positions[j as usize] - positions[i];
                     s + d * (weight(j as usize) * table.value_over_r(d.length_squared()))
                 });
-                let chunked = table.pair_sum(positions[i], &positions, &row, weight);
+                let chunked = table.pair_sum([positions[i]; 2], &row, |j| [positions[j]; 2], weight);
                 assert!((chunked - by_pair).length() <= 1e-5 * (1.0 + by_pair.length()), "i {i}, {len} pairs");
             }
             // With a symmetric weight the full sums cancel: Σ_i Σ_j f_ij = 0.
             let row: Vec<u32> = (0..n as u32).filter(|&j| j as usize != i).collect();
-            let f = table.pair_sum(positions[i], &positions, &row, |_| 1.0);
+            let f = table.pair_sum([positions[i]; 2], &row, |j| [positions[j]; 2], |_| 1.0);
             total += f;
             magnitude += f.length();
         }
         println!("|Σ F| / Σ |F| = {:.2e}", total.length() / magnitude);
         assert!(total.length() < 1e-5 * magnitude);
+    }
+
+    #[test]
+    fn pair_sums_at_predicted_distances_act_along_the_pairs_at_x_t() {
+        let h = 0.02;
+        let table = ShapeTable::new(&InteractionShape::Cosine(Cosine::new(1.4 * h)));
+        // x(t) on a jittered lattice, x* displaced by a shear and a spin, as a step would.
+        let now: Vec<Vec3> = (0..125)
+            .map(|k| {
+                let jitter = Vec3::new((k * 37 % 11) as f32, (k * 53 % 13) as f32, (k * 71 % 7) as f32) * 1e-4;
+                Vec3::new((k % 5) as f32, ((k / 5) % 5) as f32, (k / 25) as f32) * (0.5 * h) + jitter
+            })
+            .collect();
+        let predicted: Vec<Vec3> =
+            now.iter().map(|&x| x + 0.05 * Vec3::new(x.y, -x.x, 0.0) + Vec3::new(0.0, 0.0, 0.1 * x.x)).collect();
+        let n = now.len();
+        let (mut force, mut magnitude, mut torque, mut scale) = (Vec3::ZERO, 0.0f32, Vec3::ZERO, 0.0f32);
+        for i in 0..n {
+            let row: Vec<u32> = (0..n as u32).filter(|&j| j as usize != i).collect();
+            let f = table.pair_sum([now[i], predicted[i]], &row, |j| [now[j], predicted[j]], |_| 1.0);
+            // Each term is S(r*)·(x_j − x_i)/r: its length is the shape at the predicted distance.
+            let j = (i + 1) % n;
+            let one = table.pair_sum([now[i], predicted[i]], &[j as u32], |j| [now[j], predicted[j]], |_| 1.0);
+            let expected = table.value_over_r((predicted[j] - predicted[i]).length_squared())
+                * (predicted[j] - predicted[i]).length();
+            assert!((one.length() - expected.abs()).abs() <= 1e-5 * (1.0 + expected.abs()), "pair {i}–{j}");
+            force += f;
+            magnitude += f.length();
+            torque += now[i].cross(f);
+            scale += now[i].length() * f.length();
+        }
+        println!(
+            "|Σ F| / Σ|F| = {:.2e}, |Σ x × F| / Σ |x||F| = {:.2e}",
+            force.length() / magnitude,
+            torque.length() / scale
+        );
+        assert!(torque.length() < 1e-6 * scale && force.length() < 1e-5 * magnitude);
     }
 }

@@ -261,8 +261,15 @@ fn snapshot_positions(sim: &Simulation) -> Vec<Vec3> {
 }
 
 fn lattice_sphere(radius: f32, jitter: f32) -> String {
+    lattice_sphere_at(radius, jitter, Vec3::ZERO)
+}
+
+/// A sphere carved from the lattice about `centre`: moving the centre by a fraction of Δx
+/// carves another set of sites.
+fn lattice_sphere_at(radius: f32, jitter: f32, centre: Vec3) -> String {
     format!(
-        "[[fluid]]\nphase = \"water\"\njitter = {jitter}\nshape = {{ type = \"sphere\", centre = [0.0, 0.0, 0.0], radius = {radius} }}\n"
+        "[[fluid]]\nphase = \"water\"\njitter = {jitter}\nshape = {{ type = \"sphere\", centre = [{}, {}, {}], radius = {radius} }}\n",
+        centre.x, centre.y, centre.z
     )
 }
 
@@ -391,7 +398,8 @@ struct VirialProbe {
     h: f32,
     kh: f32,
     kernel: sph_core::scene::KernelChoice,
-    shape: sph_core::forces::interaction::Cosine,
+    /// The fluid pair shape of the scene's model.
+    shape: sph_core::forces::interaction::InteractionShape,
 }
 
 impl VirialProbe {
@@ -407,7 +415,7 @@ impl VirialProbe {
             h,
             kh,
             kernel: info.kernel,
-            shape: sph_core::forces::interaction::Cosine::new(kh),
+            shape: *sim.interaction().expect("a drop with surface tension").shape(),
         }
     }
 
@@ -419,7 +427,9 @@ impl VirialProbe {
         }
     }
 
-    /// Mean P_i over the particles `inside` (cosine model only).
+    /// Mean P_i over the particles `inside`. For `akinci2013` the curvature term acts only
+    /// between particles within h of the surface, so no interior plane is crossed by it: it
+    /// enters the interior stress through the pressure it balances.
     fn mean(&self, sim: &Simulation, inside: &[usize]) -> f64 {
         use sph_core::forces::interaction::PairShape;
         use std::collections::HashMap;
@@ -485,6 +495,13 @@ struct Droplet {
     history: History,
 }
 
+/// A point of the unit cell drawn from `seed` (a golden-ratio sequence: evenly spread for
+/// consecutive seeds).
+fn carving_offset(seed: u64) -> Vec3 {
+    let unit = |g: f64| ((seed as f64 * g).fract()) as f32;
+    Vec3::new(unit(0.819_172_513_396), unit(0.671_043_606_703), unit(0.549_700_477_901))
+}
+
 /// Relaxes a lattice sphere of `cells`·Δx radius (jitter placement and melting kicks drawn
 /// from `seed`) and averages its interior pressure over the second half of the run.
 fn relaxed_droplet(setup: &Setup, cells: f32, seed: u64) -> Result<Droplet, String> {
@@ -493,7 +510,12 @@ fn relaxed_droplet(setup: &Setup, cells: f32, seed: u64) -> Result<Droplet, Stri
     // number density and so PCISPH pressure differ from a liquid's by as much as the Laplace
     // jump. (At 0.2Δx the 58k-particle drop has a pair close enough to be blown apart in the
     // first step.)
-    let setup = Setup { body: lattice_sphere(cells * dx, jitter_argument().unwrap_or(0.15)), seed, ..setup.clone() };
+    // Each seed carves the sphere about its own point of the lattice cell: a carved surface
+    // keeps traces of the sites it cut (a per-radius bias of up to 12 % with one carving,
+    // docs/validation.md), which only other carvings average out.
+    let offset = if seed == 0 { Vec3::ZERO } else { carving_offset(seed) * dx };
+    let body = lattice_sphere_at(cells * dx, jitter_argument().unwrap_or(0.15), offset);
+    let setup = Setup { body, seed, ..setup.clone() };
     let mut sim = setup.simulation();
     let frames = sim.frame_count();
     // `--melt F`: random, momentum-free velocity kicks of `--kick` Δx per frame over the

@@ -9,11 +9,14 @@
 //! ρ0_a·ψ_b; its force on the fluid is not applied back to the static solid.
 //!
 //! Algorithm 1 evaluates this force from the predicted positions inside the PCISPH loop, so
-//! [`PairwiseForce`] is a [`PredictedForce`]. It reads S(r)/r from a [`ShapeTable`] in r²
-//! ([`table`]): the shapes cost a `cos` or a few powers per pair, and the square root and
-//! division a few more. Each shape is one file: [`cosine`] (Eq. 4, the default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel); [`akinci2013`]
-//! completes the last into the full Akinci 2013 baseline (adhesion kernel, curvature term);
-//! [`calibration`] converts a surface tension in N/m into a coefficient.
+//! [`PairwiseForce`] is a [`PredictedForce`]: S at the predicted distance |x*_j − x*_i|,
+//! applied along x_j − x_i of the step's start, where the particles move from (a force along
+//! x*_j − x*_i would not be central there and would not conserve angular momentum). It reads
+//! S(r)/r from a [`ShapeTable`] in r² ([`table`]): the shapes cost a `cos` or a few powers per
+//! pair, and the square root and division a few more. Each shape is one file: [`cosine`]
+//! (Eq. 4, the default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel);
+//! [`akinci2013`] completes the last into the full Akinci 2013 baseline (adhesion kernel,
+//! curvature term); [`calibration`] converts a surface tension in N/m into a coefficient.
 
 pub mod akinci;
 pub mod akinci2013;

@@ -172,6 +172,20 @@ fn the_tap_drips_at_a_steady_rate() {
         times.len(),
         detachments.iter().map(|d| d.1).collect::<Vec<_>>()
     );
+    // Tate's law: a pendant drop falls when its weight m·g passes 2πrγ, r the nozzle's radius
+    // (real drops are ~0.6 of it, the Harkins–Brown factor).
+    let sph_core::scene::Shape::Cylinder { radius, .. } = sim.scene().solids[0].shape else { panic!("a tube") };
+    let water = sim.info().phases.iter().find(|p| p.name == "water").cloned().expect("water");
+    let gamma = water.surface_tension.expect("a water–water coefficient");
+    let tate = 2.0 * std::f64::consts::PI * radius as f64 * gamma / 9.81;
+    let drop_mass =
+        detachments.iter().map(|d| d.1 as f64).sum::<f64>() / detachments.len().max(1) as f64 * water.mass as f64;
+    println!(
+        "tap: mean drop {:.2} g = {:.2} × Tate's 2πrγ/g = {:.2} g (r = {radius} m, γ = {gamma:.3} N/m)",
+        1e3 * drop_mass,
+        drop_mass / tate,
+        1e3 * tate
+    );
     assert!(detachments.len() >= 4, "the tap must drip: {} drops", detachments.len());
     assert!(sd < 0.5 * mean, "drops must come at a steady rate: interval {mean:.3} ± {sd:.3} s");
 }

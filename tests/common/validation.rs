@@ -261,15 +261,8 @@ fn snapshot_positions(sim: &Simulation) -> Vec<Vec3> {
 }
 
 fn lattice_sphere(radius: f32, jitter: f32) -> String {
-    lattice_sphere_at(radius, jitter, Vec3::ZERO)
-}
-
-/// A sphere carved from the lattice about `centre`: moving the centre by a fraction of Δx
-/// carves another set of sites.
-fn lattice_sphere_at(radius: f32, jitter: f32, centre: Vec3) -> String {
     format!(
-        "[[fluid]]\nphase = \"water\"\njitter = {jitter}\nshape = {{ type = \"sphere\", centre = [{}, {}, {}], radius = {radius} }}\n",
-        centre.x, centre.y, centre.z
+        "[[fluid]]\nphase = \"water\"\njitter = {jitter}\nshape = {{ type = \"sphere\", centre = [0.0, 0.0, 0.0], radius = {radius} }}\n"
     )
 }
 
@@ -495,11 +488,10 @@ struct Droplet {
     history: History,
 }
 
-/// A point of the unit cell drawn from `seed` (a golden-ratio sequence: evenly spread for
+/// A number in [0, 1) drawn from `seed` (a golden-ratio sequence: evenly spread over
 /// consecutive seeds).
-fn carving_offset(seed: u64) -> Vec3 {
-    let unit = |g: f64| ((seed as f64 * g).fract()) as f32;
-    Vec3::new(unit(0.819_172_513_396), unit(0.671_043_606_703), unit(0.549_700_477_901))
+fn carving_offset(seed: u64) -> f32 {
+    (seed as f64 * 0.618_033_988_75).fract() as f32
 }
 
 /// Relaxes a lattice sphere of `cells`·Δx radius (jitter placement and melting kicks drawn
@@ -510,11 +502,12 @@ fn relaxed_droplet(setup: &Setup, cells: f32, seed: u64) -> Result<Droplet, Stri
     // number density and so PCISPH pressure differ from a liquid's by as much as the Laplace
     // jump. (At 0.2Δx the 58k-particle drop has a pair close enough to be blown apart in the
     // first step.)
-    // Each seed carves the sphere about its own point of the lattice cell: a carved surface
-    // keeps traces of the sites it cut (a per-radius bias of up to 12 % with one carving,
-    // docs/validation.md), which only other carvings average out.
-    let offset = if seed == 0 { Vec3::ZERO } else { carving_offset(seed) * dx };
-    let body = lattice_sphere_at(cells * dx, jitter_argument().unwrap_or(0.15), offset);
+    // Each seed carves its own set of lattice shells: the radius asked for moves by up to
+    // ±Δx/2 (the fit uses the radius of the particle count). A carved surface keeps traces of
+    // the sites it cut (a per-radius bias of up to 12 % with one carving, docs/validation.md),
+    // which only other carvings average out.
+    let shells = if seed == 0 { 0.0 } else { carving_offset(seed) - 0.5 };
+    let body = lattice_sphere((cells + shells) * dx, jitter_argument().unwrap_or(0.15));
     let setup = Setup { body, seed, ..setup.clone() };
     let mut sim = setup.simulation();
     let frames = sim.frame_count();
@@ -679,7 +672,8 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
             "| R/Δx | seed | particles | R (m) | interior particles (kh / 2kh / R/2) | p_in (Pa), deeper than kh | deeper than 2kh | within R/2 | p_in·Δx/γ | mechanical P_in (Pa), deeper than kh | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
         );
         println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
-        // Per radius: 1/R and the p_in of each seed for each interior.
+        // Per radius: the mean 1/R of its seeds (each carves its own radius) and the p_in of
+        // each seed for each interior.
         let mut per_radius: Vec<(f32, f64, Vec<Vec<f64>>)> = Vec::new();
         let mut drops = 0;
         for (k, &cells) in radii.iter().enumerate() {
@@ -704,7 +698,7 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
                             d.history.summary(),
                             started.elapsed().as_secs_f64()
                         );
-                        inv_r = 1.0 / d.radius;
+                        inv_r += 1.0 / d.radius;
                         let mut v = d.interior_pressure.to_vec();
                         v.push(d.mechanical);
                         values.push(v);
@@ -714,7 +708,7 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
                 }
             }
             if !values.is_empty() {
-                per_radius.push((cells, inv_r, values));
+                per_radius.push((cells, inv_r / values.len() as f64, values));
             }
         }
         let inv_r: Vec<f64> = per_radius.iter().map(|r| r.1).collect();

@@ -51,17 +51,27 @@ pub fn continuum_coefficient(shape: &impl PairShape, gamma: f64, rho0: f64) -> f
 /// so Δx = 0.01 and 0.005 m give the same ratio. Known systematics: twice the kick amplitude
 /// reads about 10 % less; the 6Δx drop reads 15 % more (its interior is within 1.2kh of the
 /// surface). The old 1.37 came from unmelted lattice drops, whose reading depends on the
-/// packing (1.2–1.56). The other models are not measured and use the continuum estimate
-/// (ratio 1).
+/// packing (1.2–1.56).
+///
+/// Akinci 2013 (cohesion kernel and curvature term): 2.57, from the same protocol
+/// (`validate -- laplace --model akinci2013`, 8–16Δx, two seeds each): the curvature term
+/// adds 1.57 × the cohesion's continuum γ. Slope R² 0.9985, intercept −5.3 Pa. Its l = 2
+/// oscillation rings at the γ its Young–Laplace drops show (docs/validation.md).
+///
+/// The DPD and bare Akinci shapes are not measured and use the continuum estimate (ratio 1).
 pub fn discrete_ratio(model: InteractionModel) -> f64 {
     match model {
         InteractionModel::Cosine => COSINE_DISCRETE_RATIO,
-        InteractionModel::Dpd | InteractionModel::Akinci | InteractionModel::Akinci2013 => 1.0,
+        InteractionModel::Akinci2013 => AKINCI2013_DISCRETE_RATIO,
+        InteractionModel::Dpd | InteractionModel::Akinci => 1.0,
     }
 }
 
 /// See [`discrete_ratio`].
 pub const COSINE_DISCRETE_RATIO: f64 = 0.86;
+
+/// See [`discrete_ratio`].
+pub const AKINCI2013_DISCRETE_RATIO: f64 = 2.57;
 
 /// The coefficient that gives γ = `gamma` in the simulation: the continuum coefficient
 /// divided by `model`'s discrete ratio.

@@ -72,11 +72,11 @@ def test_cosine_shape_matches_its_closed_form() -> None:
     gamma = calibration.continuum_surface_tension(shape, -100.0, 1000.0)
     assert gamma == pytest.approx(0.04236 * 100 * 1e6 * shape.radius**5, rel=1e-3)
     assert calibration.continuum_coefficient(shape, gamma, 1000.0) == pytest.approx(-100.0)
-    assert calibration.discrete_ratio("cosine") == calibration.COSINE_DISCRETE_RATIO == 0.86
+    assert calibration.discrete_ratio("cosine") == calibration.COSINE_DISCRETE_RATIO == 1.05
     assert calibration.discrete_ratio("dpd") == 1.0
     assert calibration.discrete_ratio("akinci2013") == 2.57
     c = calibration.coefficient_for_surface_tension(shape, 0.0728, 1000.0)
-    assert c == pytest.approx(calibration.continuum_coefficient(shape, 0.0728, 1000.0) / 0.86)
+    assert c == pytest.approx(calibration.continuum_coefficient(shape, 0.0728, 1000.0) / 1.05)
     assert calibration.surface_tension_for_coefficient(shape, c, 1000.0) == pytest.approx(0.0728)
 
 

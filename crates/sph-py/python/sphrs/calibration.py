@@ -3,7 +3,7 @@
 For a pair force c·m_i·m_j·S(r) of support R at rest density ρ0 the continuum estimate is
 γ = (π/8)·ρ0²·c·I_S with I_S = ∫₀^R r⁴ S(r) dr (cohesive shapes have I_S < 0, so γ > 0 needs
 c < 0). The simulated γ differs from it by a measured factor per model
-(:func:`discrete_ratio`; 0.86 for the cosine shape, 2.57 for ``akinci2013``, 1 where not
+(:func:`discrete_ratio`; 1.05 for the cosine shape, 2.57 for ``akinci2013``, 1 where not
 measured), which :func:`coefficient_for_surface_tension` and
 :func:`surface_tension_for_coefficient` include.
 This is what a scene's ``surface_tension = …`` entry goes through.
@@ -46,7 +46,7 @@ def continuum_coefficient(shape: InteractionShape, gamma: float, rest_density: f
 
 
 def discrete_ratio(model: str) -> float:
-    """Simulated γ over the continuum estimate for ``model`` (0.86 for "cosine", else 1)."""
+    """Simulated γ over the continuum estimate for ``model`` (1.05 for "cosine", 2.57 for "akinci2013", else 1)."""
     return _sphrs._calibration_discrete_ratio(model)
 
 

@@ -42,21 +42,24 @@ pub fn continuum_coefficient(shape: &impl PairShape, gamma: f64, rho0: f64) -> f
 /// coefficient gives in the simulation than the formula says. A `surface_tension` entry is
 /// divided by it, so that the simulated drop has the γ asked for.
 ///
-/// Cosine: 0.86, from Young–Laplace at h = 2Δx, k = 1.4, cubic spline (`cargo run --release
-/// --example validate -- laplace`, docs/validation.md): melted drops of 8–16Δx (random
-/// momentum-free kicks of 0.3Δx per frame over the first quarter of a run of 126 capillary
-/// times √(ρΔx³/γ), several seeds per radius), interior pressure = the mechanical (virial)
-/// pressure of the particles deeper than kh, fitted against 1/R: slope 2·0.862·γ_continuum,
-/// intercept 0.5 Pa (≈ 0, as it should), R² = 0.9915. The protocol is exactly scale invariant,
-/// so Δx = 0.01 and 0.005 m give the same ratio. Known systematics: twice the kick amplitude
-/// reads about 10 % less; the 6Δx drop reads 15 % more (its interior is within 1.2kh of the
-/// surface). The old 1.37 came from unmelted lattice drops, whose reading depends on the
-/// packing (1.2–1.56).
+/// Cosine: 1.05, from Young–Laplace at h = 2Δx, k = 1.4, cubic spline (`cargo run --release
+/// --example validate -- laplace --seeds 3`, docs/validation.md): melted drops of 8–16Δx
+/// (random momentum-free kicks of 0.3Δx per frame over the first quarter of a run of 126
+/// capillary times √(ρΔx³/γ)), three seeds per radius, each carving its own lattice shells;
+/// interior pressure = the mechanical (virial) pressure of the particles deeper than kh,
+/// fitted against 1/R: with the earlier 0.86 the slope was 2·1.224·γ, R² 0.9942, intercept
+/// −1.9 Pa, so the discrete model has 0.86 × 1.224 = 1.05 × the continuum γ. The protocol is
+/// exactly scale invariant, so Δx = 0.01 and 0.005 m give the same ratio. Known
+/// systematics: one drop's P·R/2 reads 5–11 % below the slope's γ (the fit's small negative
+/// intercept); twice the kick amplitude read about 10 % less. The earlier 0.86 came from one
+/// carving per radius and the non-central force of before 2026-12-17, the 1.37 before it from
+/// unmelted lattice drops.
 ///
 /// Akinci 2013 (cohesion kernel and curvature term): 2.57, from the same protocol
-/// (`validate -- laplace --model akinci2013`, 8–16Δx, two seeds each): the curvature term
-/// adds 1.57 × the cohesion's continuum γ. Slope R² 0.9985, intercept −5.3 Pa. Its l = 2
-/// oscillation rings at the γ its Young–Laplace drops show (docs/validation.md).
+/// (`validate -- laplace --model akinci2013`, 8–16Δx, two seeds of one carving each): the
+/// curvature term adds 1.57 × the cohesion's continuum γ. Slope R² 0.9985, intercept
+/// −5.3 Pa. Uncalibrated, its l = 2 oscillation rings at the γ its Young–Laplace drops show
+/// (docs/validation.md).
 ///
 /// The DPD and bare Akinci shapes are not measured and use the continuum estimate (ratio 1).
 pub fn discrete_ratio(model: InteractionModel) -> f64 {
@@ -68,7 +71,7 @@ pub fn discrete_ratio(model: InteractionModel) -> f64 {
 }
 
 /// See [`discrete_ratio`].
-pub const COSINE_DISCRETE_RATIO: f64 = 0.86;
+pub const COSINE_DISCRETE_RATIO: f64 = 1.05;
 
 /// See [`discrete_ratio`].
 pub const AKINCI2013_DISCRETE_RATIO: f64 = 2.57;

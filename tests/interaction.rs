@@ -5,6 +5,11 @@ use sph_core::Simulation;
 use sph_core::glam::{DVec3, Vec3};
 use sph_core::scene::{SceneSource, load::SourceFormat};
 
+/// Mass of fluid particle k.
+fn mass(sim: &Simulation, k: usize) -> f64 {
+    sim.phases().get(sim.fluid().phase[k] as usize).mass as f64
+}
+
 fn load(text: &str) -> Simulation {
     let (scene, _) = SceneSource::from_text("test.toml", SourceFormat::Toml, text).load(&[]).unwrap();
     Simulation::new(scene).unwrap()
@@ -55,7 +60,6 @@ fn momentum_is_conserved_with_every_pair_force_on() {
     };
     let velocities: Vec<Vec3> = (0..n).map(|_| 0.1 * Vec3::new(unit(), unit(), unit())).collect();
     sim.set_velocities(&velocities).unwrap();
-    let mass = |sim: &Simulation, k: usize| sim.phases().get(sim.fluid().phase[k] as usize).mass as f64;
     let momentum = |sim: &Simulation| -> DVec3 {
         (0..sim.fluid().len()).map(|k| sim.fluid().velocity[k].as_dvec3() * mass(sim, k)).sum()
     };
@@ -115,7 +119,6 @@ shape = { type = "sphere", centre = [0.0, 0.0, 0.0], radius = 0.06 }
     let spin = Vec3::new(0.3, 1.0, 0.2) * 2.0;
     let velocities: Vec<Vec3> = sim.fluid().position.iter().map(|&x| spin.cross(x)).collect();
     sim.set_velocities(&velocities).unwrap();
-    let mass = |sim: &Simulation, k: usize| sim.phases().get(sim.fluid().phase[k] as usize).mass as f64;
     let angular_momentum = |sim: &Simulation| -> DVec3 {
         let f = sim.fluid();
         let total: f64 = (0..n).map(|k| mass(sim, k)).sum();

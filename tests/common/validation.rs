@@ -7,7 +7,7 @@
 
 use sph_core::Simulation;
 use sph_core::analysis;
-use sph_core::glam::Vec3;
+use sph_core::glam::{DMat3, DVec3, Vec3};
 use sph_core::scene::{SceneSource, load::SourceFormat};
 
 /// One run of a single fluid "water" (ρ0 = 1000 kg/m³) with the given blocks.
@@ -149,7 +149,6 @@ fn kinetic_energy(sim: &Simulation) -> f64 {
 /// particle-scale motion is not. Third: the kinetic energy of v̄; fourth: of the rigid rotation
 /// with the fluid's angular momentum about its centroid, ½ L·I⁻¹L.
 fn affine_kinetic_energy(sim: &Simulation) -> (f64, f64, f64, f64) {
-    use sph_core::glam::{DMat3, DVec3};
     let f = sim.fluid();
     let n = f.len().max(1) as f64;
     let mass = |k: usize| sim.phases().get(f.phase[k] as usize).mass as f64;
@@ -158,21 +157,38 @@ fn affine_kinetic_energy(sim: &Simulation) -> (f64, f64, f64, f64) {
     let (mut pp, mut vp) = (DMat3::ZERO, DMat3::ZERO);
     for k in 0..f.len() {
         let (x, v) = (f.position[k].as_dvec3() - c, f.velocity[k].as_dvec3() - vm);
-        pp += DMat3::from_cols(x * x.x, x * x.y, x * x.z);
-        vp += DMat3::from_cols(v * x.x, v * x.y, v * x.z);
+        pp += outer(x, x);
+        vp += outer(v, x);
     }
     let g = vp * pp.inverse();
     let affine = (0..f.len()).map(|k| 0.5 * mass(k) * (g * (f.position[k].as_dvec3() - c)).length_squared()).sum();
     let total_mass: f64 = (0..f.len()).map(mass).sum();
-    let (mut l, mut inertia) = (DVec3::ZERO, DMat3::ZERO);
-    for k in 0..f.len() {
-        let (x, v) = (f.position[k].as_dvec3() - c, f.velocity[k].as_dvec3() - vm);
-        l += mass(k) * x.cross(v);
-        inertia += mass(k)
-            * (DMat3::from_diagonal(DVec3::splat(x.length_squared())) - DMat3::from_cols(x * x.x, x * x.y, x * x.z));
-    }
+    let (l, inertia) = spin(&f.position, &f.velocity, c, vm, mass);
     let rotation = 0.5 * l.dot(inertia.inverse() * l);
     (kinetic_energy(sim), affine, 0.5 * total_mass * vm.length_squared(), rotation)
+}
+
+/// a ⊗ b: the matrix whose column k is a·b_k.
+fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+/// Angular momentum and inertia tensor about centre `c`, velocities relative to `v_mean`,
+/// particle k weighing `mass(k)`.
+fn spin(
+    positions: &[Vec3],
+    velocities: &[Vec3],
+    c: DVec3,
+    v_mean: DVec3,
+    mass: impl Fn(usize) -> f64,
+) -> (DVec3, DMat3) {
+    let (mut l, mut inertia) = (DVec3::ZERO, DMat3::ZERO);
+    for (k, (p, v)) in positions.iter().zip(velocities).enumerate() {
+        let x = p.as_dvec3() - c;
+        l += mass(k) * x.cross(v.as_dvec3() - v_mean);
+        inertia += mass(k) * (DMat3::from_diagonal(DVec3::splat(x.length_squared())) - outer(x, x));
+    }
+    (l, inertia)
 }
 
 /// `n` random velocity kicks, each component uniform in ±`size` (m/s).
@@ -184,16 +200,10 @@ fn random_kicks(state: &mut u64, n: usize, size: f32) -> Vec<Vec3> {
 /// Velocities less their mean and the rigid rotation Ω × (x − x̄), Ω = I⁻¹L, of equal-mass
 /// particles: a random kick is then free of momentum and of angular momentum.
 fn without_rigid_motion(positions: &[Vec3], velocities: &[Vec3]) -> Vec<Vec3> {
-    use sph_core::glam::{DMat3, DVec3};
     let n = positions.len().max(1) as f64;
     let c = positions.iter().map(|p| p.as_dvec3()).sum::<DVec3>() / n;
     let vm = velocities.iter().map(|v| v.as_dvec3()).sum::<DVec3>() / n;
-    let (mut l, mut inertia) = (DVec3::ZERO, DMat3::ZERO);
-    for (p, v) in positions.iter().zip(velocities) {
-        let x = p.as_dvec3() - c;
-        l += x.cross(v.as_dvec3() - vm);
-        inertia += DMat3::from_diagonal(DVec3::splat(x.length_squared())) - DMat3::from_cols(x * x.x, x * x.y, x * x.z);
-    }
+    let (l, inertia) = spin(positions, velocities, c, vm, |_| 1.0);
     let omega = inertia.inverse() * l;
     positions
         .iter()
@@ -506,7 +516,7 @@ fn relaxed_droplet(setup: &Setup, cells: f32, seed: u64) -> Result<Droplet, Stri
     // ±Δx/2 (the fit uses the radius of the particle count). A carved surface keeps traces of
     // the sites it cut (a per-radius bias of up to 12 % with one carving, docs/validation.md),
     // which only other carvings average out.
-    let shells = if seed == 0 { 0.0 } else { carving_offset(seed) - 0.5 };
+    let shells = carving_offset(seed) - 0.5;
     let body = lattice_sphere((cells + shells) * dx, jitter_argument().unwrap_or(0.15));
     let setup = Setup { body, seed, ..setup.clone() };
     let mut sim = setup.simulation();
@@ -600,22 +610,6 @@ fn mean_and_error(v: &[f64]) -> (f64, f64) {
     }
     let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
     (mean, (var / n).sqrt())
-}
-
-/// Least squares of y against x with weights w: (slope, intercept, weighted R²).
-fn weighted_fit(x: &[f64], y: &[f64], w: &[f64]) -> (f64, f64, f64) {
-    let sw: f64 = w.iter().sum();
-    let mx = x.iter().zip(w).map(|(x, w)| x * w).sum::<f64>() / sw;
-    let my = y.iter().zip(w).map(|(y, w)| y * w).sum::<f64>() / sw;
-    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
-    for ((x, y), w) in x.iter().zip(y).zip(w) {
-        sxx += w * (x - mx) * (x - mx);
-        sxy += w * (x - mx) * (y - my);
-        syy += w * (y - my) * (y - my);
-    }
-    let slope = sxy / sxx;
-    let res: f64 = x.iter().zip(y).zip(w).map(|((x, y), w)| w * (y - my - slope * (x - mx)).powi(2)).sum();
-    (slope, my - slope * mx, 1.0 - res / syy)
 }
 
 /// Young–Laplace: interior pressure of relaxed droplets against 1/R; the slope is 2γ.
@@ -735,8 +729,8 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
                 .collect();
             let weighted = if stats.iter().all(|s| s.1.is_finite() && s.1 > 0.0) {
                 let w: Vec<f64> = stats.iter().map(|s| 1.0 / (s.1 * s.1)).collect();
-                let (slope, _, r2) = weighted_fit(&inv_r, &means, &w);
-                format!("{:.3}, {r2:.4}", slope / 2.0 / gamma)
+                let fit = analysis::weighted_linear_fit(&inv_r, &means, &w);
+                format!("{:.3}, {:.4}", fit.slope / 2.0 / gamma, fit.r2)
             } else {
                 "–".into()
             };

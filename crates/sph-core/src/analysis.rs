@@ -10,7 +10,7 @@
 //! - clustering and break-up: [`nearest_neighbour_distances`], [`clustered_fraction`],
 //!   [`isolated_count`], [`component_sizes`], [`outside_main_body`];
 //! - wetting: [`contact_angle`] of a sessile drop, by a spherical-cap formula and a sphere fit;
-//! - time series: [`linear_fit`] and [`fit_damped_oscillation`] (frequency and damping of an
+//! - time series: [`linear_fit`] ([`weighted_linear_fit`]) and [`fit_damped_oscillation`] (frequency and damping of an
 //!   oscillating drop).
 //!
 //! Neighbour queries use a hashed uniform grid private to this module, so they cost O(n)
@@ -42,27 +42,41 @@ pub struct LinearFit {
 /// If `x` and `y` differ in length.
 pub fn linear_fit(x: &[f64], y: &[f64]) -> LinearFit {
     assert_eq!(x.len(), y.len(), "linear_fit: x and y differ in length");
+    fit_line(x, y, |_| 1.0)
+}
+
+/// Least-squares line with weight w_i on point i (e.g. 1/σ_i²); R² is the weighted one.
+///
+/// # Panics
+/// If `x`, `y` and `w` differ in length.
+pub fn weighted_linear_fit(x: &[f64], y: &[f64], w: &[f64]) -> LinearFit {
+    assert!(x.len() == y.len() && x.len() == w.len(), "weighted_linear_fit: x, y and w differ in length");
+    fit_line(x, y, |i| w[i])
+}
+
+fn fit_line(x: &[f64], y: &[f64], weight: impl Fn(usize) -> f64) -> LinearFit {
     let nan = LinearFit { slope: f64::NAN, intercept: f64::NAN, r2: f64::NAN };
-    let n = x.len();
-    if n < 2 {
+    if x.len() < 2 {
         return nan;
     }
-    let mx = x.iter().sum::<f64>() / n as f64;
-    let my = y.iter().sum::<f64>() / n as f64;
+    let sw: f64 = (0..x.len()).map(&weight).sum();
+    let mx = x.iter().enumerate().map(|(i, &xi)| weight(i) * xi).sum::<f64>() / sw;
+    let my = y.iter().enumerate().map(|(i, &yi)| weight(i) * yi).sum::<f64>() / sw;
     // Centred sums: the textbook Σx² − n·x̄² form cancels catastrophically for times far from 0.
     let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
-    for (&xi, &yi) in x.iter().zip(y) {
-        let (dx, dy) = (xi - mx, yi - my);
-        sxx += dx * dx;
-        sxy += dx * dy;
-        syy += dy * dy;
+    for (i, (&xi, &yi)) in x.iter().zip(y).enumerate() {
+        let (dx, dy, w) = (xi - mx, yi - my, weight(i));
+        sxx += w * dx * dx;
+        sxy += w * dx * dy;
+        syy += w * dy * dy;
     }
     if sxx <= 0.0 || !sxx.is_finite() {
         return nan;
     }
     let slope = sxy / sxx;
     let intercept = my - slope * mx;
-    let ss_res: f64 = x.iter().zip(y).map(|(&xi, &yi)| (yi - (slope * xi + intercept)).powi(2)).sum();
+    let ss_res: f64 =
+        x.iter().zip(y).enumerate().map(|(i, (&xi, &yi))| weight(i) * (yi - (slope * xi + intercept)).powi(2)).sum();
     let r2 = if syy > 0.0 { 1.0 - ss_res / syy } else { 1.0 };
     LinearFit { slope, intercept, r2 }
 }

@@ -571,6 +571,7 @@ impl Simulation {
         };
         let bounds = time_step_bounds(&scene);
         let n = capacity;
+        let interaction = interaction.map(|f| f.with_capacity(n));
         let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
         if scene.simulation.interaction_model == InteractionModel::Akinci2013
             && let Some(curvature) = AkinciCurvature::new(&coefficients, &phases, shape.radius(), n)

@@ -210,6 +210,13 @@ impl PairwiseForce {
         self
     }
 
+    /// Room for `capacity` fluid particles in the per-evaluation buffer, so that the step
+    /// loop does not allocate.
+    pub fn with_capacity(mut self, capacity: usize) -> Self {
+        self.positions.reserve(capacity);
+        self
+    }
+
     /// c_pq·m_p·m_q with the compositions of fluid particles i, j (Eq. 11).
     #[inline]
     fn film_factor(&self, fluid: &crate::particles::FluidParticles, i: usize, j: usize) -> f32 {

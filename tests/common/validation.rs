@@ -773,7 +773,7 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
 /// Δx [10 quick, 12], `--duration` s after the start of the oscillation [5, 8], `--amplitude`
 /// a/ω of the velocity field a·(−x, −y, 2z) [0.1, about 20 % stretch], `--nu` m²/s [1e-3],
 /// `--dt` s [2e-3], `--k` interaction ratio [1.4], `--model` [cosine], `--jitter` of the
-/// lattice in Δx [0.2], `--melt-time` s of random momentum-free kicks of `--kick` Δx per frame
+/// lattice in Δx [0], `--seed` of the kicks [0], `--melt-time` s of random momentum-free kicks of `--kick` Δx per frame
 /// [0.3] before the oscillation starts [0], then `--settle` s without kicks [0]; `--stir` Δx
 /// per frame of such kicks during the oscillation [0]; `--fit-until`
 /// s fits only the start of the record [all]; `--trace` prints D_z and the kinetic energies
@@ -784,7 +784,10 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     let cells = scalar_argument("--cells").unwrap_or(if quick { 10.0 } else { 12.0 });
     let duration = scalar_argument("--duration").unwrap_or(if quick { 5.0 } else { 8.0 });
     let amplitude = scalar_argument("--amplitude").unwrap_or(0.1) as f64;
-    let jitter = jitter_argument().unwrap_or(0.2);
+    // A jittered lattice releases energy ∝ 1/Δt² in its first step (94 mJ at 2 ms, 4 J at
+    // 0.5 ms, against a surface energy of 0.125 J at 10Δx) and at low ν leaves a steady flow
+    // that stretches the drop (docs/validation.md); the melt kicks disorder a plain lattice.
+    let jitter = jitter_argument().unwrap_or(0.0);
     let melt_time = scalar_argument("--melt-time").unwrap_or(0.0);
     let settle = scalar_argument("--settle").unwrap_or(0.0);
     let kick = scalar_argument("--kick").unwrap_or(0.3) * dx / 0.04;
@@ -816,7 +819,8 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     // elastic lattice, not a liquid; an unmelted start also releases far more energy than the
     // kick (docs/validation.md).
     let a = (amplitude * omega_theory) as f32;
-    let mut state = 0x5eed_u64 ^ cells.to_bits() as u64;
+    let seed = scalar_argument("--seed").unwrap_or(0.0) as u64;
+    let mut state = 0x5eed_u64 ^ cells.to_bits() as u64 ^ seed.wrapping_mul(0x9e37_79b9_7f4a_7c15);
     let (mut t, mut d, mut energy) = (Vec::new(), Vec::new(), Vec::new());
     let mut step = |sim: &mut Simulation| {
         let frame = sim.frame();
@@ -852,11 +856,12 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     step(&mut sim);
     let result = run_mut(&mut sim, &mut step, |_| {});
     println!(
-        "\n### Oscillating droplet ({model}, k = {}, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = {}, Δt = {}, jitter {jitter}Δx, a = {amplitude}ω, melt {melt_time} s + settle {settle} s)\n",
+        "\n### Oscillating droplet ({model}, k = {}, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = {}, Δt = {}, jitter {jitter}Δx, a = {amplitude}ω, melt {melt_time} s + settle {settle} s, stir {}Δx/frame, seed {seed})\n",
         setup.k,
         radius / dx as f64,
         setup.viscosity,
-        setup.dt
+        setup.dt,
+        stir * 0.04 / dx
     );
     if std::env::args().any(|a| a == "--trace") {
         let samples: Vec<String> = d.iter().step_by(5).map(|v| format!("{v:.3}")).collect();

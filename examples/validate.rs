@@ -73,16 +73,26 @@ fn main() {
     }
     if what == "contact" || what == "all" {
         let (_, runs) = validation::contact_angles(quick);
-        if !quick {
-            let mut csv = String::from("ratio,start,cap_deg,sphere_deg\n");
-            for r in &runs {
-                let start = if r.receding { "receding" } else { "advancing" };
-                csv += &format!("{},{start},{:.2},{:.2}\n", r.ratio, r.cap_deg, r.sphere_deg);
-            }
-            std::fs::write(SWEEP_CSV, csv).unwrap_or_else(|e| panic!("cannot write {SWEEP_CSV}: {e}"));
+        // `--csv FILE`: the runs go to FILE instead, and the PNG is not redrawn (a partial
+        // sweep must not replace the documented one).
+        let csv_to = args.windows(2).find(|w| w[0] == "--csv").map(|w| w[1].clone());
+        if let Some(path) = &csv_to {
+            std::fs::write(path, sweep_csv(&runs)).unwrap_or_else(|e| panic!("cannot write {path}: {e}"));
+        } else if !quick {
+            std::fs::write(SWEEP_CSV, sweep_csv(&runs)).unwrap_or_else(|e| panic!("cannot write {SWEEP_CSV}: {e}"));
             plot_sweep(Path::new(SWEEP_CSV)).unwrap_or_else(|e| panic!("{e}"));
         }
     }
+}
+
+/// The sweep's runs as CSV (ratio,start,cap_deg,sphere_deg).
+fn sweep_csv(runs: &[validation::ContactRun]) -> String {
+    let mut csv = String::from("ratio,start,cap_deg,sphere_deg\n");
+    for r in runs {
+        let start = if r.receding { "receding" } else { "advancing" };
+        csv += &format!("{},{start},{:.2},{:.2}\n", r.ratio, r.cap_deg, r.sphere_deg);
+    }
+    csv
 }
 
 /// Draws docs/contact_angle.png from a sweep CSV (ratio,start,cap_deg,sphere_deg).

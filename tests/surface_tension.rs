@@ -19,9 +19,11 @@ fn the_enlarged_radius_pulls_a_cube_into_a_sphere() {
 }
 
 /// Contact angle at c_σβ/c_ββ = 0.5, started flatter (65°) and taller (115°) than the vacuum
-/// relation's 90° (2 s each): both runs end nearer the vacuum relation than the paper's 60°,
-/// the measurement that makes `vacuum` the default relation. (The ±5° promise is not met yet:
-/// the receding run pins near its start; docs/validation.md.)
+/// relation's 90°, 3 s each under random momentum-free kicks of 1Δx per frame falling to 0
+/// over 1.5 s: both runs end nearer the vacuum relation than the paper's 60°, the measurement
+/// that makes `vacuum` the default relation, and the agitated lines move (without kicks they
+/// pin 30° apart; the full sweep's hysteresis under kicks is 2–15°). The ±5° promise is not
+/// met: the agitated drop settles about 17° above the vacuum relation (docs/validation.md).
 #[test]
 fn the_simulator_obeys_the_vacuum_relation_not_the_papers() {
     let (rows, runs) = validation::contact_angles(true);
@@ -40,6 +42,7 @@ fn the_simulator_obeys_the_vacuum_relation_not_the_papers() {
         assert!((angle - vacuum).abs() < (angle - paper).abs(), "{angle:.1}° is nearer the paper relation");
     }
     assert_eq!(runs.len(), 2);
+    assert!(hysteresis < 10.0, "the agitated starts end {hysteresis:.1}° apart: the contact line pinned");
 }
 
 /// Young–Laplace, reduced: melted 8 and 10Δx drops at Δx = 0.01 m, two seeds each, the same

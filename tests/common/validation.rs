@@ -916,9 +916,6 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     }
 }
 
-/// Contact angle of a drop on a plate against c_σβ/c_ββ, started flatter (advancing) and
-/// taller (receding) than the vacuum prediction, as spherical caps of one volume (a
-/// hemisphere of radius 15Δx) on a 3-layer plate (3Δx ≥ kh).
 /// One ratio of the contact-angle sweep: (c_σβ/c_ββ, vacuum θ, paper θ, measured θ,
 /// hysteresis), degrees.
 pub type ContactRow = (f32, f64, f64, f64, f64);
@@ -932,33 +929,66 @@ pub struct ContactRun {
     pub sphere_deg: f64,
 }
 
+/// Least-squares slope of `y` against `t` (NaN for fewer than two finite samples).
+fn slope(t: &[f64], y: &[f64]) -> f64 {
+    let pairs: Vec<(f64, f64)> =
+        t.iter().zip(y).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(&a, &b)| (a, b)).collect();
+    let n = pairs.len() as f64;
+    if pairs.len() < 2 {
+        return f64::NAN;
+    }
+    let (mt, my) = (pairs.iter().map(|p| p.0).sum::<f64>() / n, pairs.iter().map(|p| p.1).sum::<f64>() / n);
+    let (sty, stt) = pairs.iter().fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mt) * (p.1 - my), b + (p.0 - mt).powi(2)));
+    sty / stt
+}
+
+/// Contact angle of a drop on a plate against c_σβ/c_ββ, started flatter (advancing) and
+/// taller (receding) than the vacuum prediction, as spherical caps of one volume (a
+/// hemisphere of radius 15Δx) on a 3-layer plate (3Δx ≥ kh).
+///
+/// Command-line options of the example: `--ratios 0.25,0.5` the coefficients; `--duration S`
+/// (4 s, 2 with `quick`); `--offset D` the starts' distance from the vacuum prediction [25°];
+/// `--cells R` the hemisphere's radius in Δx [15]; `--agitate K` random, momentum-free velocity
+/// kicks of K·Δx per frame [1.0] (each component uniform in ±K·Δx·fps m/s) from the start,
+/// falling linearly to 0 over `--agitate-time` s [half the run] (`--agitate 0`: none, and the
+/// lines pin); `--seed N` the kicks' generator [1]. `quick`: 0.5 only, 3 s (kicks over 1.5 s).
 pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let mut runs = Vec::new();
     use sph_core::phase::wetting::{WettingRelation, contact_angle};
     let dx = 0.01f32;
     let c_fluid = -1400.0f32;
-    let radius = 15.0 * dx;
+    let cells = scalar_argument("--cells").unwrap_or(15.0);
+    let radius = cells * dx;
     let volume = 2.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
-    let ratios: Vec<f32> =
-        list_argument("--ratios").unwrap_or(if quick { vec![0.5] } else { vec![0.0, 0.25, 0.5, 0.75, 1.0, 1.2] });
-    let duration = if quick { 2.0 } else { 4.0 };
+    let ratios: Vec<f32> = list_argument("--ratios").unwrap_or(if quick {
+        vec![0.5]
+    } else {
+        vec![0.0, 0.15, 0.25, 0.35, 0.5, 0.617, 0.75, 0.85, 1.0, 1.2]
+    });
+    let duration = scalar_argument("--duration").unwrap_or(if quick { 3.0 } else { 4.0 });
+    let offset = scalar_argument("--offset").unwrap_or(25.0) as f64;
+    // Without agitation the contact line pins (hysteresis 20–50°, docs/validation.md).
+    let agitate = scalar_argument("--agitate").unwrap_or(1.0);
+    let agitate_time = scalar_argument("--agitate-time").unwrap_or(0.5 * duration);
+    let seed = scalar_argument("--seed").unwrap_or(1.0) as u64;
     println!(
-        "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {}Δx hemisphere, 3-layer plate, {duration} s)\n",
-        radius / dx
+        "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {cells}Δx hemisphere, 3-layer plate, {duration} s, starts ±{offset}°, kicks {agitate}Δx/frame falling to 0 over {agitate_time} s)\n",
     );
     println!(
-        "Angle through the fluid, mean over the last second; cap = 2·atan(height/base radius), sphere = fit to the outer layer above kh.\n"
+        "Angle through the fluid, mean over the last second; cap = 2·atan(height/base radius), sphere = fit to the outer layer above kh \
+         (none, NaN, where more than 1 % of the particles end outside the main body); \
+         trace = mean of cap and sphere angle at ¼ ½ ¾ 1 of the run; drift = its slope over the last second.\n"
     );
     println!(
-        "| c_σβ/c_ββ | vacuum θ | paper θ | start | start θ | cap θ | sphere θ | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
+        "| c_σβ/c_ββ | vacuum θ | paper θ | start | start θ | cap θ | sphere θ | trace at ¼ ½ ¾ 1 | drift | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     let mut rows = Vec::new();
     for &ratio in &ratios {
         let predicted = |r: WettingRelation| contact_angle(r, ratio as f64, 1.0).map(|a| a.degrees).unwrap_or(f64::NAN);
         let (vacuum, paper) = (predicted(WettingRelation::Vacuum), predicted(WettingRelation::Paper));
         let mut means = Vec::new();
-        for (label, start) in [("advancing", (vacuum - 25.0).max(20.0)), ("receding", (vacuum + 25.0).min(160.0))] {
+        for (label, start) in [("advancing", (vacuum - offset).max(20.0)), ("receding", (vacuum + offset).min(160.0))] {
             // A sphere of radius R_s with its centre R_s·cos θ below the plate is a cap of
             // angle θ; R_s keeps the volume.
             let theta = (start as f32).to_radians();
@@ -985,9 +1015,27 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             let fps = sim.scene().simulation.fps as u64;
             let kh = 1.4 * sim.support_radius() as f64;
             let (mut cap_sum, mut sphere_sum, mut samples) = (0.0, 0.0, 0u32);
-            let result = run(&mut sim, |sim| {
+            let (mut t, mut trace) = (Vec::new(), Vec::new());
+            // `--agitate`: kicks free of momentum and of angular momentum about the drop's
+            // centroid, as the Young–Laplace melt, their size falling linearly to 0.
+            let mut state = 0x0c0a_u64 ^ seed ^ (ratio.to_bits() as u64) << 8 ^ (label.len() as u64) << 40;
+            let kick = agitate * dx * fps as f32;
+            let mut agitated = |sim: &mut Simulation| {
+                let size = kick * (1.0 - sim.time() as f32 / agitate_time).max(0.0);
+                if size > 0.0 {
+                    let velocities: Vec<Vec3> = sim.snapshot(false).velocity.iter().map(|v| Vec3::from(*v)).collect();
+                    let p = snapshot_positions(sim);
+                    let kicks = without_rigid_motion(&p, &random_kicks(&mut state, velocities.len(), size));
+                    let v: Vec<Vec3> = velocities.iter().zip(&kicks).map(|(v, k)| *v + *k).collect();
+                    sim.set_velocities(&v).expect("one per particle");
+                }
+            };
+            agitated(&mut sim);
+            let result = run_mut(&mut sim, &mut agitated, |sim| {
+                let m = analysis::contact_angle(&sim.fluid().position, 0.0, dx as f64, kh);
+                t.push(sim.time());
+                trace.push(0.5 * (m.cap_deg + m.sphere_deg));
                 if sim.frame() + fps > frames {
-                    let m = analysis::contact_angle(&sim.fluid().position, 0.0, dx as f64, kh);
                     cap_sum += m.cap_deg;
                     sphere_sum += m.sphere_deg;
                     samples += 1;
@@ -995,15 +1043,31 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             });
             let row = match result {
                 Err(e) => format!(
-                    "| {ratio} | {vacuum:.1}° | {paper:.1}° | {label} | {start:.0}° | – | – | – | stopped: {e} |"
+                    "| {ratio} | {vacuum:.1}° | {paper:.1}° | {label} | {start:.0}° | – | – | – | – | – | stopped: {e} |"
                 ),
                 Ok(history) => {
-                    let (cap, sphere) = (cap_sum / samples as f64, sphere_sum / samples as f64);
+                    let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
+                    // A drop that spread into a film and broke up (more than 1 % of its
+                    // particles outside the main body) has no angle: the fits of its
+                    // fragments mean nothing.
+                    let broke_up = 100 * outside > sim.fluid().len();
+                    let (cap, sphere) = if broke_up {
+                        (f64::NAN, f64::NAN)
+                    } else {
+                        (cap_sum / samples as f64, sphere_sum / samples as f64)
+                    };
                     runs.push(ContactRun { ratio, receding: label == "receding", cap_deg: cap, sphere_deg: sphere });
                     means.push((cap + sphere) / 2.0);
-                    let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
+                    let n = trace.len();
+                    let at = |f: f64| trace[((n - 1) as f64 * f) as usize];
+                    let last = n.saturating_sub(fps as usize);
+                    let drift = slope(&t[last..], &trace[last..]);
                     format!(
-                        "| {ratio} | {vacuum:.1}° | {paper:.1}° | {label} | {start:.0}° | {cap:.1}° | {sphere:.1}° | {outside} | {} |",
+                        "| {ratio} | {vacuum:.1}° | {paper:.1}° | {label} | {start:.0}° | {cap:.1}° | {sphere:.1}° | {:.0}° / {:.0}° / {:.0}° / {:.0}° | {drift:+.1}°/s | {outside} | {} |",
+                        at(0.25),
+                        at(0.5),
+                        at(0.75),
+                        at(1.0),
                         history.summary()
                     )
                 }

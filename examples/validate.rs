@@ -20,9 +20,10 @@
 //! them first with random kicks of 0.3Δx per frame over the first quarter of the run, a frame
 //! being 1.26 capillary times √(ρΔx³/γ) at every Δx (`--melt 0` for unmelted drops);
 //! `--ratios 0.25,0.5` the contact sweep's coefficients; `--models akinci2013` the cube's
-//! models; the oscillation takes `--cells 10 --amplitude 0.03 --nu 1e-3 --dt 0.002 --k 1.4
-//! --model cosine --jitter 0.2 --melt-time 1 --kick 0.3 --settle 1 --stir 0 --duration 5
-//! --fit-until 3 --trace --csv FILE` (see `validation::oscillation`). The full
+//! models; the oscillation takes `--cells 10 --amplitude 0.03 --nu 3e-4 --dt 0.002 --k 1.4
+//! --model cosine --jitter 0 --melt-time 1 --kick 0.3 --settle 1 --stir 0 --duration 5
+//! --seed 0 --seeds 1 --fit-until 3 --trace --csv FILE` (these are its defaults but for
+//! `--fit-until` and `--trace`; `--quick`: 6Δx for 4 s; see `validation::oscillation`). The full
 //! contact sweep writes docs/bench/contact_sweep.csv and docs/contact_angle.png; `plot` redraws
 //! the PNG from such a CSV.
 

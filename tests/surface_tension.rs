@@ -63,3 +63,15 @@ fn droplet_pressure_follows_young_laplace_with_the_calibrated_surface_tension() 
         assert!((ratio - 1.0).abs() < 0.15, "{cells}Δx drop: P_in·R/2 = {ratio:.3} × the γ asked for");
     }
 }
+
+/// l = 2 oscillation, reduced: a 6Δx drop (the smallest Young–Laplace radius), melted 1 s and
+/// settled 1 s, kicked to D_z = 0.15, ν = 3e-4, rings within 10 % of √(8γ/ρR³) at the γ
+/// asked (measured 0.92 and 0.93 at two seeds; 8Δx 1.03). Larger drops are stiffer than a
+/// liquid: 1.27× at 10Δx, 1.56× at 14Δx (the cold packing's elasticity, docs/validation.md),
+/// which is why the full item is not met.
+#[test]
+fn a_small_drop_rings_at_the_capillary_frequency() {
+    let ratio = validation::oscillation(true).expect("an l = 2 oscillation is fitted");
+    println!("6Δx drop: ω / √(8γ/ρR³) = {ratio:.3}");
+    assert!((ratio - 1.0).abs() < 0.1, "ω is {ratio:.3} × the capillary frequency");
+}

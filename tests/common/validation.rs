@@ -769,27 +769,29 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
 
 /// l = 2 oscillation of a droplet started with the velocity field ∇[(2z² − x² − y²)/2].
 ///
-/// The example's command line varies the run (defaults in brackets): `--cells` drop radius in
-/// Δx [10 quick, 12], `--duration` s after the start of the oscillation [5, 8], `--amplitude`
-/// a/ω of the velocity field a·(−x, −y, 2z) [0.1, about 20 % stretch], `--nu` m²/s [1e-3],
-/// `--dt` s [2e-3], `--k` interaction ratio [1.4], `--model` [cosine], `--jitter` of the
-/// lattice in Δx [0], `--seed` of the kicks [0], `--melt-time` s of random momentum-free kicks of `--kick` Δx per frame
-/// [0.3] before the oscillation starts [0], then `--settle` s without kicks [0]; `--stir` Δx
-/// per frame of such kicks during the oscillation [0]; `--fit-until`
-/// s fits only the start of the record [all]; `--trace` prints D_z and the kinetic energies
-/// every 0.2 s and `--csv FILE` writes them per frame. Returns ω measured / ω(γ asked).
+/// The example's command line varies the run (defaults in brackets, `quick` first):
+/// `--cells` drop radius in Δx [6, 10], `--duration` s after the start of the oscillation
+/// [4, 5], `--amplitude` a/ω of the velocity field a·(−x, −y, 2z) [0.03: D_z peaks near 0.15],
+/// `--nu` m²/s [3e-4], `--dt` s [2e-3], `--k` interaction ratio [1.4], `--model` [cosine],
+/// `--jitter` of the lattice in Δx [0], `--seed` of the kicks [0] and `--seeds` runs averaged
+/// [1], `--melt-time` s of random momentum- and spin-free kicks of `--kick` Δx per frame [0.3]
+/// before the oscillation starts [1], then `--settle` s without kicks [1]; `--stir` Δx per
+/// frame of such kicks during the oscillation [0]; `--fit-until` s fits only the start of
+/// the record [all]; `--trace` prints D_z and the kinetic energies every 0.2 s and `--csv
+/// FILE` writes them per frame. Returns ω measured / ω(γ asked) (of the mean over seeds).
 pub fn oscillation(quick: bool) -> Option<f64> {
     let gamma = 1.0f64;
     let dx = 0.01f32;
-    let cells = scalar_argument("--cells").unwrap_or(if quick { 10.0 } else { 12.0 });
-    let duration = scalar_argument("--duration").unwrap_or(if quick { 5.0 } else { 8.0 });
-    let amplitude = scalar_argument("--amplitude").unwrap_or(0.1) as f64;
+    let cells = scalar_argument("--cells").unwrap_or(if quick { 6.0 } else { 10.0 });
+    let duration = scalar_argument("--duration").unwrap_or(if quick { 4.0 } else { 5.0 });
+    let amplitude = scalar_argument("--amplitude").unwrap_or(0.03) as f64;
     // A jittered lattice releases energy ∝ 1/Δt² in its first step (94 mJ at 2 ms, 4 J at
     // 0.5 ms, against a surface energy of 0.125 J at 10Δx) and at low ν leaves a steady flow
     // that stretches the drop (docs/validation.md); the melt kicks disorder a plain lattice.
     let jitter = jitter_argument().unwrap_or(0.0);
-    let melt_time = scalar_argument("--melt-time").unwrap_or(0.0);
-    let settle = scalar_argument("--settle").unwrap_or(0.0);
+    // An unmelted lattice answers a small kick like an elastic solid (docs/validation.md).
+    let melt_time = scalar_argument("--melt-time").unwrap_or(1.0);
+    let settle = scalar_argument("--settle").unwrap_or(1.0);
     let kick = scalar_argument("--kick").unwrap_or(0.3) * dx / 0.04;
     let stir = scalar_argument("--stir").unwrap_or(0.0) * dx / 0.04;
     let model = text_argument("--model").unwrap_or_else(|| "cosine".into());
@@ -800,18 +802,19 @@ pub fn oscillation(quick: bool) -> Option<f64> {
         lattice_sphere(cells * dx, jitter),
     );
     let setup = Setup {
-        viscosity: scalar_argument("--nu").unwrap_or(base.viscosity),
+        viscosity: scalar_argument("--nu").unwrap_or(3e-4),
         dt: scalar_argument("--dt").unwrap_or(base.dt),
         k: scalar_argument("--k").unwrap_or(base.k),
         model: &model,
         ..base
     };
-    let mut sim = setup.simulation();
-    let fps = sim.scene().simulation.fps as f64;
+    let first = setup.simulation();
+    let fps = first.scene().simulation.fps as f64;
     let melt_frames = (melt_time as f64 * fps).round() as u64;
     let start_frame = ((melt_time + settle) as f64 * fps).round() as u64;
-    let n = sim.fluid().len();
-    let n0 = sim.info().rest_number_density as f64;
+    let n = first.fluid().len();
+    let n0 = first.info().rest_number_density as f64;
+    drop(first);
     let radius = (3.0 * n as f64 / (4.0 * std::f64::consts::PI * n0)).cbrt();
     let omega_theory = (8.0 * gamma / (1000.0 * radius.powi(3))).sqrt();
     // The polar stretch would peak near 2a/ω: a = 0.1ω gives about 20 % (2.4Δx at R = 12Δx).
@@ -819,98 +822,132 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     // elastic lattice, not a liquid; an unmelted start also releases far more energy than the
     // kick (docs/validation.md).
     let a = (amplitude * omega_theory) as f32;
-    let seed = scalar_argument("--seed").unwrap_or(0.0) as u64;
-    let mut state = 0x5eed_u64 ^ cells.to_bits() as u64 ^ seed.wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    let (mut t, mut d, mut energy) = (Vec::new(), Vec::new(), Vec::new());
-    let mut step = |sim: &mut Simulation| {
-        let frame = sim.frame();
-        let velocities: Vec<Vec3> = sim.snapshot(false).velocity.iter().map(|v| Vec3::from(*v)).collect();
-        let size = if frame < melt_frames {
-            kick
-        } else if frame > start_frame {
-            stir
-        } else {
-            0.0
-        };
-        if size > 0.0 {
-            let p = snapshot_positions(sim);
-            let kicks = without_rigid_motion(&p, &random_kicks(&mut state, velocities.len(), size));
-            let v: Vec<Vec3> = velocities.iter().zip(&kicks).map(|(v, k)| *v + *k).collect();
-            sim.set_velocities(&v).expect("one per particle");
-        } else if frame == start_frame {
-            // The l = 2 field about the centroid, on top of what is left of the melt (less
-            // any drift or spin, which would turn the drop's axis away from z).
-            let p = snapshot_positions(sim);
-            let c = p.iter().copied().sum::<Vec3>() / p.len() as f32;
-            let rest = without_rigid_motion(&p, &velocities);
-            let v: Vec<Vec3> =
-                rest.iter().zip(&p).map(|(v, p)| *v + a * Vec3::new(c.x - p.x, c.y - p.y, 2.0 * (p.z - c.z))).collect();
-            sim.set_velocities(&v).expect("one per particle");
-        }
-        if frame >= start_frame {
-            t.push(sim.time());
-            d.push(analysis::axis_deformation(&sim.fluid().position, 2));
-            energy.push(affine_kinetic_energy(sim));
-        }
-    };
-    step(&mut sim);
-    let result = run_mut(&mut sim, &mut step, |_| {});
+    // `--seeds N`: N runs whose kicks differ (seeds `--seed` … `--seed` + N − 1); under
+    // `--stir` each run's D_z carries the stirring's noise, which the mean over runs cuts by √N
+    // while the l = 2 signal, started alike, stays.
+    let first_seed = scalar_argument("--seed").unwrap_or(0.0) as u64;
+    let seeds = (scalar_argument("--seeds").unwrap_or(1.0) as u64).max(1);
     println!(
-        "\n### Oscillating droplet ({model}, k = {}, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = {}, Δt = {}, jitter {jitter}Δx, a = {amplitude}ω, melt {melt_time} s + settle {settle} s, stir {}Δx/frame, seed {seed})\n",
+        "\n### Oscillating droplet ({model}, k = {}, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = {}, Δt = {}, jitter {jitter}Δx, a = {amplitude}ω, melt {melt_time} s + settle {settle} s, stir {}Δx/frame, seeds {first_seed}…{})\n",
         setup.k,
         radius / dx as f64,
         setup.viscosity,
         setup.dt,
-        stir * 0.04 / dx
+        stir * 0.04 / dx,
+        first_seed + seeds - 1
     );
-    if std::env::args().any(|a| a == "--trace") {
-        let samples: Vec<String> = d.iter().step_by(5).map(|v| format!("{v:.3}")).collect();
-        println!("D_z every 0.2 s: {}\n", samples.join(" "));
-        let samples: Vec<String> =
-            energy.iter().step_by(5).map(|(e, a, m, r)| format!("{e:.2e}/{a:.1e}/{m:.1e}/{r:.1e}")).collect();
-        println!("E_kin / affine / mean velocity / rigid rotation (J) every 0.2 s: {}\n", samples.join(" "));
-    }
-    if let Some(path) = text_argument("--csv") {
-        let csv: String = t
-            .iter()
-            .zip(&d)
-            .zip(&energy)
-            .map(|((t, d), (e, a, m, r))| format!("{t:.4},{d:.6},{e:.6e},{a:.6e},{m:.6e},{r:.6e}\n"))
-            .collect();
-        std::fs::write(&path, format!("t,d_z,e_kin,e_affine,e_mean,e_rotation\n{csv}"))
-            .unwrap_or_else(|e| panic!("cannot write {path}: {e}"));
-    }
+    println!(
+        "| seed | ω measured (rad/s) | ω = √(8γ/ρR³) (rad/s) | ratio | γ that ω implies ÷ γ asked | decay β (1/s) | 5ν/R² (1/s) | fit explains | peak abs(D_z) | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     // `--fit-until T`: fit only the first T seconds of the oscillation.
     let fit_until = scalar_argument("--fit-until").map_or(f64::INFINITY, |v| v as f64);
-    let window = t.iter().take_while(|&&s| s - t.first().copied().unwrap_or(0.0) <= fit_until + 1e-9).count();
-    match (result, analysis::fit_damped_oscillation(&t[..window], &d[..window])) {
-        (Err(e), _) => {
-            println!("stopped: {e}");
-            None
+    let damping = 5.0 * setup.viscosity as f64 / (radius * radius);
+    let row = |label: &str, fit: &analysis::Oscillation, peak: f64, tail: &str| {
+        println!(
+            "| {label} | {:.4} | {omega_theory:.4} | {:.3} | {:.3} | {:.3} | {damping:.3} | {:.1} % | {peak:.3} | {tail} |",
+            fit.omega,
+            fit.omega / omega_theory,
+            (fit.omega / omega_theory).powi(2),
+            fit.decay,
+            fit.explained * 100.0,
+        );
+    };
+    let (mut times, mut traces) = (Vec::new(), Vec::new());
+    let mut single = None;
+    for seed in first_seed..first_seed + seeds {
+        let mut sim = setup.simulation();
+        let mut state = 0x5eed_u64 ^ cells.to_bits() as u64 ^ seed.wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        let (mut t, mut d, mut energy) = (Vec::new(), Vec::new(), Vec::new());
+        let mut step = |sim: &mut Simulation| {
+            let frame = sim.frame();
+            let velocities: Vec<Vec3> = sim.snapshot(false).velocity.iter().map(|v| Vec3::from(*v)).collect();
+            let size = if frame < melt_frames {
+                kick
+            } else if frame > start_frame {
+                stir
+            } else {
+                0.0
+            };
+            if size > 0.0 {
+                let p = snapshot_positions(sim);
+                let kicks = without_rigid_motion(&p, &random_kicks(&mut state, velocities.len(), size));
+                let v: Vec<Vec3> = velocities.iter().zip(&kicks).map(|(v, k)| *v + *k).collect();
+                sim.set_velocities(&v).expect("one per particle");
+            } else if frame == start_frame {
+                // The l = 2 field about the centroid, on top of what is left of the melt (less
+                // any drift or spin, which would turn the drop's axis away from z).
+                let p = snapshot_positions(sim);
+                let c = p.iter().copied().sum::<Vec3>() / p.len() as f32;
+                let rest = without_rigid_motion(&p, &velocities);
+                let v: Vec<Vec3> = rest
+                    .iter()
+                    .zip(&p)
+                    .map(|(v, p)| *v + a * Vec3::new(c.x - p.x, c.y - p.y, 2.0 * (p.z - c.z)))
+                    .collect();
+                sim.set_velocities(&v).expect("one per particle");
+            }
+            if frame >= start_frame {
+                t.push(sim.time());
+                d.push(analysis::axis_deformation(&sim.fluid().position, 2));
+                energy.push(affine_kinetic_energy(sim));
+            }
+        };
+        step(&mut sim);
+        let result = run_mut(&mut sim, &mut step, |_| {});
+        if std::env::args().any(|a| a == "--trace") {
+            let samples: Vec<String> = d.iter().step_by(5).map(|v| format!("{v:.3}")).collect();
+            println!("seed {seed}, D_z every 0.2 s: {}\n", samples.join(" "));
+            let samples: Vec<String> =
+                energy.iter().step_by(5).map(|(e, a, m, r)| format!("{e:.2e}/{a:.1e}/{m:.1e}/{r:.1e}")).collect();
+            println!("E_kin / affine / mean velocity / rigid rotation (J) every 0.2 s: {}\n", samples.join(" "));
         }
-        (Ok(_), None) => {
-            let samples: Vec<String> = d.iter().step_by(10).map(|v| format!("{v:.3}")).collect();
-            println!("no oscillation could be fitted; D_z every 0.4 s: {}", samples.join(" "));
-            None
+        if let Some(path) = text_argument("--csv") {
+            // One file per seed when there are several: FILE.SEED.
+            let path = if seeds > 1 { format!("{path}.{seed}") } else { path };
+            let csv: String = t
+                .iter()
+                .zip(&d)
+                .zip(&energy)
+                .map(|((t, d), (e, a, m, r))| format!("{t:.4},{d:.6},{e:.6e},{a:.6e},{m:.6e},{r:.6e}\n"))
+                .collect();
+            std::fs::write(&path, format!("t,d_z,e_kin,e_affine,e_mean,e_rotation\n{csv}"))
+                .unwrap_or_else(|e| panic!("cannot write {path}: {e}"));
         }
-        (Ok(history), Some(fit)) => {
-            let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
-            let peak = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            println!(
-                "| ω measured (rad/s) | ω = √(8γ/ρR³) (rad/s) | ratio | γ that ω implies ÷ γ asked | decay β (1/s) | 5ν/R² (1/s) | fit explains | peak abs(D_z) | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
-            );
-            println!("|---|---|---|---|---|---|---|---|---|---|");
-            println!(
-                "| {:.4} | {omega_theory:.4} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} % | {peak:.3} | {outside} | {} |",
-                fit.omega,
-                fit.omega / omega_theory,
-                (fit.omega / omega_theory).powi(2),
-                fit.decay,
-                5.0 * setup.viscosity as f64 / (radius * radius),
-                fit.explained * 100.0,
-                history.summary()
-            );
+        let window = t.iter().take_while(|&&s| s - t.first().copied().unwrap_or(0.0) <= fit_until + 1e-9).count();
+        let peak = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        match (result, analysis::fit_damped_oscillation(&t[..window], &d[..window])) {
+            (Err(e), _) => {
+                println!("| {seed} | stopped: {e} |");
+                return None;
+            }
+            (Ok(_), None) => {
+                let samples: Vec<String> = d.iter().step_by(10).map(|v| format!("{v:.3}")).collect();
+                println!("| {seed} | no oscillation could be fitted; D_z every 0.4 s: {} |", samples.join(" "));
+            }
+            (Ok(history), Some(fit)) => {
+                let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
+                row(&seed.to_string(), &fit, peak, &format!("{outside} | {}", history.summary()));
+                single = Some(fit.omega / omega_theory);
+            }
+        }
+        times = t[..window].to_vec();
+        traces.push(d[..window].to_vec());
+    }
+    if seeds == 1 {
+        return single;
+    }
+    let len = traces.iter().map(Vec::len).min().unwrap_or(0);
+    let mean: Vec<f64> = (0..len).map(|k| traces.iter().map(|d| d[k]).sum::<f64>() / seeds as f64).collect();
+    let peak = mean.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    match analysis::fit_damped_oscillation(&times[..len], &mean) {
+        Some(fit) => {
+            row(&format!("mean of {seeds}"), &fit, peak, "– | –");
             Some(fit.omega / omega_theory)
+        }
+        None => {
+            println!("| mean of {seeds} | no oscillation could be fitted |");
+            None
         }
     }
 }

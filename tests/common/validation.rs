@@ -785,9 +785,10 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     let cells = scalar_argument("--cells").unwrap_or(if quick { 6.0 } else { 10.0 });
     let duration = scalar_argument("--duration").unwrap_or(if quick { 4.0 } else { 5.0 });
     let amplitude = scalar_argument("--amplitude").unwrap_or(0.03) as f64;
-    // A jittered lattice releases energy ∝ 1/Δt² in its first step (94 mJ at 2 ms, 4 J at
-    // 0.5 ms, against a surface energy of 0.125 J at 10Δx) and at low ν leaves a steady flow
-    // that stretches the drop (docs/validation.md); the melt kicks disorder a plain lattice.
+    // A jittered lattice releases energy ∝ 1/Δt² in its first step (about 0.1 J at 2 ms and
+    // 7.6 J at 0.5 ms for 0.2Δx, against a surface energy of 0.125 J at 10Δx) and at low ν
+    // leaves a steady flow that stretches the drop (docs/validation.md); the melt kicks
+    // disorder a plain lattice instead.
     let jitter = jitter_argument().unwrap_or(0.0);
     // An unmelted lattice answers a small kick like an elastic solid (docs/validation.md).
     let melt_time = scalar_argument("--melt-time").unwrap_or(1.0);

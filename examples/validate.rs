@@ -16,7 +16,7 @@
 //! `--radii 8,12`, `--spacings 0.01`, `--jitter 0.2`, `--nu 1e-3` and `--model akinci2013` pick the
 //! Young–Laplace drops (default
 //! 8, 10, 12, 14, 16Δx at 0.01 and 0.005 m); `--seeds 4,3,3,2,2` how many starts per radius
-//! (one count, or one per radius; default 2); `--melt 0.25 --kick 0.3` (the defaults) melt
+//! (one count, or one per radius; default 2); `--k 1.4` the interaction ratio; `--melt 0.25 --kick 0.3` (the defaults) melt
 //! them first with random kicks of 0.3Δx per frame over the first quarter of the run, a frame
 //! being 1.26 capillary times √(ρΔx³/γ) at every Δx (`--melt 0` for unmelted drops);
 //! `--ratios 0.25,0.5` the contact sweep's coefficients; `--models akinci2013` the cube's

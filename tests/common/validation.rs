@@ -637,7 +637,8 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
     let kick = scalar_argument("--kick").unwrap_or(0.3);
     let model = text_argument("--model").unwrap_or_else(|| "cosine".into());
     println!(
-        "\n### Young–Laplace ({model}, k = 1.4, `surface_tension = {gamma}` N/m, cosine ratio {})\n",
+        "\n### Young–Laplace ({model}, k = {}, `surface_tension = {gamma}` N/m, cosine ratio {})\n",
+        scalar_argument("--k").unwrap_or(1.4),
         sph_core::forces::interaction::calibration::COSINE_DISCRETE_RATIO
     );
     println!(
@@ -652,6 +653,7 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
             dt: 0.002 * scale,
             fps: 25.0 / scale,
             viscosity: scalar_argument("--nu").unwrap_or(4e-3 * (dx / 0.01).sqrt()),
+            k: scalar_argument("--k").unwrap_or(1.4),
             model: &model,
             ..Setup::zero_gravity(dx, duration, format!("surface_tension = {gamma}"), String::new())
         };
@@ -706,7 +708,7 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
             }
         }
         let inv_r: Vec<f64> = per_radius.iter().map(|r| r.1).collect();
-        let kh = 1.4 * 2.0 * dx as f64;
+        let kh = setup.k as f64 * 2.0 * dx as f64;
         println!(
             "\n| interior | p_in per R/Δx, mean ± s.e. over seeds (Pa) | slope (Pa·m) | γ ÷ γ asked | R² | intercept | weighted by 1/s.e.²: γ ÷ γ asked, R² |"
         );

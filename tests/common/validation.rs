@@ -197,6 +197,15 @@ fn random_kicks(state: &mut u64, n: usize, size: f32) -> Vec<Vec3> {
     (0..n).map(|_| size * Vec3::new(u(), u(), u())).collect()
 }
 
+/// Adds to every fluid particle a random kick of up to `size` m/s per component, made free of
+/// momentum and of angular momentum about the centroid ([`without_rigid_motion`]).
+fn kick_randomly(sim: &mut Simulation, state: &mut u64, size: f32) {
+    let velocities: Vec<Vec3> = sim.snapshot(false).velocity.iter().map(|v| Vec3::from(*v)).collect();
+    let kicks = without_rigid_motion(&snapshot_positions(sim), &random_kicks(state, velocities.len(), size));
+    let v: Vec<Vec3> = velocities.iter().zip(&kicks).map(|(v, k)| *v + *k).collect();
+    sim.set_velocities(&v).expect("one per particle");
+}
+
 /// Velocities less their mean and the rigid rotation Ω × (x − x̄), Ω = I⁻¹L, of equal-mass
 /// particles: a random kick is then free of momentum and of angular momentum.
 fn without_rigid_motion(positions: &[Vec3], velocities: &[Vec3]) -> Vec<Vec3> {
@@ -864,7 +873,6 @@ pub fn oscillation(quick: bool) -> Option<f64> {
         let (mut t, mut d, mut energy) = (Vec::new(), Vec::new(), Vec::new());
         let mut step = |sim: &mut Simulation| {
             let frame = sim.frame();
-            let velocities: Vec<Vec3> = sim.snapshot(false).velocity.iter().map(|v| Vec3::from(*v)).collect();
             let size = if frame < melt_frames {
                 kick
             } else if frame > start_frame {
@@ -873,15 +881,13 @@ pub fn oscillation(quick: bool) -> Option<f64> {
                 0.0
             };
             if size > 0.0 {
-                let p = snapshot_positions(sim);
-                let kicks = without_rigid_motion(&p, &random_kicks(&mut state, velocities.len(), size));
-                let v: Vec<Vec3> = velocities.iter().zip(&kicks).map(|(v, k)| *v + *k).collect();
-                sim.set_velocities(&v).expect("one per particle");
+                kick_randomly(sim, &mut state, size);
             } else if frame == start_frame {
                 // The l = 2 field about the centroid, on top of what is left of the melt (less
                 // any drift or spin, which would turn the drop's axis away from z).
                 let p = snapshot_positions(sim);
                 let c = p.iter().copied().sum::<Vec3>() / p.len() as f32;
+                let velocities: Vec<Vec3> = sim.snapshot(false).velocity.iter().map(|v| Vec3::from(*v)).collect();
                 let rest = without_rigid_motion(&p, &velocities);
                 let v: Vec<Vec3> = rest
                     .iter()
@@ -1049,11 +1055,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             let mut agitated = |sim: &mut Simulation| {
                 let size = kick * (1.0 - sim.time() as f32 / agitate_time).max(0.0);
                 if size > 0.0 {
-                    let velocities: Vec<Vec3> = sim.snapshot(false).velocity.iter().map(|v| Vec3::from(*v)).collect();
-                    let p = snapshot_positions(sim);
-                    let kicks = without_rigid_motion(&p, &random_kicks(&mut state, velocities.len(), size));
-                    let v: Vec<Vec3> = velocities.iter().zip(&kicks).map(|(v, k)| *v + *k).collect();
-                    sim.set_velocities(&v).expect("one per particle");
+                    kick_randomly(sim, &mut state, size);
                 }
             };
             agitated(&mut sim);

@@ -76,8 +76,7 @@ fn main() {
         let (_, runs) = validation::contact_angles(quick);
         // `--csv FILE`: the runs go to FILE instead, and the PNG is not redrawn (a partial
         // sweep must not replace the documented one).
-        let csv_to = args.windows(2).find(|w| w[0] == "--csv").map(|w| w[1].clone());
-        if let Some(path) = &csv_to {
+        if let Some(path) = &validation::text_argument("--csv") {
             std::fs::write(path, sweep_csv(&runs)).unwrap_or_else(|e| panic!("cannot write {path}: {e}"));
         } else if !quick {
             std::fs::write(SWEEP_CSV, sweep_csv(&runs)).unwrap_or_else(|e| panic!("cannot write {SWEEP_CSV}: {e}"));

@@ -126,7 +126,7 @@ fn list_argument(flag: &str) -> Option<Vec<f32>> {
 }
 
 /// The text after `flag` on the example's command line (`--models cosine,dpd`).
-fn text_argument(flag: &str) -> Option<String> {
+pub fn text_argument(flag: &str) -> Option<String> {
     let args: Vec<String> = std::env::args().collect();
     let at = args.iter().position(|a| a == flag)?;
     args.get(at + 1).cloned()
@@ -804,8 +804,9 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     // An unmelted lattice answers a small kick like an elastic solid (docs/validation.md).
     let melt_time = scalar_argument("--melt-time").unwrap_or(1.0);
     let settle = scalar_argument("--settle").unwrap_or(1.0);
-    let kick = scalar_argument("--kick").unwrap_or(0.3) * dx / 0.04;
-    let stir = scalar_argument("--stir").unwrap_or(0.0) * dx / 0.04;
+    // Kick sizes in Δx per frame.
+    let kick_per_frame = scalar_argument("--kick").unwrap_or(0.3);
+    let stir_per_frame = scalar_argument("--stir").unwrap_or(0.0);
     let model = text_argument("--model").unwrap_or_else(|| "cosine".into());
     let base = Setup::zero_gravity(
         dx,
@@ -824,6 +825,8 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     let fps = first.scene().simulation.fps as f64;
     let melt_frames = (melt_time as f64 * fps).round() as u64;
     let start_frame = ((melt_time + settle) as f64 * fps).round() as u64;
+    let frame_time = 1.0 / fps as f32;
+    let (kick, stir) = (kick_per_frame * dx / frame_time, stir_per_frame * dx / frame_time);
     let n = first.fluid().len();
     let n0 = first.info().rest_number_density as f64;
     drop(first);
@@ -840,12 +843,11 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     let first_seed = scalar_argument("--seed").unwrap_or(0.0) as u64;
     let seeds = (scalar_argument("--seeds").unwrap_or(1.0) as u64).max(1);
     println!(
-        "\n### Oscillating droplet ({model}, k = {}, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = {}, Δt = {}, jitter {jitter}Δx, a = {amplitude}ω, melt {melt_time} s + settle {settle} s, stir {}Δx/frame, seeds {first_seed}…{})\n",
+        "\n### Oscillating droplet ({model}, k = {}, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = {}, Δt = {}, jitter {jitter}Δx, a = {amplitude}ω, melt {melt_time} s + settle {settle} s, stir {stir_per_frame}Δx/frame, seeds {first_seed}…{})\n",
         setup.k,
         radius / dx as f64,
         setup.viscosity,
         setup.dt,
-        stir * 0.04 / dx,
         first_seed + seeds - 1
     );
     println!(
@@ -924,7 +926,7 @@ pub fn oscillation(quick: bool) -> Option<f64> {
                 .unwrap_or_else(|e| panic!("cannot write {path}: {e}"));
         }
         let window = t.iter().take_while(|&&s| s - t.first().copied().unwrap_or(0.0) <= fit_until + 1e-9).count();
-        let peak = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let peak = peak_abs(&d);
         match (result, analysis::fit_damped_oscillation(&t[..window], &d[..window])) {
             (Err(e), _) => {
                 println!("| {seed} | stopped: {e} |");
@@ -940,7 +942,9 @@ pub fn oscillation(quick: bool) -> Option<f64> {
                 single = Some(fit.omega / omega_theory);
             }
         }
-        times = t[..window].to_vec();
+        if times.is_empty() {
+            times = t[..window].to_vec();
+        }
         traces.push(d[..window].to_vec());
     }
     if seeds == 1 {
@@ -948,10 +952,9 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     }
     let len = traces.iter().map(Vec::len).min().unwrap_or(0);
     let mean: Vec<f64> = (0..len).map(|k| traces.iter().map(|d| d[k]).sum::<f64>() / seeds as f64).collect();
-    let peak = mean.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     match analysis::fit_damped_oscillation(&times[..len], &mean) {
         Some(fit) => {
-            row(&format!("mean of {seeds}"), &fit, peak, "– | –");
+            row(&format!("mean of {seeds}"), &fit, peak_abs(&mean), "– | –");
             Some(fit.omega / omega_theory)
         }
         None => {
@@ -959,6 +962,11 @@ pub fn oscillation(quick: bool) -> Option<f64> {
             None
         }
     }
+}
+
+/// The largest |y|.
+fn peak_abs(y: &[f64]) -> f64 {
+    y.iter().fold(0.0, |m, v| m.max(v.abs()))
 }
 
 /// One ratio of the contact-angle sweep: (c_σβ/c_ββ, vacuum θ, paper θ, measured θ,

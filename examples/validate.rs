@@ -5,11 +5,12 @@
 //!   cargo run --release --example validate -- cube          # cube → sphere, k × model
 //!   cargo run --release --example validate -- laplace       # Young–Laplace, two resolutions
 //!   cargo run --release --example validate -- oscillation   # l = 2 frequency
-//!   cargo run --release --example validate -- contact       # contact-angle sweep
+//!   cargo run --release --example validate -- contact       # contact-angle sweep = the calibration
+//!   cargo run --release --example validate -- contact --angles 40,60,80,100,120,140  # ask θ, get θ?
 //!   cargo run --release --example validate -- surface       # surface detectors compared
 //!   cargo run --release --example validate -- all
 //!
-//!   cargo run --release --example validate -- plot docs/bench/contact_sweep.csv
+//!   cargo run --release --example validate -- plot crates/sph-core/src/phase/contact_calibration.csv
 //!
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
 //! `--kernel poly6_spiky` and `--xsph 0.2` change every run's kernel pair and XSPH;
@@ -19,13 +20,15 @@
 //! (one count, or one per radius; default 2); `--k 1.4` the interaction ratio; `--melt 0.25 --kick 0.3` (the defaults) melt
 //! them first with random kicks of 0.3Δx per frame over the first quarter of the run, a frame
 //! being 1.26 capillary times √(ρΔx³/γ) at every Δx (`--melt 0` for unmelted drops);
-//! `--ratios 0.25,0.5` the contact sweep's coefficients; `--models akinci2013` the cube's
+//! `--ratios 0.25,0.5` the contact sweep's coefficients, `--angles 60,90` angles to ask for
+//! instead; `--models akinci2013` the cube's
 //! models; the oscillation takes `--cells 10 --amplitude 0.03 --nu 3e-4 --dt 0.002 --k 1.4
 //! --model cosine --jitter 0 --melt-time 1 --kick 0.3 --settle 1 --stir 0 --duration 5
 //! --seed 0 --seeds 1 --fit-until 3 --trace --csv FILE` (these are its defaults but for
 //! `--fit-until` and `--trace`; `--quick`: 6Δx for 4 s; see `validation::oscillation`). The full
-//! contact sweep writes docs/bench/contact_sweep.csv and docs/contact_angle.png; `plot` redraws
-//! the PNG from such a CSV.
+//! contact sweep (no `--angles`, `--csv` or `--quick`) rewrites the measured wetting calibration,
+//! crates/sph-core/src/phase/contact_calibration.csv, and docs/contact_angle.png; `plot`
+//! redraws the PNG from such a CSV.
 
 #[path = "../tests/common/plot.rs"]
 mod plot;
@@ -38,7 +41,8 @@ mod validation;
 
 use std::path::Path;
 
-const SWEEP_CSV: &str = "docs/bench/contact_sweep.csv";
+/// The full ratio sweep is the measured wetting calibration that sph-core ships.
+const SWEEP_CSV: &str = "crates/sph-core/src/phase/contact_calibration.csv";
 const SWEEP_PNG: &str = "docs/contact_angle.png";
 
 fn main() {
@@ -78,8 +82,15 @@ fn main() {
         // sweep must not replace the documented one).
         if let Some(path) = &validation::text_argument("--csv") {
             std::fs::write(path, sweep_csv(&runs)).unwrap_or_else(|e| panic!("cannot write {path}: {e}"));
-        } else if !quick {
-            std::fs::write(SWEEP_CSV, sweep_csv(&runs)).unwrap_or_else(|e| panic!("cannot write {SWEEP_CSV}: {e}"));
+        } else if !quick && validation::text_argument("--angles").is_none() {
+            let header = format!(
+                "# The measured wetting calibration (sph_core::phase::contact_calibration): every run of\n\
+                 #   cargo run --release --example validate -- {}\n\
+                 # conditions: kernel = cubic, interaction_model = cosine, interaction_ratio = 1.4, support_ratio = 2\n",
+                std::env::args().skip(1).collect::<Vec<_>>().join(" ")
+            );
+            std::fs::write(SWEEP_CSV, header + &sweep_csv(&runs))
+                .unwrap_or_else(|e| panic!("cannot write {SWEEP_CSV}: {e}"));
             plot_sweep(Path::new(SWEEP_CSV)).unwrap_or_else(|e| panic!("{e}"));
         }
     }
@@ -99,7 +110,10 @@ fn sweep_csv(runs: &[validation::ContactRun]) -> String {
 fn plot_sweep(csv: &Path) -> Result<(), String> {
     let text = std::fs::read_to_string(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
     let mut points = Vec::new();
-    for (n, line) in text.lines().enumerate().skip(1) {
+    for (n, line) in text.lines().enumerate() {
+        if line.starts_with('#') || line.starts_with("ratio,") {
+            continue;
+        }
         let f: Vec<&str> = line.split(',').collect();
         let number = |k: usize| -> Result<f64, String> {
             f.get(k).and_then(|v| v.trim().parse().ok()).ok_or(format!(

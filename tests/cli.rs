@@ -122,17 +122,22 @@ fn wetting_and_info_print_the_interaction_table() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
     println!("{text}");
-    // Alone on the plate, each fluid's angle is the one its contact_angle_deg asked for (vacuum
-    // relation, marked *); inside the other fluid both relations are printed.
+    // Alone on the plate, each fluid's angle is the one its contact_angle_deg asked for (the
+    // measured relation, marked *); inside the other fluid only the analytic ones are defined.
     assert!(text.contains("water on plate (nothing)") && text.contains("70.0° *"), "{text}");
-    assert!(text.contains("oil on plate (water)"), "{text}");
+    assert!(text.contains("oil on plate (water)") && text.contains("not measured (1)"), "{text}");
     let o = sphrs(&["info", scene]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("cosine model, k = 1.4") && text.contains("80 prototype neighbours within R"), "{text}");
     assert!(text.contains("γ of water") && text.contains("0.07280 N/m"), "{text}");
     let o = sphrs(&["wetting", scene, "--set", "simulation.wetting_relation=paper"]);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("`paper` is the relation"), "{text}");
+    assert!(text.contains("`paper` (*) is the relation"), "{text}");
+    // Outside the calibration's set-up the measured relation gives way to the vacuum one.
+    let o = sphrs(&["wetting", scene, "--set", "simulation.kernel=poly6_spiky"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("`vacuum` (*) is the relation") && text.contains("70.0° *"), "{text}");
+    assert!(text.contains("(2) the measured wetting calibration was made with kernel = \"cubic\""), "{text}");
 }
 
 #[test]

@@ -202,7 +202,20 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
     println!("c_water,water = {water:.3} (γ = 0.0728 N/m), c_water,plate = {plate:.3} (θ = 90°, vacuum relation)");
     let expected = -99.865 / sph_core::forces::interaction::calibration::COSINE_DISCRETE_RATIO;
     assert!((water / expected - 1.0).abs() < 1e-3, "{water} against {expected}");
-    // Vacuum relation: cos 90° = 0 = 2c̄_σβ/c̄_ββ − 1.
+    // The scene keeps the default Poly6/Spiky kernel, not the measured calibration's cubic
+    // spline, so its contact angle falls back to the vacuum relation, with a warning:
+    // cos 90° = 0 = 2c̄_σβ/c̄_ββ − 1.
+    assert!(
+        warning.contains("converted with the vacuum relation instead") && warning.contains("kernel = \"poly6_spiky\"")
+    );
     assert!((plate / water - 0.5).abs() < 1e-6);
     assert_eq!(table.get(1, 1), 0.0);
+    // With the calibration's kernel the measured curve converts it.
+    let cubic = text.replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, 0.0]\nkernel = \"cubic\"");
+    let (scene, warnings) = SceneSource::from_text("t.toml", SourceFormat::Toml, &cubic).load(&[]).unwrap();
+    assert!(warnings.iter().all(|w| !w.to_string().contains("vacuum relation instead")));
+    let table = Simulation::new(scene).unwrap().coefficients().clone();
+    let ratio = sph_core::phase::contact_calibration::shipped().ratio(0.0);
+    println!("measured relation: θ = 90° at c_σβ/c_ββ = {ratio:.4} (vacuum 0.5)");
+    assert!((table.get(0, 2) / table.get(0, 0) - ratio as f32).abs() < 1e-6 && ratio > 0.55);
 }

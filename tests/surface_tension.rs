@@ -18,31 +18,33 @@ fn the_enlarged_radius_pulls_a_cube_into_a_sphere() {
     assert!(original.ratio > refined.ratio, "k = 1.0 should stay less round than k = 1.4");
 }
 
-/// Contact angle at c_σβ/c_ββ = 0.5, started flatter (65°) and taller (115°) than the vacuum
-/// relation's 90°, 3 s each under random momentum-free kicks of 1Δx per frame falling to 0
-/// over 1.5 s: both runs end nearer the vacuum relation than the paper's 60°, the measurement
-/// that makes `vacuum` the default relation, and the agitated lines move (without kicks they
-/// pin 30° apart; the full sweep's hysteresis under kicks is 2–15°). The ±5° promise is not
-/// met: the agitated drop settles about 17° above the vacuum relation (docs/validation.md).
+/// Ask for a contact angle, get it: a drop whose scene asks `contact_angle_deg = 90`
+/// (converted by the default, measured relation) is started flatter (65°) and taller (115°),
+/// 3 s each under random momentum-free kicks of 1Δx per frame falling to 0 over 1.5 s; the mean
+/// of the two ends within ±5° of 90° and they end less than 10° apart (without kicks the lines
+/// pin 30° apart). Both runs also end nearer the vacuum relation than the paper's at the ratio
+/// the scene resolved: the measurement that makes `vacuum` the analytic relation of choice
+/// (the full sweep and the asked-angle table: `cargo run --release --example validate --
+/// contact`, docs/validation.md).
 #[test]
-fn the_simulator_obeys_the_vacuum_relation_not_the_papers() {
+fn a_drop_asked_for_90_degrees_settles_at_90_degrees() {
     let (rows, runs) = validation::contact_angles(true);
-    let &(ratio, vacuum, paper, measured, hysteresis) = rows.first().expect("one ratio");
+    let row = rows.first().expect("one angle");
+    let [asked, vacuum, paper] = row.predicted;
     println!(
-        "c_σβ/c_ββ = {ratio}: measured {measured:.1}° (hysteresis {hysteresis:.1}°), vacuum {vacuum:.1}°, paper {paper:.1}°"
+        "asked {asked:.1}°: measured {:.1}° (hysteresis {:.1}°) at c_σβ/c_ββ = {:.4}, where vacuum predicts {vacuum:.1}°, paper {paper:.1}°",
+        row.measured, row.hysteresis, row.ratio
     );
+    assert_eq!(runs.len(), 2);
     for run in &runs {
         let angle = 0.5 * (run.cap_deg + run.sphere_deg);
-        println!(
-            "  {}: cap {:.1}°, sphere {:.1}°",
-            if run.receding { "receding" } else { "advancing" },
-            run.cap_deg,
-            run.sphere_deg
-        );
+        let start = if run.receding { "receding" } else { "advancing" };
+        println!("  {start}: cap {:.1}°, sphere {:.1}°", run.cap_deg, run.sphere_deg);
         assert!((angle - vacuum).abs() < (angle - paper).abs(), "{angle:.1}° is nearer the paper relation");
     }
-    assert_eq!(runs.len(), 2);
-    assert!(hysteresis < 10.0, "the agitated starts end {hysteresis:.1}° apart: the contact line pinned");
+    assert!((asked - 90.0).abs() < 1e-3, "the measured relation does not round-trip: {asked}");
+    assert!((row.measured - 90.0).abs() < 5.0, "asked for 90°, got {:.1}°", row.measured);
+    assert!(row.hysteresis < 10.0, "the agitated starts end {:.1}° apart: the contact line pinned", row.hysteresis);
 }
 
 /// Young–Laplace, reduced: melted 8 and 10Δx drops at Δx = 0.01 m, two seeds each, the same

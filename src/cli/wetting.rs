@@ -3,7 +3,8 @@
 
 use super::SceneArgs;
 use sph_core::Simulation;
-use sph_core::phase::wetting::WettingRelation;
+use sph_core::phase::coefficients::effective_relation;
+use sph_core::phase::wetting::{WettingError, WettingRelation};
 
 #[derive(clap::Args, Debug)]
 pub struct WettingArgs {
@@ -19,12 +20,14 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
         println!("the scene has no fluid–solid pair: no contact angle to predict");
         return Ok(());
     }
-    let in_use = sim.scene().simulation.wetting_relation;
+    let in_use = effective_relation(sim.scene());
     println!(
-        "contact angle through the fluid; `{}` is the relation contact_angle_deg entries use (simulation.wetting_relation)",
+        "contact angle through the fluid; `{}` (*) is the relation contact_angle_deg entries use (simulation.wetting_relation)",
         in_use.name()
     );
-    println!("{:<36} {:>34} {:>34}", "fluid on solid (surrounded by)", "vacuum", "paper");
+    let names = WettingRelation::ALL.map(WettingRelation::name);
+    println!("{:<36} {:>34} {:>34} {:>34}", "fluid on solid (surrounded by)", names[0], names[1], names[2]);
+    let any_three_phase = predictions.iter().any(|p| p.surrounding.is_some());
     for p in predictions {
         let around = p.surrounding.map_or("nothing".to_owned(), |a| phases.get(a).name.clone());
         let case = format!("{} on {} ({around})", phases.get(p.fluid).name, phases.get(p.solid).name);
@@ -32,14 +35,23 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
             .iter()
             .zip(&p.angles)
             .map(|(r, a)| {
-                let text = match a {
+                match a {
+                    Ok(angle) if *r == in_use => format!("{angle:.1} *"),
                     Ok(angle) => format!("{angle:.1}"),
+                    // Explained once below the table: they would not fit a column.
+                    Err(WettingError::NotCalibrated) => "not measured (1)".into(),
+                    Err(WettingError::OtherConditions(_)) => "not measured (2)".into(),
                     Err(e) => format!("undefined: {e}"),
-                };
-                if *r == in_use { format!("{text} *") } else { text }
+                }
             })
             .collect();
-        println!("{case:<36} {:>34} {:>34}", cells[0], cells[1]);
+        println!("{case:<36} {:>34} {:>34} {:>34}", cells[0], cells[1], cells[2]);
+    }
+    if any_three_phase {
+        println!("(1) {}", WettingError::NotCalibrated);
+    }
+    if let Err(why) = sph_core::phase::contact_calibration::CONDITIONS.check(sim.scene()) {
+        println!("(2) {why}");
     }
     Ok(())
 }

@@ -1,5 +1,5 @@
 //! A dependency-light PNG plot of measured contact angles against the coefficient ratio
-//! c̄_σβ/c̄_ββ, with the two predicted relations (vacuum, paper) as curves. Everything is drawn by
+//! c̄_σβ/c̄_ββ, with the three relations (the measured calibration, vacuum, paper) as curves. Everything is drawn by
 //! hand (Bresenham lines, discs, a 5×7 bitmap font scaled 2×) so the output is byte-for-byte
 //! deterministic and needs no system fonts; only `image` is used, to encode the PNG.
 #![allow(dead_code)]
@@ -30,6 +30,7 @@ const BLACK: Rgb<u8> = Rgb([0, 0, 0]);
 const GRID: Rgb<u8> = Rgb([225, 225, 225]);
 const BLUE: Rgb<u8> = Rgb([31, 119, 180]);
 const ORANGE: Rgb<u8> = Rgb([255, 127, 14]);
+const GREEN: Rgb<u8> = Rgb([44, 160, 44]);
 
 /// Font scale: each 5×7 glyph pixel becomes a SCALE×SCALE block.
 const SCALE: i64 = 2;
@@ -38,7 +39,7 @@ const ADVANCE: i64 = 6 * SCALE;
 /// Glyph height in pixels.
 const GLYPH_H: i64 = 7 * SCALE;
 
-/// Draws `points` over the vacuum and paper predictions and saves the PNG to `path`.
+/// Draws `points` over the three relations' predictions and saves the PNG to `path`.
 pub fn contact_angle_plot(points: &[ContactRun], path: &Path) -> Result<(), String> {
     render(points).save(path).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
@@ -73,7 +74,9 @@ pub fn render(points: &[ContactRun]) -> RgbImage {
     c.text_up(22, (TOP + BOTTOM) / 2 + text_width(y_title) / 2, y_title, BLACK);
 
     // Predicted relations, sampled finely; clamped values sit on 0° / 180°.
-    for (relation, colour) in [(WettingRelation::Paper, ORANGE), (WettingRelation::Vacuum, BLUE)] {
+    for (relation, colour) in
+        [(WettingRelation::Paper, ORANGE), (WettingRelation::Vacuum, BLUE), (WettingRelation::Measured, GREEN)]
+    {
         let samples = 1000;
         let mut prev: Option<(i64, i64)> = None;
         for i in 0..=samples {
@@ -114,7 +117,8 @@ pub fn render(points: &[ContactRun]) -> RgbImage {
 
 /// The legend box in the top-right corner of the plot area.
 fn legend(c: &mut Canvas) {
-    let entries: [(&str, Key); 6] = [
+    let entries: [(&str, Key); 7] = [
+        ("MEASURED (CURVE)", Key::Line(GREEN)),
         ("VACUUM", Key::Line(BLUE)),
         ("PAPER", Key::Line(ORANGE)),
         ("ADVANCING CAP", Key::Mark(Marker::Circle, true)),

@@ -969,9 +969,18 @@ fn peak_abs(y: &[f64]) -> f64 {
     y.iter().fold(0.0, |m, v| m.max(v.abs()))
 }
 
-/// One ratio of the contact-angle sweep: (c_σβ/c_ββ, vacuum θ, paper θ, measured θ,
-/// hysteresis), degrees.
-pub type ContactRow = (f32, f64, f64, f64, f64);
+/// One ratio of the contact-angle sweep or one asked angle, degrees.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactRow {
+    /// c_σβ/c_ββ as the scene resolved it.
+    pub ratio: f32,
+    /// What the measured (default), vacuum and paper relations predict at that ratio.
+    pub predicted: [f64; 3],
+    /// Mean of the advancing and receding runs, each the mean of cap and sphere fit.
+    pub measured: f64,
+    /// |receding − advancing|.
+    pub hysteresis: f64,
+}
 
 /// One run of the sweep: ratio, receding (else advancing), cap and sphere-fit angles.
 #[derive(Clone, Copy, Debug)]
@@ -982,16 +991,19 @@ pub struct ContactRun {
     pub sphere_deg: f64,
 }
 
-/// Contact angle of a drop on a plate against c_σβ/c_ββ, started flatter (advancing) and
-/// taller (receding) than the vacuum prediction, as spherical caps of one volume (a
-/// hemisphere of radius 15Δx) on a 3-layer plate (3Δx ≥ kh).
+/// Contact angle of a drop on a plate, started flatter (advancing) and taller (receding) than
+/// expected, as spherical caps of one volume (a hemisphere of radius 15Δx) on a 3-layer plate
+/// (3Δx ≥ kh), for given c_σβ/c_ββ (the sweep behind the measured calibration) or for asked
+/// angles (`contact_angle_deg`, converted by the scene's default relation: ask θ, get θ?).
 ///
-/// Command-line options of the example: `--ratios 0.25,0.5` the coefficients; `--duration S`
-/// (4 s, 2 with `quick`); `--offset D` the starts' distance from the vacuum prediction [25°];
-/// `--cells R` the hemisphere's radius in Δx [15]; `--agitate K` random, momentum-free velocity
-/// kicks of K·Δx per frame [1.0] (each component uniform in ±K·Δx·fps m/s) from the start,
-/// falling linearly to 0 over `--agitate-time` s [half the run] (`--agitate 0`: none, and the
-/// lines pin); `--seed N` the kicks' generator [1]. `quick`: 0.5 only, 3 s (kicks over 1.5 s).
+/// Command-line options of the example: `--ratios 0.25,0.5` the coefficients, or `--angles
+/// 60,90` the angles to ask for; `--duration S` (4 s, 3 with `quick`); `--offset D` the starts'
+/// distance from their middle [25°], which is the asked angle, or for a ratio `--centre C`
+/// above the vacuum prediction [15°]; `--cells R` the hemisphere's radius in Δx [15];
+/// `--agitate K` random, momentum-free velocity kicks of K·Δx per frame [1.0] (each component
+/// uniform in ±K·Δx·fps m/s) from the start, falling linearly to 0 over `--agitate-time` s
+/// [half the run] (`--agitate 0`: none, and the lines pin); `--seed N` the kicks' generator
+/// [1]. `quick`: the angle 90° only, 3 s (kicks over 1.5 s).
 pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let mut runs = Vec::new();
     use sph_core::phase::wetting::{WettingRelation, contact_angle};
@@ -1000,19 +1012,29 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let cells = scalar_argument("--cells").unwrap_or(15.0);
     let radius = cells * dx;
     let volume = 2.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
-    let ratios: Vec<f32> = list_argument("--ratios").unwrap_or(if quick {
-        vec![0.5]
-    } else {
-        vec![0.0, 0.15, 0.25, 0.35, 0.5, 0.617, 0.75, 0.85, 1.0, 1.2]
-    });
+    // (c_σβ/c_ββ, None) or (0, Some(asked θ)): the scene resolves the ratio of an asked angle.
+    let cases: Vec<(f32, Option<f64>)> = match (list_argument("--angles"), list_argument("--ratios")) {
+        (Some(angles), _) => angles.into_iter().map(|t| (0.0, Some(t as f64))).collect(),
+        (None, Some(ratios)) => ratios.into_iter().map(|r| (r, None)).collect(),
+        (None, None) if quick => vec![(0.0, Some(90.0))],
+        (None, None) => {
+            [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
+                .map(|r| (r, None))
+                .to_vec()
+        }
+    };
     let duration = scalar_argument("--duration").unwrap_or(if quick { 3.0 } else { 4.0 });
     let offset = scalar_argument("--offset").unwrap_or(25.0) as f64;
+    // The starts straddle the vacuum prediction plus this much, near where the drops end
+    // (the sweep's mean offset from the vacuum relation, +15.6°), so that neither start has
+    // much farther to travel than the other.
+    let centre = scalar_argument("--centre").unwrap_or(15.0) as f64;
     // Without agitation the contact line pins (hysteresis 20–50°, docs/validation.md).
     let agitate = scalar_argument("--agitate").unwrap_or(1.0);
     let agitate_time = scalar_argument("--agitate-time").unwrap_or(0.5 * duration);
     let seed = scalar_argument("--seed").unwrap_or(1.0) as u64;
     println!(
-        "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {cells}Δx hemisphere, 3-layer plate, {duration} s, starts ±{offset}°, kicks {agitate}Δx/frame falling to 0 over {agitate_time} s)\n",
+        "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {cells}Δx hemisphere, 3-layer plate, {duration} s, starts ±{offset}° about the asked θ, or for a ratio about vacuum θ {centre:+}°, kicks {agitate}Δx/frame falling to 0 over {agitate_time} s)\n",
     );
     println!(
         "Angle through the fluid, mean over the last second; cap = 2·atan(height/base radius), sphere = fit to the outer layer above kh \
@@ -1024,11 +1046,16 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     let mut rows = Vec::new();
-    for &ratio in &ratios {
-        let predicted = |r: WettingRelation| contact_angle(r, ratio as f64, 1.0).map(|a| a.degrees).unwrap_or(f64::NAN);
-        let (vacuum, paper) = (predicted(WettingRelation::Vacuum), predicted(WettingRelation::Paper));
-        let mut means = Vec::new();
-        for (label, start) in [("advancing", (vacuum - offset).max(20.0)), ("receding", (vacuum + offset).min(160.0))] {
+    for &(given_ratio, asked) in &cases {
+        let adhesion = match asked {
+            Some(theta) => format!("contact_angle_deg = {theta}"),
+            None => format!("c = {}", given_ratio * c_fluid),
+        };
+        let vacuum_at =
+            |ratio: f32| contact_angle(WettingRelation::Vacuum, ratio as f64, 1.0).map_or(f64::NAN, |a| a.degrees);
+        let middle = asked.unwrap_or_else(|| vacuum_at(given_ratio) + centre);
+        let (mut means, mut ratio) = (Vec::new(), given_ratio);
+        for (label, start) in [("advancing", (middle - offset).max(20.0)), ("receding", (middle + offset).min(160.0))] {
             // A sphere of radius R_s with its centre R_s·cos θ below the plate is a cap of
             // angle θ; R_s keeps the volume.
             let theta = (start as f32).to_radians();
@@ -1037,10 +1064,9 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             let sphere_radius = (volume / cap).cbrt();
             let body = format!(
                 "[[phase]]\nname = \"plate\"\nkind = \"solid\"\n\
-                 [[interaction]]\nphases = [\"water\", \"plate\"]\nc = {c}\n\
+                 [[interaction]]\nphases = [\"water\", \"plate\"]\n{adhesion}\n\
                  [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [{plate}, {plate}] }}\nlayers = 3\n\
                  [[fluid]]\nphase = \"water\"\nshape = {{ type = \"sphere\", centre = [0.0, {y}, 0.0], radius = {sphere_radius} }}\n",
-                c = ratio * c_fluid,
                 // Wider than the whole sphere: fluid is only removed behind the plate's
                 // rectangle, so a flat cap's sphere must not reach past its edge.
                 plate = (2.0 * (sphere_radius + 5.0 * dx)).max(0.7),
@@ -1051,6 +1077,12 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             );
             let setup = Setup { viscosity: 2e-3, ..Setup::zero_gravity(dx, duration, format!("c = {c_fluid}"), body) };
             let mut sim = setup.simulation();
+            if asked.is_some() {
+                let table = sim.coefficients();
+                ratio = table.get(0, 1) / table.get(0, 0);
+            }
+            let predicted = |r: WettingRelation| contact_angle(r, ratio as f64, 1.0).map_or(f64::NAN, |a| a.degrees);
+            let (vacuum, paper) = (predicted(WettingRelation::Vacuum), predicted(WettingRelation::Paper));
             let frames = sim.frame_count();
             let fps = sim.scene().simulation.fps as u64;
             let kh = 1.4 * sim.support_radius() as f64;
@@ -1058,7 +1090,8 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             let (mut t, mut trace) = (Vec::new(), Vec::new());
             // `--agitate`: kicks free of momentum and of angular momentum about the drop's
             // centroid, as the Young–Laplace melt, their size falling linearly to 0.
-            let mut state = 0x0c0a_u64 ^ seed ^ (ratio.to_bits() as u64) << 8 ^ (label.len() as u64) << 40;
+            let case_bits = asked.map_or(given_ratio, |theta| theta as f32).to_bits() as u64;
+            let mut state = 0x0c0a_u64 ^ seed ^ case_bits << 8 ^ (label.len() as u64) << 40;
             let kick = agitate * dx * fps as f32;
             let mut agitated = |sim: &mut Simulation| {
                 let size = kick * (1.0 - sim.time() as f32 / agitate_time).max(0.0);
@@ -1113,19 +1146,23 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             println!("{row}");
         }
         if means.len() == 2 {
-            rows.push((ratio, vacuum, paper, (means[0] + means[1]) / 2.0, (means[1] - means[0]).abs()));
+            let predicted =
+                WettingRelation::ALL.map(|r| contact_angle(r, ratio as f64, 1.0).map_or(f64::NAN, |a| a.degrees));
+            rows.push(ContactRow {
+                ratio,
+                predicted,
+                measured: (means[0] + means[1]) / 2.0,
+                hysteresis: (means[1] - means[0]).abs(),
+            });
         }
     }
     println!(
-        "\n| c_σβ/c_ββ | measured θ (mean of advancing and receding, cap and sphere) | hysteresis | vacuum θ | error | paper θ | error |"
+        "\n| c_σβ/c_ββ | measured θ (mean of advancing and receding, cap and sphere) | hysteresis | measured relation θ | error | vacuum θ | error | paper θ | error |"
     );
-    println!("|---|---|---|---|---|---|---|");
-    for &(ratio, vacuum, paper, measured, hysteresis) in &rows {
-        println!(
-            "| {ratio} | {measured:.1}° | {hysteresis:.1}° | {vacuum:.1}° | {:+.1}° | {paper:.1}° | {:+.1}° |",
-            measured - vacuum,
-            measured - paper
-        );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for row in &rows {
+        let cells: Vec<String> = row.predicted.iter().map(|p| format!("{p:.1}° | {:+.1}°", row.measured - p)).collect();
+        println!("| {:.4} | {:.1}° | {:.1}° | {} |", row.ratio, row.measured, row.hysteresis, cells.join(" | "));
     }
     (rows, runs)
 }

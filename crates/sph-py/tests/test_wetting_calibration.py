@@ -17,7 +17,7 @@ from sphrs import calibration, wetting
 )
 def test_two_phase_angles(ratio: float, vacuum: float, paper: float) -> None:
     for cbb in (1e6, -3.0):  # the sign convention cancels
-        a = wetting.contact_angle(ratio * cbb, cbb)
+        a = wetting.contact_angle(ratio * cbb, cbb, relation="vacuum")
         assert a.degrees == pytest.approx(vacuum, abs=1e-3) and a.clamp == "none"
         assert float(wetting.contact_angle(ratio * cbb, cbb, relation="paper")) == pytest.approx(paper, abs=1e-3)
         for relation in wetting.RELATIONS:
@@ -27,13 +27,23 @@ def test_two_phase_angles(ratio: float, vacuum: float, paper: float) -> None:
 
 
 def test_clamped_angles_say_which_way() -> None:
-    spread = wetting.contact_angle(1.5, 1.0)
+    spread = wetting.contact_angle(1.5, 1.0, relation="vacuum")
     assert (spread.degrees, spread.clamp, spread.cosine) == (0.0, "full_wetting", 2.0)
     assert str(spread) == "0° (cos θ = 2.00 > 1: spreads completely)"
-    ball = wetting.contact_angle(-1.0, 1.0)
+    ball = wetting.contact_angle(-1.0, 1.0, relation="vacuum")
     assert (ball.degrees, ball.clamp) == (180.0, "non_wetting")
     assert wetting.contact_angle(0.5, 1.0) == wetting.contact_angle(1.0, 2.0)
-    assert repr(wetting.contact_angle(0.5, 1.0)) == 'ContactAngle(degrees=90, cosine=0, clamp="none")'
+    assert repr(wetting.contact_angle(0.5, 1.0, "vacuum")) == 'ContactAngle(degrees=90, cosine=0, clamp="none")'
+    assert wetting.contact_angle(1.2, 1.0).clamp == "full_wetting"
+    assert wetting.contact_angle(-0.2, 1.0).clamp == "non_wetting"
+
+
+def test_the_measured_relation_is_the_default_and_less_wetting_than_vacuum() -> None:
+    assert wetting.RELATIONS[0] == "measured"
+    for ratio in (0.25, 0.5, 0.75):
+        measured = wetting.contact_angle(ratio, 1.0).degrees
+        vacuum = wetting.contact_angle(ratio, 1.0, relation="vacuum").degrees
+        assert vacuum + 5.0 < measured < vacuum + 30.0, (ratio, measured, vacuum)
 
 
 def test_three_phase_reduces_to_two_phase_without_the_surrounding_fluid() -> None:
@@ -43,7 +53,9 @@ def test_three_phase_reduces_to_two_phase_without_the_surrounding_fluid() -> Non
         )
         assert three.degrees == pytest.approx(wetting.contact_angle(sb, 1.0).degrees)
     coefficients = {"alpha_alpha": 2.0, "beta_beta": 1.0, "alpha_beta": 0.3, "solid_alpha": 0.7}
-    for relation in wetting.RELATIONS:
+    with pytest.raises(ValueError, match="covers a fluid alone on a solid"):
+        wetting.contact_angle_three_phase(**coefficients, solid_beta=0.5, relation="measured")
+    for relation in ("vacuum", "paper"):
         sb = wetting.solid_beta_coefficient_for_angle(50.0, **coefficients, relation=relation)
         angle = wetting.contact_angle_three_phase(**coefficients, solid_beta=sb, relation=relation)
         assert angle.degrees == pytest.approx(50.0)
@@ -56,7 +68,7 @@ def test_wetting_errors_carry_the_engine_message() -> None:
         wetting.solid_fluid_coefficient_for_angle(200.0, 1.0)
     with pytest.raises(ValueError, match="c̄_σβ is NaN: weighted coefficients must be finite"):
         wetting.contact_angle(math.nan, 1.0)
-    with pytest.raises(ValueError, match=r'relation must be one of \["vacuum", "paper"\], got "young"'):
+    with pytest.raises(ValueError, match=r'relation must be one of \["measured", "vacuum", "paper"\], got "young"'):
         wetting.contact_angle(0.5, 1.0, relation="young")
     with pytest.raises(ValueError, match="α–β interface has no tension"):
         wetting.contact_angle_three_phase(alpha_alpha=1, beta_beta=1, alpha_beta=1, solid_alpha=0, solid_beta=0)

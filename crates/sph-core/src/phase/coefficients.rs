@@ -8,6 +8,7 @@
 //! angle is relative to the fluid's own cohesion c_ββ.
 
 use super::PhaseTable;
+use super::contact_calibration;
 use super::wetting::{
     ContactAngle, ThreePhase, WettingError, WettingRelation, contact_angle, contact_angle_three_phase,
     solid_fluid_coefficient_for_angle, weighted_coefficient,
@@ -49,6 +50,8 @@ pub struct CoefficientTable {
     phases: usize,
     c: Vec<f32>,
     source: Vec<CoefficientSource>,
+    /// Why the measured wetting calibration does not apply to the scene, if it does not.
+    uncalibrated: Option<String>,
 }
 
 impl CoefficientTable {
@@ -56,7 +59,12 @@ impl CoefficientTable {
     /// `surface_tension` entries are calibrated for.
     pub fn new(scene: &Scene, phases: &PhaseTable, shape: &InteractionShape) -> Self {
         let n = phases.len();
-        let mut table = Self { phases: n, c: vec![0.0; n * n], source: vec![CoefficientSource::Unset; n * n] };
+        let mut table = Self {
+            phases: n,
+            c: vec![0.0; n * n],
+            source: vec![CoefficientSource::Unset; n * n],
+            uncalibrated: contact_calibration::CONDITIONS.check(scene).err(),
+        };
         let pair = |names: &[String]| {
             let a = phases.index_of(&names[0]).expect("validated phase");
             let b = phases.index_of(&names[1]).expect("validated phase");
@@ -79,7 +87,7 @@ impl CoefficientTable {
             };
             table.set(a, b, c as f32, source);
         }
-        let relation = scene.simulation.wetting_relation;
+        let relation = effective_relation(scene);
         for entry in &scene.interactions {
             let Some(theta) = entry.contact_angle_deg else { continue };
             let (a, b) = pair(&entry.phases);
@@ -135,7 +143,10 @@ impl CoefficientTable {
             for &beta in &fluids {
                 let solid_beta = weighted_coefficient(c(solid, beta), rho(beta), rho(beta));
                 let beta_beta = weighted_coefficient(c(beta, beta), rho(beta), rho(beta));
-                let angles = WettingRelation::ALL.map(|r| contact_angle(r, solid_beta, beta_beta));
+                let angles = WettingRelation::ALL.map(|r| match (&self.uncalibrated, r) {
+                    (Some(why), WettingRelation::Measured) => Err(WettingError::OtherConditions(why.clone())),
+                    _ => contact_angle(r, solid_beta, beta_beta),
+                });
                 out.push(ContactAnglePrediction { fluid: beta, solid, surrounding: None, angles });
                 for &alpha in fluids.iter().filter(|&&a| a != beta) {
                     let three = ThreePhase {
@@ -164,5 +175,15 @@ pub struct ContactAnglePrediction {
     /// The fluid α around the drop, or None for vacuum/ghost air.
     pub surrounding: Option<usize>,
     /// The prediction of each relation, in the order of [`WettingRelation::ALL`].
-    pub angles: [Result<ContactAngle, WettingError>; 2],
+    pub angles: [Result<ContactAngle, WettingError>; 3],
+}
+
+/// The relation a scene's `contact_angle_deg` entries are converted with: its
+/// `wetting_relation`, except that the measured one gives way to the vacuum relation where the
+/// scene's interaction set-up is not the calibration's (validation warns about that).
+pub fn effective_relation(scene: &Scene) -> WettingRelation {
+    match scene.simulation.wetting_relation {
+        WettingRelation::Measured if contact_calibration::CONDITIONS.check(scene).is_err() => WettingRelation::Vacuum,
+        relation => relation,
+    }
 }

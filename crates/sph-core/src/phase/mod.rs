@@ -1,8 +1,10 @@
 //! The phase table: every material of a scene with its derived per-particle constants; the
 //! phase-pair [`coefficients`] of the interaction force and the [`wetting`] algebra that relates
-//! them to contact angles; the two-phase [`film`] particles of bubbles mix the table by Eq. 11.
+//! them to contact angles, with the [`contact_calibration`] measured for it; the two-phase
+//! [`film`] particles of bubbles mix the table by Eq. 11.
 
 pub mod coefficients;
+pub mod contact_calibration;
 pub mod film;
 pub mod wetting;
 

@@ -12,9 +12,18 @@
 //!
 //! All angles are θ of fluid β on solid σ measured *through β*: 0° full wetting, 180° none.
 //!
+//! # [`WettingRelation::Measured`]: the simulator's own curve (the default)
+//!
+//! The contact-angle sweep (docs/validation.md) shows the simulator following the vacuum
+//! relation below in slope but some 15° less wetting, outside the ±5° that SPEC §6.2 asks of
+//! the relation `contact_angle_deg` uses. So by default a contact angle is converted with the
+//! measured curve, [`super::contact_calibration`]: ask for θ, get θ. It is defined for a fluid
+//! alone on a solid ([`WettingError::NotCalibrated`] inside another fluid) and for the
+//! calibration's interaction set-up.
+//!
 //! # [`WettingRelation::Vacuum`]: Young's law with pairwise-additive energies
 //!
-//! This is what the simulator actually does, since it has no air particles. With
+//! This is the analytic relation the simulator follows, since it has no air particles. With
 //! pairwise-additive interactions the work of adhesion between a and b is W_ab = −k c̄_ab for
 //! some k > 0 fixed by the kernel, the surface tension is γ_a = W_aa / 2 and the interfacial
 //! tension is (Dupré) γ_ab = γ_a + γ_b − W_ab = −k (c̄_aa + c̄_bb − 2c̄_ab) / 2. Young's law for
@@ -65,12 +74,19 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use super::contact_calibration;
+
 /// Which coefficient ↔ angle relation to use (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WettingRelation {
-    /// Young's law with pairwise-additive energies and no air: what the simulator does.
+    /// The angle this simulator was measured to produce ([`super::contact_calibration`]): the
+    /// default, since neither analytic relation holds within ±5° (docs/validation.md). Defined
+    /// for a fluid alone on a solid, under the calibration's conditions.
     #[default]
+    Measured,
+    /// Young's law with pairwise-additive energies and no air: the analytic relation the
+    /// simulator follows, some 15° too wetting.
     Vacuum,
     /// Yang et al. 2016, Eqs. 6/9, with air idealised as ghost particles.
     Paper,
@@ -78,11 +94,12 @@ pub enum WettingRelation {
 
 impl WettingRelation {
     /// Every relation, in declaration order.
-    pub const ALL: [WettingRelation; 2] = [WettingRelation::Vacuum, WettingRelation::Paper];
+    pub const ALL: [WettingRelation; 3] = [WettingRelation::Measured, WettingRelation::Vacuum, WettingRelation::Paper];
 
     /// The name used in scene files and reports (matches the serde form).
     pub fn name(self) -> &'static str {
         match self {
+            WettingRelation::Measured => "measured",
             WettingRelation::Vacuum => "vacuum",
             WettingRelation::Paper => "paper",
         }
@@ -196,6 +213,15 @@ pub enum WettingError {
     /// The inverse produced a non-finite c̄_σβ.
     #[error("the c̄_σβ for this angle is {0}: the other coefficients are too large for f64")]
     CoefficientNotFinite(f64),
+    /// The measured relation was asked about a case its sweep did not cover.
+    #[error(
+        "the measured calibration covers a fluid alone on a solid, not one inside another fluid; \
+         use the vacuum relation there"
+    )]
+    NotCalibrated,
+    /// The measured relation was asked about a scene run under other conditions.
+    #[error("{0}")]
+    OtherConditions(String),
     /// A target angle outside [0°, 180°], or not finite.
     #[error("target contact angle {0}° is outside [0°, 180°]")]
     TargetAngleOutOfRange(f64),
@@ -231,6 +257,7 @@ pub fn contact_angle(
     let sb = check_finite("c̄_σβ", c_bar_solid_fluid)?;
     let bb = check_fluid_cohesion(c_bar_fluid_fluid)?;
     let cosine = match relation {
+        WettingRelation::Measured => contact_calibration::shipped().cosine(sb / bb),
         WettingRelation::Vacuum => 2.0 * (sb / bb) - 1.0,
         WettingRelation::Paper => sb / bb,
     };
@@ -246,6 +273,7 @@ pub fn solid_fluid_coefficient_for_angle(
     let cosine = target_cosine(theta_deg)?;
     let bb = check_fluid_cohesion(c_bar_fluid_fluid)?;
     check_result(match relation {
+        WettingRelation::Measured => bb * contact_calibration::shipped().ratio(cosine),
         WettingRelation::Vacuum => bb * (1.0 + cosine) / 2.0,
         WettingRelation::Paper => bb * cosine,
     })
@@ -291,6 +319,7 @@ pub fn contact_angle_three_phase(relation: WettingRelation, c: &ThreePhase) -> R
     let sb = check_finite("c̄_σβ", c.solid_beta)?;
     let (aa, bb) = (c.alpha_alpha, c.beta_beta);
     let numerator = match relation {
+        WettingRelation::Measured => return Err(WettingError::NotCalibrated),
         WettingRelation::Vacuum => aa - bb - 2.0 * sa + 2.0 * sb,
         WettingRelation::Paper => bb - aa + 2.0 * sb - 2.0 * sa,
     };
@@ -308,6 +337,7 @@ pub fn solid_beta_coefficient_for_angle(
     let sa = check_finite("c̄_σα", c.solid_alpha)?;
     let (aa, bb) = (c.alpha_alpha, c.beta_beta);
     check_result(match relation {
+        WettingRelation::Measured => return Err(WettingError::NotCalibrated),
         WettingRelation::Vacuum => (cosine * d - aa + bb + 2.0 * sa) / 2.0,
         WettingRelation::Paper => (cosine * d + aa - bb + 2.0 * sa) / 2.0,
     })
@@ -380,9 +410,11 @@ mod tests {
     const FIXED: ThreePhase =
         ThreePhase { alpha_alpha: -6.0, beta_beta: -16.0, alpha_beta: 1.0, solid_alpha: -8.0, solid_beta: 0.0 };
 
+    const ANALYTIC: [WettingRelation; 2] = [WettingRelation::Vacuum, WettingRelation::Paper];
+
     #[test]
     fn three_phase_round_trips() {
-        for relation in WettingRelation::ALL {
+        for relation in ANALYTIC {
             for step in 1..=35 {
                 let theta = 5.0 * f64::from(step);
                 let solid_beta = solid_beta_coefficient_for_angle(relation, theta, &FIXED).unwrap();
@@ -392,13 +424,28 @@ mod tests {
             }
         }
         // The endpoints must come back unflagged, despite rounding in the inverse.
-        for relation in WettingRelation::ALL {
+        for relation in ANALYTIC {
             for theta in [0.0, 180.0] {
                 let solid_beta = solid_beta_coefficient_for_angle(relation, theta, &FIXED).unwrap();
                 let back = contact_angle_three_phase(relation, &ThreePhase { solid_beta, ..FIXED }).unwrap();
                 assert_eq!(back.clamp, Clamp::None);
                 assert!((back.degrees - theta).abs() < 1e-4);
             }
+        }
+    }
+
+    #[test]
+    fn measured_relation_is_two_phase_only_and_less_wetting_than_vacuum() {
+        let three = ThreePhase { solid_beta: -4.0, ..FIXED };
+        assert_eq!(contact_angle_three_phase(WettingRelation::Measured, &three), Err(WettingError::NotCalibrated));
+        assert_eq!(
+            solid_beta_coefficient_for_angle(WettingRelation::Measured, 90.0, &FIXED),
+            Err(WettingError::NotCalibrated)
+        );
+        // The sweep's drops wet less than the vacuum relation predicts at every measured ratio.
+        for r in [0.2, 0.5, 0.8] {
+            let (measured, vacuum) = (angle(WettingRelation::Measured, r, 1.0), angle(WettingRelation::Vacuum, r, 1.0));
+            assert!(measured.degrees > vacuum.degrees + 5.0, "{r}: {measured} against {vacuum}");
         }
     }
 
@@ -547,6 +594,6 @@ mod tests {
             assert_eq!(json, format!("\"{}\"", relation.name()));
             assert_eq!(serde_json::from_str::<WettingRelation>(&json).unwrap(), relation);
         }
-        assert_eq!(WettingRelation::default(), WettingRelation::Vacuum);
+        assert_eq!(WettingRelation::default(), WettingRelation::Measured);
     }
 }

@@ -192,6 +192,16 @@ pub enum KernelChoice {
     Cubic,
 }
 
+impl KernelChoice {
+    /// The name used in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelChoice::Poly6Spiky => "poly6_spiky",
+            KernelChoice::Cubic => "cubic",
+        }
+    }
+}
+
 /// The pairwise interaction force model (SPEC §6.1), each in its own file under
 /// `forces::interaction`.
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]

@@ -4,6 +4,8 @@
 use super::load::{Segment, display_path};
 use super::{CameraSettings, FORMAT, PhaseKind, Scene, Shape, TimeStepMode};
 use crate::error::{Problem, SceneError};
+use crate::phase::contact_calibration;
+use crate::phase::wetting::WettingRelation;
 use std::collections::HashMap;
 
 /// A problem found by validation, before it is given a line.
@@ -507,6 +509,15 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
                     unset.join(", ")
                 )));
             }
+        }
+        if sim.wetting_relation == WettingRelation::Measured
+            && scene.interactions.iter().any(|e| e.contact_angle_deg.is_some())
+            && let Err(why) = contact_calibration::CONDITIONS.check(scene)
+        {
+            warnings.push(Warning(format!(
+                "{why}: its contact_angle_deg entries are converted with the vacuum relation instead, which the \
+                 simulator follows some 15° too wetting (set simulation.wetting_relation = \"vacuum\" to choose it)"
+            )));
         }
         let bounds = time_step_bounds(scene);
         if sim.time_step == TimeStepMode::Fixed && bounds.dt > bounds.cfl_dt {

@@ -1,0 +1,268 @@
+//! The measured wetting calibration: the contact angle this simulator produces against
+//! c_σβ/c_ββ, for [`super::wetting::WettingRelation::Measured`] (SPEC §6.2: where neither
+//! analytic relation holds within ±5°, `contact_angle_deg` uses the measured curve).
+//!
+//! The data is the contact-angle sweep itself (`contact_calibration.csv` beside this file, the
+//! raw runs of `cargo run --release --example validate -- contact`, with the commands in its
+//! header), not a fit to it: per ratio the angle is the mean of the advancing and receding
+//! runs' cap and sphere fits, the angles are made monotone in the ratio by pooling adjacent
+//! violators (a stronger adhesion never wets less), and the curve is piecewise linear in
+//! (c_σβ/c_ββ, cos θ) between the pooled points. It ends at the two points the sweep shows
+//! without an angle to fit: no adhesion (ratio 0, the drop leaves the plate: 180°) and
+//! adhesion equal to cohesion (ratio 1, the drop spreads into a film: 0°). Past those ends it
+//! continues linearly, so a cosine beyond ±1 still says how far past full or no wetting the
+//! coefficients are, as the analytic relations' cosines do.
+//!
+//! The sweep ran with one interaction set-up; [`CONDITIONS`] names it, and a scene with another
+//! (kernel, shape, k or h/Δx) converts its contact angles with the vacuum relation instead, with a
+//! warning at load (the wall stand-off behind the measured offset depends on the shape of the
+//! force, docs/validation.md).
+
+use std::sync::OnceLock;
+
+use crate::scene::{InteractionModel, KernelChoice, Scene};
+
+/// The set-up the shipped calibration was measured with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CalibrationConditions {
+    /// `simulation.kernel`.
+    pub kernel: KernelChoice,
+    /// `simulation.interaction_model`.
+    pub model: InteractionModel,
+    /// `simulation.interaction_ratio`, k in R = k·h.
+    pub interaction_ratio: f32,
+    /// `simulation.support_ratio`, h/Δx.
+    pub support_ratio: f32,
+}
+
+/// The conditions of `contact_calibration.csv`: the scene defaults, except the cubic-spline
+/// kernel that surface-tension scenes use (docs/interaction.md).
+pub const CONDITIONS: CalibrationConditions = CalibrationConditions {
+    kernel: KernelChoice::Cubic,
+    model: InteractionModel::Cosine,
+    interaction_ratio: 1.4,
+    support_ratio: 2.0,
+};
+
+impl CalibrationConditions {
+    /// Whether `scene` runs with these conditions; if not, what differs, as a sentence part.
+    pub fn check(&self, scene: &Scene) -> Result<(), String> {
+        let sim = &scene.simulation;
+        let mut differences = Vec::new();
+        if sim.kernel != self.kernel {
+            differences.push(format!("kernel = \"{}\"", sim.kernel.name()));
+        }
+        if sim.interaction_model != self.model {
+            differences.push(format!("interaction_model = \"{}\"", sim.interaction_model.name()));
+        }
+        if (sim.interaction_ratio - self.interaction_ratio).abs() > 1e-4 {
+            differences.push(format!("interaction_ratio = {}", sim.interaction_ratio));
+        }
+        if (sim.support_ratio - self.support_ratio).abs() > 1e-4 {
+            differences.push(format!("support_ratio = {}", sim.support_ratio));
+        }
+        if differences.is_empty() {
+            return Ok(());
+        }
+        Err(format!(
+            "the measured wetting calibration was made with kernel = \"{}\", interaction_model = \"{}\", \
+             interaction_ratio = {}, support_ratio = {}, and this scene has {}",
+            self.kernel.name(),
+            self.model.name(),
+            self.interaction_ratio,
+            self.support_ratio,
+            differences.join(", ")
+        ))
+    }
+}
+
+/// cos θ against c_σβ/c_ββ, strictly increasing in both, from (0, −1) to (1, 1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactCalibration {
+    ratios: Vec<f64>,
+    cosines: Vec<f64>,
+}
+
+const SHIPPED_CSV: &str = include_str!("contact_calibration.csv");
+
+/// The calibration shipped with sphrs.
+pub fn shipped() -> &'static ContactCalibration {
+    static CALIBRATION: OnceLock<ContactCalibration> = OnceLock::new();
+    CALIBRATION.get_or_init(|| {
+        // A unit test parses the same text, so this cannot fail in a released build.
+        ContactCalibration::from_sweep_csv(SHIPPED_CSV).expect("the shipped contact_calibration.csv is valid")
+    })
+}
+
+impl ContactCalibration {
+    /// From a sweep's runs: lines `ratio,start,cap_deg,sphere_deg` (start `advancing` or
+    /// `receding`), a header line and `#` comments. A ratio counts where both starts have a
+    /// finite angle (a NaN is a drop that left the plate or broke up); those must lie in (0, 1).
+    pub fn from_sweep_csv(text: &str) -> Result<Self, String> {
+        // ratio → [advancing, receding] mean of cap and sphere angle.
+        let mut runs: Vec<(f64, [Option<f64>; 2])> = Vec::new();
+        for (n, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') || line.starts_with("ratio,") {
+                continue;
+            }
+            let at = || format!("contact calibration, line {}", n + 1);
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            let [ratio, start, cap, sphere] = fields[..] else {
+                return Err(format!("{}: expected ratio,start,cap_deg,sphere_deg, got {line:?}", at()));
+            };
+            let number = |s: &str| s.parse::<f64>().map_err(|_| format!("{}: {s:?} is not a number", at()));
+            let (ratio, cap, sphere) = (number(ratio)?, number(cap)?, number(sphere)?);
+            let slot = match start {
+                "advancing" => 0,
+                "receding" => 1,
+                _ => return Err(format!("{}: start must be advancing or receding, got {start:?}", at())),
+            };
+            let angle = 0.5 * (cap + sphere);
+            let entry = match runs.iter_mut().find(|(r, _)| *r == ratio) {
+                Some(entry) => entry,
+                None => {
+                    runs.push((ratio, [None, None]));
+                    runs.last_mut().expect("just pushed")
+                }
+            };
+            if entry.1[slot].is_some() {
+                return Err(format!("{}: a second {start} run for ratio {ratio}", at()));
+            }
+            entry.1[slot] = Some(angle);
+        }
+        let mut points: Vec<(f64, f64)> = runs
+            .into_iter()
+            .filter_map(|(ratio, angles)| match angles {
+                [Some(a), Some(r)] if a.is_finite() && r.is_finite() => {
+                    Some((ratio, (0.5 * (a + r)).to_radians().cos()))
+                }
+                _ => None,
+            })
+            .collect();
+        if let Some((ratio, _)) = points.iter().find(|(r, _)| !(*r > 0.0 && *r < 1.0)) {
+            return Err(format!(
+                "contact calibration: ratio {ratio} has an angle, but the curve's ends at 0 and 1 are fixed (180° and 0°)"
+            ));
+        }
+        if points.len() < 2 {
+            return Err("contact calibration: fewer than two ratios with both starts measured".into());
+        }
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let pooled = pool_adjacent_violators(&points);
+        let mut ratios = vec![0.0];
+        let mut cosines = vec![-1.0];
+        for (r, c) in pooled {
+            ratios.push(r);
+            cosines.push(c);
+        }
+        ratios.push(1.0);
+        cosines.push(1.0);
+        let strictly_increasing = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
+        if !strictly_increasing(&ratios) || !strictly_increasing(&cosines) {
+            return Err(
+                "contact calibration: a measured angle of exactly 0° or 180° leaves no room for the end points".into(),
+            );
+        }
+        Ok(Self { ratios, cosines })
+    }
+
+    /// cos θ at c_σβ/c_ββ = `ratio` (beyond ±1 outside [0, 1]).
+    pub fn cosine(&self, ratio: f64) -> f64 {
+        interpolate(&self.ratios, &self.cosines, ratio)
+    }
+
+    /// The c_σβ/c_ββ that gives cos θ = `cosine`.
+    pub fn ratio(&self, cosine: f64) -> f64 {
+        interpolate(&self.cosines, &self.ratios, cosine)
+    }
+
+    /// The curve's points (c_σβ/c_ββ, θ in degrees), end points included.
+    pub fn points(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.ratios.iter().zip(&self.cosines).map(|(&r, &c)| (r, c.clamp(-1.0, 1.0).acos().to_degrees()))
+    }
+}
+
+/// The non-decreasing least-squares fit of y over sorted x, each pooled block of equal fitted
+/// values merged into one point at its mean x, so the result is strictly increasing in y.
+fn pool_adjacent_violators(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    // (sum x, sum y, count) per block.
+    let mut blocks: Vec<(f64, f64, f64)> = Vec::new();
+    for &(x, y) in points {
+        blocks.push((x, y, 1.0));
+        while let [.., a, b] = blocks[..] {
+            if a.1 / a.2 < b.1 / b.2 {
+                break;
+            }
+            blocks.pop();
+            *blocks.last_mut().expect("two blocks") = (a.0 + b.0, a.1 + b.1, a.2 + b.2);
+        }
+    }
+    blocks.into_iter().map(|(sx, sy, n)| (sx / n, sy / n)).collect()
+}
+
+/// Piecewise-linear y(x) through strictly increasing `xs`, extended linearly past both ends.
+fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let last = xs.len() - 1;
+    let segment = xs[1..last].partition_point(|&v| v < x);
+    let (x0, x1, y0, y1) = (xs[segment], xs[segment + 1], ys[segment], ys[segment + 1]);
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SWEEP: &str = "# a comment\nratio,start,cap_deg,sphere_deg\n\
+        0.25,advancing,120,124\n0.25,receding,126,130\n\
+        0.5,advancing,104,106\n0.5,receding,106,108\n\
+        0.6,advancing,108,108\n0.6,receding,110,110\n\
+        0.75,advancing,80,80\n0.75,receding,NaN,NaN\n";
+
+    #[test]
+    fn the_curve_runs_from_no_wetting_to_full_wetting_through_the_sweep() {
+        let c = ContactCalibration::from_sweep_csv(SWEEP).unwrap();
+        // 0.5 (106°) and 0.6 (109°) violate monotony and pool at 0.55; 0.75 lacks a receding run.
+        let points: Vec<(f64, f64)> = c.points().collect();
+        assert_eq!(points.len(), 4, "{points:?}");
+        assert_eq!(points[0], (0.0, 180.0));
+        assert!((points[1].0 - 0.25).abs() < 1e-12 && (points[1].1 - 125.0).abs() < 1e-9, "{points:?}");
+        let pooled = 0.5 * (106f64.to_radians().cos() + 109f64.to_radians().cos());
+        assert!((points[2].0 - 0.55).abs() < 1e-12 && (points[2].1.to_radians().cos() - pooled).abs() < 1e-12);
+        assert_eq!(points[3], (1.0, 0.0));
+    }
+
+    #[test]
+    fn forward_and_inverse_round_trip_and_extend_past_the_ends() {
+        let c = ContactCalibration::from_sweep_csv(SWEEP).unwrap();
+        for ratio in [-0.2, 0.0, 0.1, 0.25, 0.4, 0.55, 0.8, 1.0, 1.3] {
+            assert!((c.ratio(c.cosine(ratio)) - ratio).abs() < 1e-12, "{ratio}");
+        }
+        assert!(c.cosine(1.2) > 1.0 && c.cosine(-0.1) < -1.0);
+        assert!((c.cosine(0.125) - 0.5 * (-1.0 + 125f64.to_radians().cos())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_shipped_calibration_parses_and_is_monotone() {
+        let c = shipped();
+        let points: Vec<(f64, f64)> = c.points().collect();
+        assert!(points.len() >= 7, "{points:?}");
+        assert!(points.windows(2).all(|w| w[0].0 < w[1].0 && w[0].1 > w[1].1), "{points:?}");
+    }
+
+    #[test]
+    fn bad_data_is_an_error_naming_the_line() {
+        let cases = [
+            ("0.5,advancing,100\n", "line 1"),
+            ("0.5,sideways,100,100\n", "advancing or receding"),
+            ("1.5,advancing,100,100\n1.5,receding,100,100\n", "ratio 1.5 has an angle"),
+            ("0.5,advancing,x,100\n", "not a number"),
+            ("0.5,advancing,100,100\n0.5,advancing,100,100\n", "a second advancing"),
+            ("0.5,advancing,100,100\n0.5,receding,100,100\n", "fewer than two"),
+        ];
+        for (text, expected) in cases {
+            let e = ContactCalibration::from_sweep_csv(text).unwrap_err();
+            assert!(e.contains(expected), "{text:?}: {e}");
+        }
+    }
+}

@@ -3,9 +3,11 @@
 //! counting pass has to find the pairs twice. The PCISPH pressure loop runs several times per
 //! step on positions x(t) and reuses the stored gradients. Block buffers are kept between
 //! steps and only grow when a configuration has more pairs than any before it. Lists for the
-//! enlarged interaction radius store indices only ([`NeighbourList::build_indices`]); the R- and
-//! h-lists come out of one scan ([`NeighbourList::build_with_narrower`]).
+//! enlarged interaction radius store indices and 1/r at x(t) instead
+//! ([`NeighbourList::build_indices`]), which the interaction force reads in each PCISPH
+//! iteration; the R- and h-lists come out of one scan ([`NeighbourList::build_with_narrower`]).
 
+use crate::forces::interaction::table::inverse_distance;
 use crate::grid::{CellSort, UniformGrid};
 use crate::kernels::Kernel;
 use glam::Vec3;
@@ -20,7 +22,10 @@ struct Block {
     /// start[k]..start[k + 1] are the pairs of the block's k-th query particle.
     start: Vec<u32>,
     index: Vec<u32>,
+    /// ∇W(x_i − x_j) per pair, for lists made by [`NeighbourList::build`].
     gradient: Vec<Vec3>,
+    /// 1/|x_i − x_j| per pair (0 at zero distance), for index lists.
+    inverse_distance: Vec<f32>,
 }
 
 impl Block {
@@ -29,6 +34,7 @@ impl Block {
         self.start.clear();
         self.index.clear();
         self.gradient.clear();
+        self.inverse_distance.clear();
         self.start.push(0);
     }
 }
@@ -76,11 +82,13 @@ impl NeighbourList {
         same_set: bool,
     ) {
         let candidates = GridCells { cells, grid, same_set };
-        self.fill(queries, targets, radius, &candidates, |d, r| Some(kernel.gradient(d, r)));
+        self.fill(queries, targets, radius, &candidates, |block, d, d2| {
+            block.gradient.push(kernel.gradient(d, d2.sqrt()))
+        });
     }
 
-    /// Like [`NeighbourList::build`] without storing gradients: read it with
-    /// [`NeighbourList::neighbours`].
+    /// Like [`NeighbourList::build`], storing 1/r instead of gradients: read it with
+    /// [`NeighbourList::neighbours`] or [`NeighbourList::pairs_with_inverse_distance`].
     pub fn build_indices(
         &mut self,
         queries: &[Vec3],
@@ -90,11 +98,13 @@ impl NeighbourList {
         radius: f32,
         same_set: bool,
     ) {
-        self.fill(queries, targets, radius, &GridCells { cells, grid, same_set }, |_, _| None);
+        self.fill(queries, targets, radius, &GridCells { cells, grid, same_set }, |block, _, d2| {
+            block.inverse_distance.push(inverse_distance(d2))
+        });
     }
 
     /// Builds two lists in one grid scan: `self` lists the targets within `radius` (indices
-    /// only), `narrow` those within `narrow_radius` ≤ `radius` with their kernel gradients,
+    /// and 1/r, as [`NeighbourList::build_indices`]), `narrow` those within `narrow_radius` ≤ `radius` with their kernel gradients,
     /// as [`NeighbourList::build`] would. With the interaction radius R = 1.4h this saves a
     /// second pass over the R-list's 80 pairs per particle to filter the h-list out of it.
     #[allow(clippy::too_many_arguments)]
@@ -123,6 +133,7 @@ impl NeighbourList {
                         let d2 = d.length_squared();
                         if d2 < r2 {
                             wide.index.push(j as u32);
+                            wide.inverse_distance.push(inverse_distance(d2));
                             if d2 < narrow_r2 {
                                 near.index.push(j as u32);
                                 near.gradient.push(kernel.gradient(d, d2.sqrt()));
@@ -146,15 +157,15 @@ impl NeighbourList {
         n_blocks
     }
 
-    /// Fills every query's row with the candidates within `radius`, storing `gradient(d, r)`
-    /// when it gives one.
+    /// Fills every query's row with the candidates within `radius`, letting `store(block, d,
+    /// r²)` add what the list keeps per pair beside the index.
     fn fill(
         &mut self,
         queries: &[Vec3],
         targets: &[Vec3],
         radius: f32,
         candidates: &GridCells<'_>,
-        gradient: impl Fn(Vec3, f32) -> Option<Vec3> + Sync,
+        store: impl Fn(&mut Block, Vec3, f32) + Sync,
     ) {
         let r2 = radius * radius;
         let n_blocks = self.prepare(queries.len());
@@ -167,9 +178,7 @@ impl NeighbourList {
                     let d2 = d.length_squared();
                     if d2 < r2 {
                         block.index.push(j as u32);
-                        if let Some(g) = gradient(d, d2.sqrt()) {
-                            block.gradient.push(g);
-                        }
+                        store(block, d, d2);
                     }
                 });
                 block.start.push(block.index.len() as u32);
@@ -185,6 +194,17 @@ impl NeighbourList {
         let k = i % BLOCK;
         let range = block.start[k] as usize..block.start[k + 1] as usize;
         (&block.index[range.clone()], &block.gradient[range])
+    }
+
+    /// Target indices and 1/|x_i − x_j| of query i's pairs (lists made by
+    /// [`NeighbourList::build_indices`] or as the wide list of
+    /// [`NeighbourList::build_with_narrower`]).
+    #[inline]
+    pub fn pairs_with_inverse_distance(&self, i: usize) -> (&[u32], &[f32]) {
+        let block = &self.blocks[i / BLOCK];
+        let k = i % BLOCK;
+        let range = block.start[k] as usize..block.start[k + 1] as usize;
+        (&block.index[range.clone()], &block.inverse_distance[range])
     }
 
     /// Target indices of query i's pairs.
@@ -210,7 +230,15 @@ impl NeighbourList {
 
     /// Bytes held by the lists.
     pub fn memory_bytes(&self) -> usize {
-        self.blocks.iter().map(|b| b.start.capacity() * 4 + b.index.capacity() * 4 + b.gradient.capacity() * 12).sum()
+        self.blocks
+            .iter()
+            .map(|b| {
+                b.start.capacity() * 4
+                    + b.index.capacity() * 4
+                    + b.gradient.capacity() * 12
+                    + b.inverse_distance.capacity() * 4
+            })
+            .sum()
     }
 }
 
@@ -298,6 +326,10 @@ mod tests {
             let mut w: Vec<usize> = wide.neighbours(i).iter().map(|&j| j as usize).collect();
             w.sort_unstable();
             assert_eq!(w, brute_force_neighbours(&sorted, i, big_r));
+            let (index, inverse) = wide.pairs_with_inverse_distance(i);
+            for (&j, &inv) in index.iter().zip(inverse) {
+                assert_eq!(inv, 1.0 / (sorted[i] - sorted[j as usize]).length(), "pair {i}–{j}");
+            }
             assert_eq!(listed(&narrow, i), brute_force_neighbours(&sorted, i, h));
             // The same pairs in the same order, with the same gradients, as a list of its own.
             assert_eq!(narrow.pairs(i), alone.pairs(i));

@@ -279,23 +279,25 @@ impl PairwiseForce {
             let row = fluid.phase[i] as usize * n;
             let mut force = Vec3::ZERO;
             if self.fluid_pairs {
-                let neighbours = ctx.fluid_interaction_neighbours.neighbours(i);
+                let (neighbours, inverse) = ctx.fluid_interaction_neighbours.pairs_with_inverse_distance(i);
                 force += if FILMS {
-                    table.pair_sum(xi, neighbours, fluid_position, |j| self.film_factor(fluid, i, j))
+                    table.pair_sum(xi, neighbours, inverse, fluid_position, |j| self.film_factor(fluid, i, j))
                 } else if UNIFORM {
-                    table.pair_sum(xi, neighbours, fluid_position, |_| uniform)
+                    table.pair_sum(xi, neighbours, inverse, fluid_position, |_| uniform)
                 } else {
-                    table.pair_sum(xi, neighbours, fluid_position, |j| self.factor[row + fluid.phase[j] as usize])
+                    table.pair_sum(xi, neighbours, inverse, fluid_position, |j| {
+                        self.factor[row + fluid.phase[j] as usize]
+                    })
                 };
             }
             if self.solid_pairs {
-                let walls = ctx.boundary_interaction_neighbours.neighbours(i);
+                let (walls, inverse) = ctx.boundary_interaction_neighbours.pairs_with_inverse_distance(i);
                 force += if FILMS {
-                    solid_table.pair_sum(xi, walls, wall_position, |b| {
+                    solid_table.pair_sum(xi, walls, inverse, wall_position, |b| {
                         self.film_solid_factor(fluid, i, boundary.phase[b]) * boundary.volume[b]
                     })
                 } else {
-                    solid_table.pair_sum(xi, walls, wall_position, |b| {
+                    solid_table.pair_sum(xi, walls, inverse, wall_position, |b| {
                         self.factor[row + boundary.phase[b] as usize] * boundary.volume[b]
                     })
                 };

@@ -1,10 +1,13 @@
-//! The pair loop's view of a shape: S(r)/r sampled at equal steps of r² over [0, R²] and
-//! read with linear interpolation, so that a pair's force d · c·S(r)/r costs neither `cos` nor
-//! a square root nor a division, and the same lookup serves both particles of a pair. Sums
-//! over a particle's pairs ([`ShapeTable::pair_sum`]) take [`LANES`] pairs at a time: their
-//! distances and force terms are arrays the compiler keeps in vector registers, and only the
-//! reads of positions and samples are made pair by pair. The force was the largest cost of a
-//! step with interaction (docs/performance.md).
+//! The pair loop's view of a shape: S(r) sampled at equal steps of r² over [0, R²] and read
+//! with linear interpolation, so that a pair's force costs neither `cos` nor a square root,
+//! and the same lookup serves both particles of a pair. The force acts at the predicted
+//! distance r* along the pair's direction at x(t), d/r, and 1/r comes from the R-list, which
+//! computes it once per step ([`crate::neighbours::NeighbourList::pairs_with_inverse_distance`])
+//! instead of in each PCISPH iteration. Sums over a particle's pairs
+//! ([`ShapeTable::pair_sum`]) take [`LANES`] pairs at a time: their distances and force terms
+//! are arrays the compiler keeps in vector registers, and only the reads of positions and
+//! samples are made pair by pair. The force was the largest cost of a step with interaction
+//! (docs/performance.md).
 
 use super::{InteractionShape, PairShape};
 use glam::Vec3;
@@ -12,15 +15,15 @@ use glam::Vec3;
 /// Intervals of the table over r²/R² ∈ [0, 1].
 const TABLE_INTERVALS: usize = 2048;
 
-/// The table's first intervals (r < 0.15R) are not interpolated: S(r)/r grows like 1/r there,
-/// too curved in r² for a straight line (from 48 intervals on the interpolation error is
-/// below 5e-5 of S). Pairs that close are rare, and the shape is evaluated for them.
+/// The table's first intervals (r < 0.15R) are not interpolated: Akinci's cohesion shape goes
+/// like r³ = (r²)^{3/2} there, too curved in r² for a straight line. Pairs that close are rare,
+/// and the shape is evaluated for them.
 const NEAR_INTERVALS: usize = 48;
 
 /// Pairs summed together by [`ShapeTable::pair_sum`].
 const LANES: usize = 8;
 
-/// S(r)/r of one shape, tabulated in r².
+/// S(r) of one shape, tabulated in r².
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShapeTable {
     shape: InteractionShape,
@@ -29,7 +32,7 @@ pub struct ShapeTable {
     steps_per_r2: f32,
     /// Samples 0..=N and one past the end, both 0 (S(R) = 0): any r² ≥ R² reads 0, and a
     /// fixed length lets sample k and k + 1 for k ≤ N be read without bounds checks.
-    over_r: Box<[f32; TABLE_INTERVALS + 2]>,
+    samples: Box<[f32; TABLE_INTERVALS + 2]>,
 }
 
 impl ShapeTable {
@@ -37,23 +40,22 @@ impl ShapeTable {
     pub fn new(shape: &InteractionShape) -> Self {
         let radius = shape.radius();
         let radius2 = radius * radius;
-        // The samples below `NEAR_INTERVALS` (r = 0 among them) are never read.
-        let over_r = Box::new(std::array::from_fn(|k| {
+        // The samples below `NEAR_INTERVALS` are never read.
+        let samples = Box::new(std::array::from_fn(|k| {
             if !(NEAR_INTERVALS..TABLE_INTERVALS).contains(&k) {
                 return 0.0;
             }
             let r = (k as f64 / TABLE_INTERVALS as f64).sqrt() * radius as f64;
-            (shape.value(r as f32) as f64 / r) as f32
+            shape.value(r as f32)
         }));
         let steps_per_r2 = TABLE_INTERVALS as f32 / radius2;
-        Self { shape: *shape, near2: NEAR_INTERVALS as f32 / steps_per_r2, steps_per_r2, over_r }
+        Self { shape: *shape, near2: NEAR_INTERVALS as f32 / steps_per_r2, steps_per_r2, samples }
     }
 
-    /// S(r)/r at squared distance `r2`: 0 from R² on, and at r = 0, where a pair has no
-    /// direction.
+    /// S(r) at squared distance `r2`: 0 from R² on.
     #[inline]
-    pub fn value_over_r(&self, r2: f32) -> f32 {
-        if r2 < self.near2 { self.near_value_over_r(r2) } else { self.interpolate(r2) }
+    pub fn value(&self, r2: f32) -> f32 {
+        if r2 < self.near2 { self.near_value(r2) } else { self.interpolate(r2) }
     }
 
     /// The table read for r² ≥ `near2`.
@@ -71,78 +73,73 @@ impl ShapeTable {
         // The clamp lets the compiler drop the bounds checks (and catches t < ½, near r = 0,
         // where the caller does not use the table).
         let k = (shifted.to_bits() as i32 - ROUND.to_bits() as i32).clamp(0, TABLE_INTERVALS as i32) as usize;
-        self.over_r[k] + f * (self.over_r[k + 1] - self.over_r[k])
+        self.samples[k] + f * (self.samples[k + 1] - self.samples[k])
     }
 
     #[cold]
-    fn near_value_over_r(&self, r2: f32) -> f32 {
-        if r2 > 0.0 {
-            let r = r2.sqrt();
-            self.shape.value(r) / r
-        } else {
-            0.0
-        }
+    fn near_value(&self, r2: f32) -> f32 {
+        self.shape.value(r2.max(0.0).sqrt())
     }
 
     /// Σ_j weight(j) · S(r*_ij) · (x_j − x_i)/r_ij over the `neighbours` j of particle i: the
     /// magnitude at the predicted distance r*_ij = |x*_j − x*_i|, the direction that of the
-    /// pair at x(t). `xi` is [x_i, x*_i] and `position(j)` gives [x_j, x*_j]. A force along
-    /// x(t) is central where it acts, so the pair's torque vanishes and angular momentum is
-    /// conserved; along x* it would not be, since the solver moves particles from x(t). Each
-    /// pair's term is the exact negative of its mirror's (the same r² and r*², the negated
-    /// difference), whatever the order of the sum.
+    /// pair at x(t), with `inverse_distances` the 1/r_ij of the row (0 for a pair at one
+    /// point, which has no direction). `xi` is [x_i, x*_i] and `position(j)` gives [x_j,
+    /// x*_j]. A force along x(t) is central where it acts, so the pair's torque vanishes and
+    /// angular momentum is conserved; along x* it would not be, since the solver moves
+    /// particles from x(t). Each pair's term is the exact negative of its mirror's (the same
+    /// r*², 1/r and negated difference), whatever the order of the sum.
     #[inline]
     pub fn pair_sum(
         &self,
         xi: [Vec3; 2],
         neighbours: &[u32],
+        inverse_distances: &[f32],
         position: impl Fn(usize) -> [Vec3; 2],
         weight: impl Fn(usize) -> f32,
     ) -> Vec3 {
+        debug_assert_eq!(neighbours.len(), inverse_distances.len());
         let mut acc = [[0.0f32; LANES]; 3];
         let mut chunks = neighbours.chunks_exact(LANES);
-        for chunk in &mut chunks {
+        let mut inverse_chunks = inverse_distances.chunks_exact(LANES);
+        for (chunk, inverse) in (&mut chunks).zip(&mut inverse_chunks) {
             let (mut d, mut w, mut r2_pred) = ([[0.0f32; LANES]; 3], [0.0f32; LANES], [0.0f32; LANES]);
             for (l, &j) in chunk.iter().enumerate() {
                 let [now, pred] = position(j as usize);
                 let dj = now - xi[0];
                 (d[0][l], d[1][l], d[2][l]) = (dj.x, dj.y, dj.z);
                 r2_pred[l] = (pred - xi[1]).length_squared();
-                w[l] = weight(j as usize);
+                w[l] = weight(j as usize) * inverse[l];
             }
-            let r2: [f32; LANES] = std::array::from_fn(|l| d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l]);
             let mut s: [f32; LANES] = std::array::from_fn(|l| self.interpolate(r2_pred[l]));
             if r2_pred.iter().any(|&r2| r2 < self.near2) {
                 for (s, &r2) in s.iter_mut().zip(&r2_pred) {
                     if r2 < self.near2 {
-                        *s = self.near_value_over_r(r2);
+                        *s = self.near_value(r2);
                     }
                 }
             }
             for l in 0..LANES {
-                let ws = w[l] * s[l] * rescale(r2_pred[l], r2[l]);
+                let ws = w[l] * s[l];
                 for (acc, d) in acc.iter_mut().zip(&d) {
                     acc[l] += d[l] * ws;
                 }
             }
         }
         let mut sum = Vec3::new(acc[0].iter().sum(), acc[1].iter().sum(), acc[2].iter().sum());
-        for &j in chunks.remainder() {
+        for (&j, &inverse) in chunks.remainder().iter().zip(inverse_chunks.remainder()) {
             let [now, pred] = position(j as usize);
-            let d = now - xi[0];
             let r2_pred = (pred - xi[1]).length_squared();
-            sum += d * (weight(j as usize) * self.value_over_r(r2_pred) * rescale(r2_pred, d.length_squared()));
+            sum += (now - xi[0]) * (weight(j as usize) * inverse * self.value(r2_pred));
         }
         sum
     }
 }
 
-/// r*/r, which turns S(r*)/r* into S(r*)/r for a direction of length r. A pair at one point
-/// has no direction: its difference is 0, and the floor keeps the factor finite (below 1e22
-/// for r*² < R²) so that the product stays 0. Branch-free, so that the lanes vectorise.
+/// 1/r for a pair at squared distance `r2`, and 0 for a pair at one point (no direction).
 #[inline(always)]
-fn rescale(r2_pred: f32, r2: f32) -> f32 {
-    (r2_pred / r2.max(f32::MIN_POSITIVE)).sqrt()
+pub fn inverse_distance(r2: f32) -> f32 {
+    if r2 > 0.0 { 1.0 / r2.sqrt() } else { 0.0 }
 }
 
 #[cfg(test)]
@@ -151,13 +148,13 @@ mod tests {
     use crate::forces::interaction::{AkinciAdhesion, AkinciCohesion, Cosine, Dpd};
 
     #[test]
-    fn the_table_reads_every_shape_over_r() {
+    fn the_table_reads_every_shape() {
         let h = 0.02;
         let big_r = 1.4 * h;
         for (shape, roots, bound) in [
-            (InteractionShape::Cosine(Cosine::new(big_r)), vec![], 5e-5),
-            (InteractionShape::Dpd(Dpd::new(big_r, h, None)), vec![], 5e-5),
-            (InteractionShape::Akinci(AkinciCohesion::new(big_r)), vec![], 5e-5),
+            (InteractionShape::Cosine(Cosine::new(big_r)), vec![], 1e-5),
+            (InteractionShape::Dpd(Dpd::new(big_r, h, None)), vec![], 1e-5),
+            (InteractionShape::Akinci(AkinciCohesion::new(big_r)), vec![], 1e-5),
             // (r − R/2)^¼ and (R − r)^¼ have unbounded slopes: no straight line fits the
             // interval at either root, so those intervals are left out of the pointwise check
             // and the integral checks them; next to them the slope is still steep (1e-3).
@@ -169,8 +166,8 @@ mod tests {
             let (mut worst, mut integral, mut exact) = (0.0f32, 0.0f64, 0.0f64);
             for k in 1..samples {
                 let r = k as f32 * dr;
-                // S(r) read back as r · (S/r), across the near branch, the table and past R.
-                let read = r * table.value_over_r(r * r);
+                // S(r) read back across the near branch, the table and past R.
+                let read = table.value(r * r);
                 let near_root = roots.iter().any(|&root: &f32| (r - root).abs() < 4.0 * big_r / TABLE_INTERVALS as f32);
                 if !near_root {
                     worst = worst.max((read - shape.value(r)).abs());
@@ -179,14 +176,15 @@ mod tests {
                 exact += (shape.value(r) * r * r * r) as f64;
             }
             let integral_error = ((integral - exact) / exact).abs();
-            println!("{shape:?}: largest error of r·S/r against S {worst:.2e}, of ∫S r³ dr {integral_error:.1e}");
+            println!("{shape:?}: largest error of the table against S {worst:.2e}, of ∫S r³ dr {integral_error:.1e}");
             assert!(worst < bound, "{shape:?}: {worst:.2e}");
             assert!(integral_error < 2e-4, "{shape:?}: {integral_error:.1e}");
         }
         let table = ShapeTable::new(&InteractionShape::Cosine(Cosine::new(big_r)));
-        for r2 in [0.0, big_r * big_r, 1.5 * big_r * big_r, f32::INFINITY] {
-            assert_eq!(table.value_over_r(r2), 0.0, "r² = {r2}");
+        for r2 in [big_r * big_r, 1.5 * big_r * big_r, f32::INFINITY] {
+            assert_eq!(table.value(r2), 0.0, "r² = {r2}");
         }
+        assert_eq!(table.value(0.0), 1.0);
     }
 
     #[test]
@@ -206,6 +204,9 @@ mod tests {
         positions.push(positions[62]);
         let weight = |j: usize| 1.0 + (j % 3) as f32;
         let n = positions.len();
+        let inverse = |i: usize, row: &[u32]| -> Vec<f32> {
+            row.iter().map(|&j| inverse_distance((positions[j as usize] - positions[i]).length_squared())).collect()
+        };
         let mut total = Vec3::ZERO;
         let mut magnitude = 0.0f32;
         for i in 0..n {
@@ -213,14 +214,15 @@ mod tests {
                 let row: Vec<u32> = (0..n as u32).filter(|&j| j as usize != i).take(len).collect();
                 let by_pair = row.iter().fold(Vec3::ZERO, |s, &j| {
                     let d = positions[j as usize] - positions[i];
-                    s + d * (weight(j as usize) * table.value_over_r(d.length_squared()))
+                    let r = d.length();
+                    s + if r > 0.0 { d / r * (weight(j as usize) * table.value(r * r)) } else { Vec3::ZERO }
                 });
-                let chunked = table.pair_sum([positions[i]; 2], &row, |j| [positions[j]; 2], weight);
+                let chunked = table.pair_sum([positions[i]; 2], &row, &inverse(i, &row), |j| [positions[j]; 2], weight);
                 assert!((chunked - by_pair).length() <= 1e-5 * (1.0 + by_pair.length()), "i {i}, {len} pairs");
             }
             // With a symmetric weight the full sums cancel: Σ_i Σ_j f_ij = 0.
             let row: Vec<u32> = (0..n as u32).filter(|&j| j as usize != i).collect();
-            let f = table.pair_sum([positions[i]; 2], &row, |j| [positions[j]; 2], |_| 1.0);
+            let f = table.pair_sum([positions[i]; 2], &row, &inverse(i, &row), |j| [positions[j]; 2], |_| 1.0);
             total += f;
             magnitude += f.length();
         }
@@ -242,15 +244,20 @@ mod tests {
         let predicted: Vec<Vec3> =
             now.iter().map(|&x| x + 0.05 * Vec3::new(x.y, -x.x, 0.0) + Vec3::new(0.0, 0.0, 0.1 * x.x)).collect();
         let n = now.len();
+        let inverse = |i: usize, row: &[u32]| -> Vec<f32> {
+            row.iter().map(|&j| inverse_distance((now[j as usize] - now[i]).length_squared())).collect()
+        };
         let (mut force, mut magnitude, mut torque, mut scale) = (Vec3::ZERO, 0.0f32, Vec3::ZERO, 0.0f32);
         for i in 0..n {
             let row: Vec<u32> = (0..n as u32).filter(|&j| j as usize != i).collect();
-            let f = table.pair_sum([now[i], predicted[i]], &row, |j| [now[j], predicted[j]], |_| 1.0);
+            let f =
+                table.pair_sum([now[i], predicted[i]], &row, &inverse(i, &row), |j| [now[j], predicted[j]], |_| 1.0);
             // Each term is S(r*)·(x_j − x_i)/r: its length is the shape at the predicted distance.
             let j = (i + 1) % n;
-            let one = table.pair_sum([now[i], predicted[i]], &[j as u32], |j| [now[j], predicted[j]], |_| 1.0);
-            let expected = table.value_over_r((predicted[j] - predicted[i]).length_squared())
-                * (predicted[j] - predicted[i]).length();
+            let pair = [j as u32];
+            let one =
+                table.pair_sum([now[i], predicted[i]], &pair, &inverse(i, &pair), |j| [now[j], predicted[j]], |_| 1.0);
+            let expected = table.value((predicted[j] - predicted[i]).length_squared());
             assert!((one.length() - expected.abs()).abs() <= 1e-5 * (1.0 + expected.abs()), "pair {i}–{j}");
             force += f;
             magnitude += f.length();

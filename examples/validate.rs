@@ -106,6 +106,39 @@ fn sweep_csv(runs: &[validation::ContactRun]) -> String {
     csv
 }
 
+/// Per ratio of a sweep: the mean of its advancing and receding runs (each the mean of cap
+/// and sphere fit), their difference, and each relation's prediction with the error.
+fn print_sweep_summary(points: &[validation::ContactRun]) {
+    use sph_core::phase::wetting::{WettingRelation, contact_angle};
+    let names = WettingRelation::ALL.map(|r| format!("{} θ | error", r.name()));
+    println!("| c_σβ/c_ββ | advancing | receding | mean | hysteresis | {} |", names.join(" | "));
+    println!("|---|---|---|---|---|{}", "---|---|".repeat(names.len()));
+    let mut ratios: Vec<f32> = points.iter().map(|p| p.ratio).collect();
+    ratios.dedup();
+    for ratio in ratios {
+        let angle = |receding: bool| {
+            points
+                .iter()
+                .find(|p| p.ratio == ratio && p.receding == receding)
+                .map_or(f64::NAN, |p| 0.5 * (p.cap_deg + p.sphere_deg))
+        };
+        let (advancing, receding) = (angle(false), angle(true));
+        let mean = 0.5 * (advancing + receding);
+        let cells: Vec<String> = WettingRelation::ALL
+            .iter()
+            .map(|&r| {
+                let p = contact_angle(r, ratio as f64, 1.0).map_or(f64::NAN, |a| a.degrees);
+                format!("{p:.1}° | {:+.1}°", mean - p)
+            })
+            .collect();
+        println!(
+            "| {ratio} | {advancing:.1}° | {receding:.1}° | {mean:.1}° | {:.1}° | {} |",
+            (receding - advancing).abs(),
+            cells.join(" | ")
+        );
+    }
+}
+
 /// Draws docs/contact_angle.png from a sweep CSV (ratio,start,cap_deg,sphere_deg).
 fn plot_sweep(csv: &Path) -> Result<(), String> {
     let text = std::fs::read_to_string(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
@@ -131,6 +164,7 @@ fn plot_sweep(csv: &Path) -> Result<(), String> {
         points.push(validation::ContactRun { ratio, receding, cap_deg: number(2)?, sphere_deg: number(3)? });
     }
     plot::contact_angle_plot(&points, Path::new(SWEEP_PNG))?;
-    println!("wrote {SWEEP_PNG} from {} runs in {}", points.len(), csv.display());
+    println!("wrote {SWEEP_PNG} from {} runs in {}\n", points.len(), csv.display());
+    print_sweep_summary(&points);
     Ok(())
 }

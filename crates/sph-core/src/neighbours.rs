@@ -99,7 +99,7 @@ impl NeighbourList {
         same_set: bool,
     ) {
         self.fill(queries, targets, radius, &GridCells { cells, grid, same_set }, |block, _, d2| {
-            block.inverse_distance.push(inverse_distance(d2))
+            block.inverse_distance.push(inverse_distance(d2.sqrt()))
         });
     }
 
@@ -132,11 +132,12 @@ impl NeighbourList {
                         let d = xi - targets[j];
                         let d2 = d.length_squared();
                         if d2 < r2 {
+                            let r = d2.sqrt();
                             wide.index.push(j as u32);
-                            wide.inverse_distance.push(inverse_distance(d2));
+                            wide.inverse_distance.push(inverse_distance(r));
                             if d2 < narrow_r2 {
                                 near.index.push(j as u32);
-                                near.gradient.push(kernel.gradient(d, d2.sqrt()));
+                                near.gradient.push(kernel.gradient(d, r));
                             }
                         }
                     });

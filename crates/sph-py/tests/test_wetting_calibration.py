@@ -51,7 +51,7 @@ def test_three_phase_reduces_to_two_phase_without_the_surrounding_fluid() -> Non
         three = wetting.contact_angle_three_phase(
             alpha_alpha=0.0, beta_beta=1.0, alpha_beta=0.0, solid_alpha=0.0, solid_beta=sb
         )
-        assert three.degrees == pytest.approx(wetting.contact_angle(sb, 1.0).degrees)
+        assert three.degrees == pytest.approx(wetting.contact_angle(sb, 1.0, relation="vacuum").degrees)
     coefficients = {"alpha_alpha": 2.0, "beta_beta": 1.0, "alpha_beta": 0.3, "solid_alpha": 0.7}
     with pytest.raises(ValueError, match="covers a fluid alone on a solid"):
         wetting.contact_angle_three_phase(**coefficients, solid_beta=0.5, relation="measured")
@@ -117,6 +117,6 @@ def test_the_scene_resolves_its_entries_with_these_functions() -> None:
     assert shape.radius == pytest.approx(1.4 * 2 * 0.00025)
     c_water = calibration.coefficient_for_surface_tension(shape, 0.0728, rho)
     assert table[("water", "water")] == pytest.approx(c_water, rel=1e-6)
-    for angle in (30, 60, 90, 120, 150):
+    for angle in (60, 80, 100, 120, 140):
         c_bar = wetting.solid_fluid_coefficient_for_angle(angle, wetting.weighted_coefficient(c_water, rho, rho))
         assert table[("water", f"strip_{angle}")] == pytest.approx(c_bar / rho**2, rel=1e-6)

@@ -44,6 +44,12 @@ pub const CONDITIONS: CalibrationConditions = CalibrationConditions {
     support_ratio: 2.0,
 };
 
+/// The asked angles that `validate -- contact --angles 40,50,55,60,80,100,120,140` measured
+/// within ±3° of the asked (docs/validation.md); below 55° strongly adhesive walls let an
+/// advancing drop spread on while a receding one stops near 60°. Scenes asking for angles
+/// outside get a warning.
+pub const VALIDATED_DEG: (f32, f32) = (55.0, 140.0);
+
 impl CalibrationConditions {
     /// Whether `scene` runs with these conditions; if not, what differs, as a sentence part.
     pub fn check(&self, scene: &Scene) -> Result<(), String> {

@@ -512,12 +512,26 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         }
         if sim.wetting_relation == WettingRelation::Measured
             && scene.interactions.iter().any(|e| e.contact_angle_deg.is_some())
-            && let Err(why) = contact_calibration::CONDITIONS.check(scene)
         {
-            warnings.push(Warning(format!(
-                "{why}: its contact_angle_deg entries are converted with the vacuum relation instead, which the \
-                 simulator follows some 15° too wetting (set simulation.wetting_relation = \"vacuum\" to choose it)"
-            )));
+            match contact_calibration::CONDITIONS.check(scene) {
+                Err(why) => warnings.push(Warning(format!(
+                    "{why}: its contact_angle_deg entries are converted with the vacuum relation instead, which the \
+                     simulator follows some 15° too wetting (set simulation.wetting_relation = \"vacuum\" to choose it)"
+                ))),
+                Ok(()) => {
+                    let (low, high) = contact_calibration::VALIDATED_DEG;
+                    for (k, e) in scene.interactions.iter().enumerate() {
+                        if let Some(theta) = e.contact_angle_deg.filter(|t| !(low..=high).contains(t)) {
+                            warnings.push(Warning(format!(
+                                "interaction[{k}] ({}): contact_angle_deg = {theta} is outside {low}°–{high}°, where asked \
+                                 angles were measured to come out within ±3°; below {low}° a drop spreads or stops near \
+                                 60° depending on how it starts (docs/validation.md)",
+                                e.phases.join("–")
+                            )));
+                        }
+                    }
+                }
+            }
         }
         let bounds = time_step_bounds(scene);
         if sim.time_step == TimeStepMode::Fixed && bounds.dt > bounds.cfl_dt {

@@ -136,10 +136,10 @@ impl ShapeTable {
     }
 }
 
-/// 1/r for a pair at squared distance `r2`, and 0 for a pair at one point (no direction).
+/// 1/r for a pair at distance `r`, and 0 for a pair at one point (no direction).
 #[inline(always)]
-pub fn inverse_distance(r2: f32) -> f32 {
-    if r2 > 0.0 { 1.0 / r2.sqrt() } else { 0.0 }
+pub fn inverse_distance(r: f32) -> f32 {
+    if r > 0.0 { 1.0 / r } else { 0.0 }
 }
 
 #[cfg(test)]
@@ -205,7 +205,7 @@ mod tests {
         let weight = |j: usize| 1.0 + (j % 3) as f32;
         let n = positions.len();
         let inverse = |i: usize, row: &[u32]| -> Vec<f32> {
-            row.iter().map(|&j| inverse_distance((positions[j as usize] - positions[i]).length_squared())).collect()
+            row.iter().map(|&j| inverse_distance((positions[j as usize] - positions[i]).length())).collect()
         };
         let mut total = Vec3::ZERO;
         let mut magnitude = 0.0f32;
@@ -245,7 +245,7 @@ mod tests {
             now.iter().map(|&x| x + 0.05 * Vec3::new(x.y, -x.x, 0.0) + Vec3::new(0.0, 0.0, 0.1 * x.x)).collect();
         let n = now.len();
         let inverse = |i: usize, row: &[u32]| -> Vec<f32> {
-            row.iter().map(|&j| inverse_distance((now[j as usize] - now[i]).length_squared())).collect()
+            row.iter().map(|&j| inverse_distance((now[j as usize] - now[i]).length())).collect()
         };
         let (mut force, mut magnitude, mut torque, mut scale) = (Vec3::ZERO, 0.0f32, Vec3::ZERO, 0.0f32);
         for i in 0..n {

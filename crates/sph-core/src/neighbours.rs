@@ -187,13 +187,19 @@ impl NeighbourList {
         });
     }
 
+    /// The block holding query i's row, and the row's range in it.
+    #[inline]
+    fn row(&self, i: usize) -> (&Block, std::ops::Range<usize>) {
+        let block = &self.blocks[i / BLOCK];
+        let k = i % BLOCK;
+        (block, block.start[k] as usize..block.start[k + 1] as usize)
+    }
+
     /// Target indices and kernel gradients ∇_i W(x_i − x_j) of query i's pairs (lists made
     /// by [`NeighbourList::build`]).
     #[inline]
     pub fn pairs(&self, i: usize) -> (&[u32], &[Vec3]) {
-        let block = &self.blocks[i / BLOCK];
-        let k = i % BLOCK;
-        let range = block.start[k] as usize..block.start[k + 1] as usize;
+        let (block, range) = self.row(i);
         (&block.index[range.clone()], &block.gradient[range])
     }
 
@@ -202,18 +208,15 @@ impl NeighbourList {
     /// [`NeighbourList::build_with_narrower`]).
     #[inline]
     pub fn pairs_with_inverse_distance(&self, i: usize) -> (&[u32], &[f32]) {
-        let block = &self.blocks[i / BLOCK];
-        let k = i % BLOCK;
-        let range = block.start[k] as usize..block.start[k + 1] as usize;
+        let (block, range) = self.row(i);
         (&block.index[range.clone()], &block.inverse_distance[range])
     }
 
     /// Target indices of query i's pairs.
     #[inline]
     pub fn neighbours(&self, i: usize) -> &[u32] {
-        let block = &self.blocks[i / BLOCK];
-        let k = i % BLOCK;
-        &block.index[block.start[k] as usize..block.start[k + 1] as usize]
+        let (block, range) = self.row(i);
+        &block.index[range]
     }
 
     /// True when query i has no pair.

@@ -6,7 +6,7 @@
 //!   cargo run --release --example validate -- laplace       # Young–Laplace, two resolutions
 //!   cargo run --release --example validate -- oscillation   # l = 2 frequency
 //!   cargo run --release --example validate -- contact       # contact-angle sweep = the calibration
-//!   cargo run --release --example validate -- contact --angles 40,60,80,100,120,140  # ask θ, get θ?
+//!   cargo run --release --example validate -- contact --angles 40,50,55,60,80,100,120,140  # ask θ, get θ?
 //!   cargo run --release --example validate -- surface       # surface detectors compared
 //!   cargo run --release --example validate -- all
 //!

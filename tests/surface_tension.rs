@@ -68,9 +68,10 @@ fn droplet_pressure_follows_young_laplace_with_the_calibrated_surface_tension() 
 
 /// l = 2 oscillation, reduced: a 6Δx drop (the smallest Young–Laplace radius), melted 1 s and
 /// settled 1 s, kicked to D_z = 0.15, ν = 3e-4, rings within 10 % of √(8γ/ρR³) at the γ
-/// asked (measured 0.92 and 0.93 at two seeds; 8Δx 1.03). Larger drops are stiffer than a
-/// liquid: 1.27× at 10Δx, 1.56× at 14Δx (the cold packing's elasticity, docs/validation.md),
-/// which is why the full item is not met.
+/// asked, fitted on the mean D_z of four seeds (1.050; single seeds read 0.97–1.14, since
+/// each melt is its own packing). Larger drops are stiffer than a liquid: 1.27× at 10Δx,
+/// 1.56× at 14Δx (the cold packing's elasticity, docs/validation.md), which is why the full
+/// item is not met.
 #[test]
 fn a_small_drop_rings_at_the_capillary_frequency() {
     let ratio = validation::oscillation(true).expect("an l = 2 oscillation is fitted");

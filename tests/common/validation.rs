@@ -841,7 +841,9 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     // `--stir` each run's D_z carries the stirring's noise, which the mean over runs cuts by √N
     // while the l = 2 signal, started alike, stays.
     let first_seed = scalar_argument("--seed").unwrap_or(0.0) as u64;
-    let seeds = (scalar_argument("--seeds").unwrap_or(1.0) as u64).max(1);
+    // One melt is one random packing, and the frequency depends on it: single seeds of the
+    // quick 6Δx drop read 0.92–1.14 (docs/validation.md), so `quick` fits the mean of four.
+    let seeds = (scalar_argument("--seeds").unwrap_or(if quick { 4.0 } else { 1.0 }) as u64).max(1);
     println!(
         "\n### Oscillating droplet ({model}, k = {}, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = {}, Δt = {}, jitter {jitter}Δx, a = {amplitude}ω, melt {melt_time} s + settle {settle} s, stir {stir_per_frame}Δx/frame, seeds {first_seed}…{})\n",
         setup.k,

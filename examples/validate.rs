@@ -39,6 +39,7 @@ mod surface_shapes;
 #[path = "../tests/common/validation.rs"]
 mod validation;
 
+use sph_core::phase::contact_calibration;
 use std::path::Path;
 
 /// The full ratio sweep is the measured wetting calibration that sph-core ships.
@@ -101,70 +102,45 @@ fn sweep_csv(runs: &[validation::ContactRun]) -> String {
     let mut csv = String::from("ratio,start,cap_deg,sphere_deg\n");
     for r in runs {
         let start = if r.receding { "receding" } else { "advancing" };
-        csv += &format!("{},{start},{:.2},{:.2}\n", r.ratio, r.cap_deg, r.sphere_deg);
+        // The driver's ratios are f32: print them as such (0.15, not 0.15000000596…).
+        csv += &format!("{},{start},{:.2},{:.2}\n", r.ratio as f32, r.cap_deg, r.sphere_deg);
     }
     csv
 }
 
 /// Per ratio of a sweep: the mean of its advancing and receding runs (each the mean of cap
 /// and sphere fit), their difference, and each relation's prediction with the error.
-fn print_sweep_summary(points: &[validation::ContactRun]) {
-    use sph_core::phase::wetting::{WettingRelation, contact_angle};
+fn print_sweep_summary(runs: &[validation::ContactRun]) {
+    use sph_core::phase::wetting::WettingRelation;
     let names = WettingRelation::ALL.map(|r| format!("{} θ | error", r.name()));
     println!("| c_σβ/c_ββ | advancing | receding | mean | hysteresis | {} |", names.join(" | "));
     println!("|---|---|---|---|---|{}", "---|---|".repeat(names.len()));
-    let mut ratios: Vec<f32> = points.iter().map(|p| p.ratio).collect();
-    ratios.dedup();
-    for ratio in ratios {
-        let angle = |receding: bool| {
-            points
-                .iter()
-                .find(|p| p.ratio == ratio && p.receding == receding)
-                .map_or(f64::NAN, |p| 0.5 * (p.cap_deg + p.sphere_deg))
-        };
-        let (advancing, receding) = (angle(false), angle(true));
+    for (ratio, [advancing, receding]) in contact_calibration::angles_per_ratio(runs) {
+        let (advancing, receding) = (advancing.unwrap_or(f64::NAN), receding.unwrap_or(f64::NAN));
         let mean = 0.5 * (advancing + receding);
         let cells: Vec<String> = WettingRelation::ALL
             .iter()
             .map(|&r| {
-                let p = contact_angle(r, ratio as f64, 1.0).map_or(f64::NAN, |a| a.degrees);
+                let p = validation::predicted_angle(r, ratio);
                 format!("{p:.1}° | {:+.1}°", mean - p)
             })
             .collect();
         println!(
-            "| {ratio} | {advancing:.1}° | {receding:.1}° | {mean:.1}° | {:.1}° | {} |",
+            "| {} | {advancing:.1}° | {receding:.1}° | {mean:.1}° | {:.1}° | {} |",
+            ratio as f32,
             (receding - advancing).abs(),
             cells.join(" | ")
         );
     }
 }
 
-/// Draws docs/contact_angle.png from a sweep CSV (ratio,start,cap_deg,sphere_deg).
+/// Draws docs/contact_angle.png from a sweep CSV (ratio,start,cap_deg,sphere_deg) and prints
+/// its table.
 fn plot_sweep(csv: &Path) -> Result<(), String> {
     let text = std::fs::read_to_string(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
-    let mut points = Vec::new();
-    for (n, line) in text.lines().enumerate() {
-        if line.starts_with('#') || line.starts_with("ratio,") {
-            continue;
-        }
-        let f: Vec<&str> = line.split(',').collect();
-        let number = |k: usize| -> Result<f64, String> {
-            f.get(k).and_then(|v| v.trim().parse().ok()).ok_or(format!(
-                "{}, line {}: expected ratio,start,cap_deg,sphere_deg",
-                csv.display(),
-                n + 1
-            ))
-        };
-        let receding = match f.get(1).map(|s| s.trim()) {
-            Some("receding") => true,
-            Some("advancing") => false,
-            _ => return Err(format!("{}, line {}: start must be advancing or receding", csv.display(), n + 1)),
-        };
-        let ratio = number(0)? as f32;
-        points.push(validation::ContactRun { ratio, receding, cap_deg: number(2)?, sphere_deg: number(3)? });
-    }
-    plot::contact_angle_plot(&points, Path::new(SWEEP_PNG))?;
-    println!("wrote {SWEEP_PNG} from {} runs in {}\n", points.len(), csv.display());
-    print_sweep_summary(&points);
+    let runs = contact_calibration::parse_sweep(&text).map_err(|e| format!("{}: {e}", csv.display()))?;
+    plot::contact_angle_plot(&runs, Path::new(SWEEP_PNG))?;
+    println!("wrote {SWEEP_PNG} from {} runs in {}\n", runs.len(), csv.display());
+    print_sweep_summary(&runs);
     Ok(())
 }

@@ -98,7 +98,7 @@ pub fn render(points: &[ContactRun]) -> RgbImage {
 
     // Measured points.
     for p in points {
-        let ratio = p.ratio as f64;
+        let ratio = p.ratio;
         if !ratio.is_finite() {
             continue;
         }

@@ -985,12 +985,11 @@ pub struct ContactRow {
 }
 
 /// One run of the sweep: ratio, receding (else advancing), cap and sphere-fit angles.
-#[derive(Clone, Copy, Debug)]
-pub struct ContactRun {
-    pub ratio: f32,
-    pub receding: bool,
-    pub cap_deg: f64,
-    pub sphere_deg: f64,
+pub use sph_core::phase::contact_calibration::SweepRun as ContactRun;
+
+/// θ (degrees) that `relation` predicts at c̄_σβ/c̄_ββ = `ratio`; NaN where it has none.
+pub fn predicted_angle(relation: sph_core::phase::wetting::WettingRelation, ratio: f64) -> f64 {
+    sph_core::phase::wetting::contact_angle(relation, ratio, 1.0).map_or(f64::NAN, |a| a.degrees)
 }
 
 /// Contact angle of a drop on a plate, started flatter (advancing) and taller (receding) than
@@ -1008,7 +1007,7 @@ pub struct ContactRun {
 /// [1]. `quick`: the angle 90° only, 3 s (kicks over 1.5 s).
 pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let mut runs = Vec::new();
-    use sph_core::phase::wetting::{WettingRelation, contact_angle};
+    use sph_core::phase::wetting::WettingRelation;
     let dx = 0.01f32;
     let c_fluid = -1400.0f32;
     let cells = scalar_argument("--cells").unwrap_or(15.0);
@@ -1053,9 +1052,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             Some(theta) => format!("contact_angle_deg = {theta}"),
             None => format!("c = {}", given_ratio * c_fluid),
         };
-        let vacuum_at =
-            |ratio: f32| contact_angle(WettingRelation::Vacuum, ratio as f64, 1.0).map_or(f64::NAN, |a| a.degrees);
-        let middle = asked.unwrap_or_else(|| vacuum_at(given_ratio) + centre);
+        let middle = asked.unwrap_or_else(|| predicted_angle(WettingRelation::Vacuum, given_ratio as f64) + centre);
         let (mut means, mut ratio) = (Vec::new(), given_ratio);
         for (label, start) in [("advancing", (middle - offset).max(20.0)), ("receding", (middle + offset).min(160.0))] {
             // A sphere of radius R_s with its centre R_s·cos θ below the plate is a cap of
@@ -1083,7 +1080,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
                 let table = sim.coefficients();
                 ratio = table.get(0, 1) / table.get(0, 0);
             }
-            let predicted = |r: WettingRelation| contact_angle(r, ratio as f64, 1.0).map_or(f64::NAN, |a| a.degrees);
+            let predicted = |r: WettingRelation| predicted_angle(r, ratio as f64);
             let (vacuum, paper) = (predicted(WettingRelation::Vacuum), predicted(WettingRelation::Paper));
             let frames = sim.frame_count();
             let fps = sim.scene().simulation.fps as u64;
@@ -1127,7 +1124,12 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
                     } else {
                         (cap_sum / samples as f64, sphere_sum / samples as f64)
                     };
-                    runs.push(ContactRun { ratio, receding: label == "receding", cap_deg: cap, sphere_deg: sphere });
+                    runs.push(ContactRun {
+                        ratio: ratio as f64,
+                        receding: label == "receding",
+                        cap_deg: cap,
+                        sphere_deg: sphere,
+                    });
                     means.push((cap + sphere) / 2.0);
                     let n = trace.len();
                     let at = |f: f64| trace[((n - 1) as f64 * f) as usize];
@@ -1148,8 +1150,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             println!("{row}");
         }
         if means.len() == 2 {
-            let predicted =
-                WettingRelation::ALL.map(|r| contact_angle(r, ratio as f64, 1.0).map_or(f64::NAN, |a| a.degrees));
+            let predicted = WettingRelation::ALL.map(|r| predicted_angle(r, ratio as f64));
             rows.push(ContactRow {
                 ratio,
                 predicted,

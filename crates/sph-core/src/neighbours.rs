@@ -7,11 +7,16 @@
 //! ([`NeighbourList::build_indices`]), which the interaction force reads in each PCISPH
 //! iteration; the R- and h-lists come out of one scan ([`NeighbourList::build_with_narrower`]).
 
-use crate::forces::interaction::table::inverse_distance;
 use crate::grid::{CellSort, UniformGrid};
 use crate::kernels::Kernel;
 use glam::Vec3;
 use rayon::prelude::*;
+
+/// 1/r for a pair at distance `r`, and 0 for a pair at one point (no direction).
+#[inline(always)]
+pub fn inverse_distance(r: f32) -> f32 {
+    if r > 0.0 { 1.0 / r } else { 0.0 }
+}
 
 /// Query particles per block (one parallel task each).
 const BLOCK: usize = 256;

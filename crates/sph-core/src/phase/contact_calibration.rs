@@ -82,6 +82,63 @@ impl CalibrationConditions {
     }
 }
 
+/// One run of a contact-angle sweep: c_σβ/c_ββ, which start (receding: taller than expected,
+/// else advancing: flatter), and the cap and sphere-fit angles in degrees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepRun {
+    pub ratio: f64,
+    pub receding: bool,
+    pub cap_deg: f64,
+    pub sphere_deg: f64,
+}
+
+/// A sweep's runs from its CSV: lines `ratio,start,cap_deg,sphere_deg` (start `advancing` or
+/// `receding`), a header line and `#` comments; at most one run per ratio and start.
+pub fn parse_sweep(text: &str) -> Result<Vec<SweepRun>, String> {
+    let mut runs: Vec<SweepRun> = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') || line.starts_with("ratio,") {
+            continue;
+        }
+        let at = || format!("contact calibration, line {}", n + 1);
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let [ratio, start, cap, sphere] = fields[..] else {
+            return Err(format!("{}: expected ratio,start,cap_deg,sphere_deg, got {line:?}", at()));
+        };
+        let number = |s: &str| s.parse::<f64>().map_err(|_| format!("{}: {s:?} is not a number", at()));
+        let (ratio, cap_deg, sphere_deg) = (number(ratio)?, number(cap)?, number(sphere)?);
+        let receding = match start {
+            "advancing" => false,
+            "receding" => true,
+            _ => return Err(format!("{}: start must be advancing or receding, got {start:?}", at())),
+        };
+        if runs.iter().any(|r| r.ratio == ratio && r.receding == receding) {
+            return Err(format!("{}: a second {start} run for ratio {ratio}", at()));
+        }
+        runs.push(SweepRun { ratio, receding, cap_deg, sphere_deg });
+    }
+    Ok(runs)
+}
+
+/// Per ratio, in order of first appearance: the [advancing, receding] angle, each the mean of
+/// its run's cap and sphere fit (None where that start has no run).
+pub fn angles_per_ratio(runs: &[SweepRun]) -> Vec<(f64, [Option<f64>; 2])> {
+    let mut out: Vec<(f64, [Option<f64>; 2])> = Vec::new();
+    for run in runs {
+        let angle = Some(0.5 * (run.cap_deg + run.sphere_deg));
+        match out.iter_mut().find(|(r, _)| *r == run.ratio) {
+            Some((_, angles)) => angles[run.receding as usize] = angle,
+            None => {
+                let mut angles = [None, None];
+                angles[run.receding as usize] = angle;
+                out.push((run.ratio, angles));
+            }
+        }
+    }
+    out
+}
+
 /// cos θ against c_σβ/c_ββ, strictly increasing in both, from (0, −1) to (1, 1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactCalibration {
@@ -101,42 +158,10 @@ pub fn shipped() -> &'static ContactCalibration {
 }
 
 impl ContactCalibration {
-    /// From a sweep's runs: lines `ratio,start,cap_deg,sphere_deg` (start `advancing` or
-    /// `receding`), a header line and `#` comments. A ratio counts where both starts have a
-    /// finite angle (a NaN is a drop that left the plate or broke up); those must lie in (0, 1).
+    /// From a sweep's CSV ([`parse_sweep`]). A ratio counts where both starts have a finite
+    /// angle (a NaN is a drop that left the plate or broke up); those must lie in (0, 1).
     pub fn from_sweep_csv(text: &str) -> Result<Self, String> {
-        // ratio → [advancing, receding] mean of cap and sphere angle.
-        let mut runs: Vec<(f64, [Option<f64>; 2])> = Vec::new();
-        for (n, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') || line.starts_with("ratio,") {
-                continue;
-            }
-            let at = || format!("contact calibration, line {}", n + 1);
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            let [ratio, start, cap, sphere] = fields[..] else {
-                return Err(format!("{}: expected ratio,start,cap_deg,sphere_deg, got {line:?}", at()));
-            };
-            let number = |s: &str| s.parse::<f64>().map_err(|_| format!("{}: {s:?} is not a number", at()));
-            let (ratio, cap, sphere) = (number(ratio)?, number(cap)?, number(sphere)?);
-            let slot = match start {
-                "advancing" => 0,
-                "receding" => 1,
-                _ => return Err(format!("{}: start must be advancing or receding, got {start:?}", at())),
-            };
-            let angle = 0.5 * (cap + sphere);
-            let entry = match runs.iter_mut().find(|(r, _)| *r == ratio) {
-                Some(entry) => entry,
-                None => {
-                    runs.push((ratio, [None, None]));
-                    runs.last_mut().expect("just pushed")
-                }
-            };
-            if entry.1[slot].is_some() {
-                return Err(format!("{}: a second {start} run for ratio {ratio}", at()));
-            }
-            entry.1[slot] = Some(angle);
-        }
+        let runs = angles_per_ratio(&parse_sweep(text)?);
         let mut points: Vec<(f64, f64)> = runs
             .into_iter()
             .filter_map(|(ratio, angles)| match angles {

@@ -136,16 +136,11 @@ impl ShapeTable {
     }
 }
 
-/// 1/r for a pair at distance `r`, and 0 for a pair at one point (no direction).
-#[inline(always)]
-pub fn inverse_distance(r: f32) -> f32 {
-    if r > 0.0 { 1.0 / r } else { 0.0 }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::forces::interaction::{AkinciAdhesion, AkinciCohesion, Cosine, Dpd};
+    use crate::neighbours::inverse_distance;
 
     #[test]
     fn the_table_reads_every_shape() {

@@ -339,7 +339,7 @@ fn a_film_forming_emitter_needs_its_fraction_and_phase() {
 #[test]
 fn a_fixed_step_above_the_capillary_step_is_warned_with_the_stable_one() {
     // The wetting scene's water (γ = 0.0728 N/m at Δx = 0.25 mm) has a capillary step of
-    // 0.18 ms; it runs at 0.025 ms. At 0.2 ms (still within the CFL bound) the build warns and
+    // 0.18 ms; it runs at 0.05 ms. At 0.2 ms (still within the CFL bound) the build warns and
     // says what would be stable.
     let path = format!("{}/scenes/wetting.toml", env!("CARGO_MANIFEST_DIR"));
     let sim = sph_core::Simulation::from_file(&path, &[]).unwrap_or_else(|e| panic!("{e}"));

@@ -28,3 +28,40 @@ fn interaction_scenes_start_cleanly() {
         assert!(bodies.len() <= bodies_at_start, "{scene}: particles were blown off");
     }
 }
+
+/// The wetting scene's most adhesive drop (its first strip and drop, 60°) at the scene's own
+/// Δt of 0.05 ms. With the strips' wall friction it settles; on a frictionless plate the first
+/// layer of water slides outward along the plate, faster and faster, until the drop sprays
+/// (at t ≈ 0.06 s; this break is why the scene used to need Δt = 0.025 ms).
+#[test]
+fn the_most_adhesive_wetting_drop_needs_its_wall_friction() {
+    use sph_core::scene::load::{Override, SceneSource};
+    let path = format!("{}/scenes/wetting.toml", env!("CARGO_MANIFEST_DIR"));
+    // The fastest fluid particle over 0.03–0.06 s, after the first spreading (None: the run
+    // stopped with an error, which is a spray too).
+    let fastest_late = |overrides: &[&str]| -> Option<f32> {
+        let overrides: Vec<Override> = overrides.iter().map(|o| o.parse().unwrap()).collect();
+        let (mut scene, _) = SceneSource::from_file(&path).unwrap().load(&overrides).unwrap();
+        scene.fluids.truncate(1);
+        scene.solids.truncate(1);
+        let mut sim = Simulation::new(scene).unwrap();
+        let mut fastest = 0.0f32;
+        while sim.time() < 0.06 {
+            let max_speed = sim.step().ok()?.max_speed;
+            if sim.time() > 0.03 {
+                fastest = fastest.max(max_speed);
+            }
+        }
+        Some(fastest)
+    };
+    let with_friction = fastest_late(&[]);
+    let without = fastest_late(&["phase[1].viscosity=0"]);
+    let show = |v: Option<f32>| v.map_or("a stopped run".into(), |v| format!("{v:.3} m/s"));
+    println!(
+        "60° drop at Δt = 0.05 ms, fastest particle over 0.03–0.06 s: {} with wall friction, {} without",
+        show(with_friction),
+        show(without)
+    );
+    assert!(with_friction.is_some_and(|v| v < 0.3), "with friction: {with_friction:?}");
+    assert!(without.is_none_or(|v| v > 0.6), "without friction: {without:?}");
+}

@@ -1004,7 +1004,8 @@ pub fn predicted_angle(relation: sph_core::phase::wetting::WettingRelation, rati
 /// `--agitate K` random, momentum-free velocity kicks of K·Δx per frame [1.0] (each component
 /// uniform in ±K·Δx·fps m/s) from the start, falling linearly to 0 over `--agitate-time` s
 /// [half the run] (`--agitate 0`: none, and the lines pin); `--seed N` the kicks' generator
-/// [1]. `quick`: the angle 90° only, 3 s (kicks over 1.5 s).
+/// [1]; `--wall-nu N` the plate's wall friction [0, free slip: with friction the lines pin
+/// too]. `quick`: the angle 90° only, 3 s (kicks over 1.5 s).
 pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let mut runs = Vec::new();
     use sph_core::phase::wetting::WettingRelation;
@@ -1034,6 +1035,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let agitate = scalar_argument("--agitate").unwrap_or(1.0);
     let agitate_time = scalar_argument("--agitate-time").unwrap_or(0.5 * duration);
     let seed = scalar_argument("--seed").unwrap_or(1.0) as u64;
+    let wall_nu = scalar_argument("--wall-nu").unwrap_or(0.0);
     println!(
         "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {cells}Δx hemisphere, 3-layer plate, {duration} s, starts ±{offset}° about the asked θ, or for a ratio about vacuum θ {centre:+}°, kicks {agitate}Δx/frame falling to 0 over {agitate_time} s)\n",
     );
@@ -1062,7 +1064,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             let cap = std::f32::consts::PI / 3.0 * (2.0 + cos) * (1.0 - cos).powi(2);
             let sphere_radius = (volume / cap).cbrt();
             let body = format!(
-                "[[phase]]\nname = \"plate\"\nkind = \"solid\"\n\
+                "[[phase]]\nname = \"plate\"\nkind = \"solid\"\nviscosity = {wall_nu}\n\
                  [[interaction]]\nphases = [\"water\", \"plate\"]\n{adhesion}\n\
                  [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [{plate}, {plate}] }}\nlayers = 3\n\
                  [[fluid]]\nphase = \"water\"\nshape = {{ type = \"sphere\", centre = [0.0, {y}, 0.0], radius = {sphere_radius} }}\n",

@@ -142,7 +142,8 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Strin
     }
     bar.finish();
     if !options.quiet {
-        eprintln!("wrote {} frames to {}", frames, out.display());
+        // Frame 0 is the initial state, written before the first step.
+        eprintln!("wrote {} frames (0–{frames}) to {}", frames + 1, out.display());
     }
     let preview = match preview {
         Some(p) => {

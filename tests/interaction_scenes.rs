@@ -1,6 +1,7 @@
 //! The shipped interaction scenes load and start cleanly: after the first steps every fluid
 //! particle is still part of a body (a fluid layer placed on a wall, or a coefficient of the
-//! wrong sign, blows particles off and shows here).
+//! wrong sign, blows particles off and shows here). The wetting scene's most adhesive drop
+//! also runs at the scene's Δt with and without its wall friction.
 
 use sph_core::{Simulation, analysis};
 
@@ -42,6 +43,8 @@ fn the_most_adhesive_wetting_drop_needs_its_wall_friction() {
     let fastest_late = |overrides: &[&str]| -> Option<f32> {
         let overrides: Vec<Override> = overrides.iter().map(|o| o.parse().unwrap()).collect();
         let (mut scene, _) = SceneSource::from_file(&path).unwrap().load(&overrides).unwrap();
+        // phase[1] is the strip under the first drop, the most adhesive one.
+        assert!(scene.phases[1].name == "strip_60" && scene.solids[0].phase == "strip_60");
         scene.fluids.truncate(1);
         scene.solids.truncate(1);
         let mut sim = Simulation::new(scene).unwrap();

@@ -2,6 +2,7 @@
 
 use super::SceneArgs;
 use sph_core::Simulation;
+use sph_core::scene::PhaseKind;
 
 #[derive(clap::Args, Debug)]
 pub struct InfoArgs {
@@ -22,8 +23,13 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
     println!("scene            {}", i.name);
     println!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary);
     for p in &i.phases {
+        let viscosity = match (p.kind, p.viscosity) {
+            (PhaseKind::Solid, nu) if nu == 0.0 => "wall friction ν = 0 (free slip)".to_string(),
+            (PhaseKind::Solid, nu) => format!("wall friction ν = {nu:e} m²/s"),
+            (PhaseKind::Fluid, nu) => format!("ν = {nu:e} m²/s"),
+        };
         println!(
-            "  phase {:<10} {:?}: {} particles, ρ0 = {} kg/m³, m = {:.6e} kg",
+            "  phase {:<10} {:?}: {} particles, ρ0 = {} kg/m³, m = {:.6e} kg, {viscosity}",
             p.name, p.kind, p.particles, p.rest_density, p.mass
         );
     }

@@ -144,6 +144,8 @@ pub struct PhaseInfo {
     pub rest_density: f32,
     /// Particle mass (kg); for solids, the mass a fluid particle of this ρ0 would have.
     pub mass: f32,
+    /// Kinematic viscosity ν (m²/s); for a solid, the wall friction it exerts (0: free slip).
+    pub viscosity: f32,
     /// For a fluid with a self-coefficient: the surface tension (N/m) c_αα means, by the
     /// calibration of SPEC §6.3 (continuum estimate × the measured discrete ratio).
     pub surface_tension: Option<f64>,
@@ -912,6 +914,7 @@ impl Simulation {
                     particles: c,
                     rest_density: p.rest_density,
                     mass: p.mass,
+                    viscosity: p.viscosity,
                     surface_tension: self.surface_tension_of(k),
                 })
                 .collect(),

@@ -24,7 +24,7 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
     println!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary);
     for p in &i.phases {
         let viscosity = match (p.kind, p.viscosity) {
-            (PhaseKind::Solid, nu) if nu == 0.0 => "wall friction ν = 0 (free slip)".to_string(),
+            (PhaseKind::Solid, 0.0) => "wall friction ν = 0 (free slip)".to_string(),
             (PhaseKind::Solid, nu) => format!("wall friction ν = {nu:e} m²/s"),
             (PhaseKind::Fluid, nu) => format!("ν = {nu:e} m²/s"),
         };

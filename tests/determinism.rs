@@ -36,3 +36,44 @@ fn same_scene_gives_bit_identical_frames() {
         assert!(x == z, "frame {k} differs between 2 threads and 1 thread");
     }
 }
+
+/// Positions and velocities, bit for bit, after each of `frames` frames of a small cube
+/// pulling itself together under the pairwise force, on `threads` threads.
+fn interaction_run(threads: usize, every_step_detection: bool, frames: usize) -> Vec<Vec<u32>> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cube_to_sphere.toml");
+        let overrides: Vec<Override> = [
+            "fluid[0].shape.min=[-0.06,-0.06,-0.06]".to_string(),
+            "fluid[0].shape.max=[0.06,0.06,0.06]".to_string(),
+            format!("simulation.surface.every_step={every_step_detection}"),
+        ]
+        .iter()
+        .map(|s| s.parse().unwrap())
+        .collect();
+        let mut sim = Simulation::from_file(path, &overrides).unwrap();
+        (0..frames)
+            .map(|_| {
+                sim.advance_frame().unwrap();
+                let f = sim.fluid();
+                f.position.iter().chain(&f.velocity).flat_map(|v| v.to_array()).map(f32::to_bits).collect()
+            })
+            .collect()
+    })
+}
+
+/// The interaction force evaluates each pair once and adds it to both particles, slab by slab
+/// in parallel (neighbours.rs): the sums must not depend on the thread count, and the list of
+/// each pair once (the default) must give the same force as the full list the surface
+/// detector reads when it runs every step.
+#[test]
+fn the_pair_force_gives_bit_identical_states_on_any_thread_count_and_either_list() {
+    let reference = interaction_run(2, false, 3);
+    assert_ne!(reference[0], reference[2], "the cube must move");
+    for (threads, every_step) in [(1, false), (3, false), (2, true)] {
+        let other = interaction_run(threads, every_step, 3);
+        for (k, (a, b)) in reference.iter().zip(&other).enumerate() {
+            assert!(a == b, "frame {} differs on {threads} threads (every-step detection {every_step})", k + 1);
+        }
+    }
+}

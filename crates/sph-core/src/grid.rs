@@ -47,6 +47,12 @@ impl UniformGrid {
         self.cell_size * self.reach as f32
     }
 
+    /// Cells per search radius: a particle within the radius of another lies at most this
+    /// many cells from it along each axis.
+    pub fn reach(&self) -> i32 {
+        self.reach
+    }
+
     /// Cells along x, y, z.
     pub fn dims(&self) -> IVec3 {
         self.dims
@@ -119,6 +125,33 @@ impl CellSort {
     /// of the full 5×5×5 block's 125.
     #[inline]
     pub fn for_each_candidate(&self, grid: &UniformGrid, p: Vec3, mut f: impl FnMut(usize)) {
+        self.for_each_candidate_row(grid, p, |row| row.for_each(&mut f));
+    }
+
+    /// [`CellSort::for_each_candidate`] a row of cells at a time: `f(range)` for each row's
+    /// sorted particles, rows in ascending order.
+    #[inline]
+    pub fn for_each_candidate_row(&self, grid: &UniformGrid, p: Vec3, f: impl FnMut(std::ops::Range<usize>)) {
+        self.rows_around(grid, p, grid.radius(), f);
+    }
+
+    /// [`CellSort::for_each_candidate_row`], with the rows before the one that holds `p`'s
+    /// cell (rows of sorted particles that come before `p`'s own, if `p` is a particle) cut
+    /// to `before_radius` ≤ the grid's radius: for a scan that needs the particles before
+    /// itself only within a smaller radius.
+    #[inline]
+    pub fn for_each_candidate_row_narrow_before(
+        &self,
+        grid: &UniformGrid,
+        p: Vec3,
+        before_radius: f32,
+        f: impl FnMut(std::ops::Range<usize>),
+    ) {
+        self.rows_around(grid, p, before_radius.min(grid.radius()), f);
+    }
+
+    #[inline(always)]
+    fn rows_around(&self, grid: &UniformGrid, p: Vec3, before_radius: f32, mut f: impl FnMut(std::ops::Range<usize>)) {
         // Distances are taken from p clamped into the grid's box: every particle sits in the
         // cell of its clamped position and clamping shortens no distance, so nothing within
         // the radius is skipped, also for particles outside the grid.
@@ -127,8 +160,9 @@ impl CellSort {
         // `local` is ≥ 0, so truncation is floor (and cheap: `floor` is a libm call here).
         let c = local.as_ivec3().min(dims - IVec3::ONE);
         let r = grid.reach;
-        // The radius in cell units, with a little room for rounding.
+        // The radii in cell units, with a little room for rounding.
         let reach2 = (r as f32 * 1.0001).powi(2);
+        let before2 = (before_radius * grid.inv_cell * 1.0001).powi(2);
         // Squared distance, in cell units, from the query to the slab of cells k along an axis.
         let gap = |k: i32, q: f32| {
             let g = (k as f32 - q).max(q - (k + 1) as f32).max(0.0);
@@ -137,7 +171,8 @@ impl CellSort {
         for z in (c.z - r).max(0)..=(c.z + r).min(dims.z - 1) {
             let gz = gap(z, local.z);
             for y in (c.y - r).max(0)..=(c.y + r).min(dims.y - 1) {
-                let left = reach2 - gz - gap(y, local.y);
+                let radius2 = if (z, y) < (c.z, c.y) { before2 } else { reach2 };
+                let left = radius2 - gz - gap(y, local.y);
                 if left < 0.0 {
                     continue;
                 }
@@ -150,9 +185,7 @@ impl CellSort {
                 }
                 let start = self.cell_start[grid.linear(IVec3::new(x0, y, z))] as usize;
                 let end = self.cell_start[grid.linear(IVec3::new(x1, y, z)) + 1] as usize;
-                for j in start..end {
-                    f(j);
-                }
+                f(start..end);
             }
         }
     }

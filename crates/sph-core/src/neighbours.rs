@@ -6,11 +6,20 @@
 //! enlarged interaction radius store indices and 1/r at x(t) instead
 //! ([`NeighbourList::build_indices`]), which the interaction force reads in each PCISPH
 //! iteration; the R- and h-lists come out of one scan ([`NeighbourList::build_with_narrower`]).
+//!
+//! A list whose queries are its targets also records its slabs: runs of `reach` layers of
+//! grid cells along z, which are contiguous in the sorted order. Since rows are sorted and a
+//! neighbour lies at most `reach` layers away, every pair (i, j > i) of a query in one slab
+//! ends in that slab or the next. [`NeighbourList::for_each_slab`] hands out the slabs in
+//! two colours, each with the accumulators of its window of two slabs, so that a symmetric
+//! pair sum can evaluate each pair once and add it to both particles in parallel, in an order
+//! that does not depend on the number of threads.
 
 use crate::grid::{CellSort, UniformGrid};
 use crate::kernels::Kernel;
-use glam::Vec3;
+use glam::{IVec3, Vec3};
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// 1/r for a pair at distance `r`, and 0 for a pair at one point (no direction).
 #[inline(always)]
@@ -31,6 +40,60 @@ struct Block {
     gradient: Vec<Vec3>,
     /// 1/|x_i − x_j| per pair (0 at zero distance), for index lists.
     inverse_distance: Vec<f32>,
+    /// One query's candidates before and after it in the sorted order, during a scan.
+    before: Candidates,
+    after: Candidates,
+}
+
+/// Candidate targets of one query within a radius, with their squared distances, collected
+/// without a branch per candidate: each is written, and the count advances past those
+/// within. Whether a candidate lies within R is close to a coin toss (about 40 % of a
+/// half-size-cell scan), so a branch would be mispredicted often.
+#[derive(Clone, Debug, Default)]
+struct Candidates {
+    /// Storage; the first `len` entries are in use.
+    index: Vec<u32>,
+    distance2: Vec<f32>,
+    len: usize,
+}
+
+impl Candidates {
+    /// Adds the targets of `range` (none if it is reversed) closer to `xi` than √`radius2`.
+    #[inline(always)]
+    fn add_within(&mut self, xi: Vec3, targets: &[Vec3], range: Range<usize>, radius2: f32) {
+        let range = range.start..range.end.max(range.start);
+        let end = self.len + range.len();
+        if self.index.len() < end {
+            self.index.resize(end, 0);
+            self.distance2.resize(end, 0.0);
+        }
+        let (index, distance2) = (&mut self.index[..end], &mut self.distance2[..end]);
+        let mut k = self.len;
+        for (j, target) in range.clone().zip(&targets[range]) {
+            let d2 = (xi - *target).length_squared();
+            index[k] = j as u32;
+            distance2[k] = d2;
+            k += (d2 < radius2) as usize;
+        }
+        self.len = k;
+    }
+
+    /// Keeps the candidates closer than √`radius2`, in order.
+    #[inline(always)]
+    fn keep_within(&mut self, radius2: f32) {
+        let mut k = 0;
+        for m in 0..self.len {
+            let (j, d2) = (self.index[m], self.distance2[m]);
+            self.index[k] = j;
+            self.distance2[k] = d2;
+            k += (d2 < radius2) as usize;
+        }
+        self.len = k;
+    }
+
+    fn pairs(&self) -> (&[u32], &[f32]) {
+        (&self.index[..self.len], &self.distance2[..self.len])
+    }
 }
 
 impl Block {
@@ -49,6 +112,11 @@ impl Block {
 pub struct NeighbourList {
     blocks: Vec<Block>,
     len: usize,
+    /// First query of each slab and, last, the number of queries (empty unless queries are
+    /// the targets).
+    slab_starts: Vec<u32>,
+    /// Rows hold only the pairs j > i ([`NeighbourList::build_with_narrower`]).
+    each_pair_once: bool,
 }
 
 /// The candidate targets of a query: the cells of a grid around it (itself excluded when
@@ -60,16 +128,51 @@ struct GridCells<'a> {
 }
 
 impl GridCells<'_> {
-    /// Calls `f(j)` for every candidate target j of query i at `xi` (a superset of the
-    /// targets within the radius; the caller tests the distance).
+    /// Writes the first sorted index of every slab of `reach` z-layers, then the count.
+    fn slab_starts(&self, starts: &mut Vec<u32>) {
+        starts.clear();
+        if !self.same_set {
+            return;
+        }
+        let reach = self.grid.reach().max(1) as usize;
+        let layers = self.grid.dims().z as usize;
+        let layer_start = |z: usize| self.cells.cell_start[self.grid.linear(IVec3::new(0, 0, z as i32))];
+        starts.extend((0..layers).step_by(reach).map(layer_start));
+        starts.push(*self.cells.cell_start.last().expect("a sorted grid has a cell"));
+    }
+
+    /// Adds to `out` the targets within √`radius2` of query i at `xi` (i itself excluded when
+    /// queries are the targets), in sorted order.
     #[inline]
-    fn for_each(&self, i: usize, xi: Vec3, mut f: impl FnMut(usize)) {
-        self.cells.for_each_candidate(self.grid, xi, |j| {
-            if !(self.same_set && j == i) {
-                f(j)
+    fn add_within(&self, i: usize, xi: Vec3, targets: &[Vec3], radius2: f32, out: &mut Candidates) {
+        self.cells.for_each_candidate_row(self.grid, xi, |row| {
+            if self.same_set {
+                // Rows ascend, so i can only split its own row.
+                out.add_within(xi, targets, row.start..row.end.min(i), radius2);
+                out.add_within(xi, targets, row.start.max(i + 1)..row.end, radius2);
+            } else {
+                out.add_within(xi, targets, row, radius2);
             }
         });
     }
+}
+
+/// Appends ∇W(x_i − x_j) for the targets `index` at squared distances `distance2` from `xi`.
+#[inline(always)]
+fn extend_gradients<G: Kernel>(
+    out: &mut Vec<Vec3>,
+    kernel: &G,
+    xi: Vec3,
+    targets: &[Vec3],
+    (index, distance2): (&[u32], &[f32]),
+) {
+    out.extend(index.iter().zip(distance2).map(|(&j, &d2)| kernel.gradient(xi - targets[j as usize], d2.sqrt())));
+}
+
+/// Appends 1/r for the squared distances `distance2`.
+#[inline(always)]
+fn extend_inverse_distances(out: &mut Vec<f32>, distance2: &[f32]) {
+    out.extend(distance2.iter().map(|&d2| inverse_distance(d2.sqrt())));
 }
 
 impl NeighbourList {
@@ -87,8 +190,8 @@ impl NeighbourList {
         same_set: bool,
     ) {
         let candidates = GridCells { cells, grid, same_set };
-        self.fill(queries, targets, radius, &candidates, |block, d, d2| {
-            block.gradient.push(kernel.gradient(d, d2.sqrt()))
+        self.fill(queries, targets, radius, &candidates, |gradient, _, xi, pairs| {
+            extend_gradients(gradient, kernel, xi, targets, pairs)
         });
     }
 
@@ -103,8 +206,8 @@ impl NeighbourList {
         radius: f32,
         same_set: bool,
     ) {
-        self.fill(queries, targets, radius, &GridCells { cells, grid, same_set }, |block, _, d2| {
-            block.inverse_distance.push(inverse_distance(d2.sqrt()))
+        self.fill(queries, targets, radius, &GridCells { cells, grid, same_set }, |_, inverse, _, (_, d2)| {
+            extend_inverse_distances(inverse, d2)
         });
     }
 
@@ -112,6 +215,9 @@ impl NeighbourList {
     /// and 1/r, as [`NeighbourList::build_indices`]), `narrow` those within `narrow_radius` ≤ `radius` with their kernel gradients,
     /// as [`NeighbourList::build`] would. With the interaction radius R = 1.4h this saves a
     /// second pass over the R-list's 80 pairs per particle to filter the h-list out of it.
+    /// With `each_pair_once` (queries being the targets) `self` keeps only the pairs j > i,
+    /// the ends of the full rows: a symmetric pair sum needs no more
+    /// ([`NeighbourList::for_each_slab`]), and the scan then computes 1/r for half the pairs.
     #[allow(clippy::too_many_arguments)]
     pub fn build_with_narrower<G: Kernel>(
         &mut self,
@@ -122,31 +228,44 @@ impl NeighbourList {
         grid: &UniformGrid,
         (radius, narrow_radius): (f32, f32),
         kernel: &G,
-        same_set: bool,
+        (same_set, each_pair_once): (bool, bool),
     ) {
+        assert!(same_set || !each_pair_once, "a list of each pair once needs queries that are the targets");
         let candidates = GridCells { cells, grid, same_set };
         let (r2, narrow_r2) = (radius * radius, narrow_radius * narrow_radius);
         let n_blocks = self.prepare(queries.len());
+        self.each_pair_once = each_pair_once;
+        candidates.slab_starts(&mut self.slab_starts);
         narrow.prepare(queries.len());
+        narrow.each_pair_once = false;
+        candidates.slab_starts(&mut narrow.slab_starts);
         self.blocks[..n_blocks].par_iter_mut().zip(narrow.blocks[..n_blocks].par_iter_mut()).enumerate().for_each(
             |(b, (wide, near))| {
                 wide.reset();
                 near.reset();
+                let Block { start, index, inverse_distance: inverse, before, after, .. } = wide;
                 for (i, &xi) in queries.iter().enumerate().skip(b * BLOCK).take(BLOCK) {
-                    candidates.for_each(i, xi, |j| {
-                        let d = xi - targets[j];
-                        let d2 = d.length_squared();
-                        if d2 < r2 {
-                            let r = d2.sqrt();
-                            wide.index.push(j as u32);
-                            wide.inverse_distance.push(inverse_distance(r));
-                            if d2 < narrow_r2 {
-                                near.index.push(j as u32);
-                                near.gradient.push(kernel.gradient(d, r));
-                            }
-                        }
-                    });
-                    wide.start.push(wide.index.len() as u32);
+                    (before.len, after.len) = (0, 0);
+                    if each_pair_once {
+                        // Rows ascend, so i splits its own row into the pairs j < i and j > i;
+                        // the rows before it hold only pairs j < i, wanted within the narrow
+                        // radius alone.
+                        cells.for_each_candidate_row_narrow_before(grid, xi, narrow_radius, |row| {
+                            before.add_within(xi, targets, row.start..row.end.min(i), narrow_r2);
+                            after.add_within(xi, targets, row.start.max(i + 1)..row.end, r2);
+                        });
+                    } else {
+                        candidates.add_within(i, xi, targets, r2, after);
+                    }
+                    index.extend_from_slice(after.pairs().0);
+                    extend_inverse_distances(inverse, after.pairs().1);
+                    // The narrow row: the pairs before i, then those after, in sorted order.
+                    for side in [&mut *before, &mut *after] {
+                        side.keep_within(narrow_r2);
+                        near.index.extend_from_slice(side.pairs().0);
+                        extend_gradients(&mut near.gradient, kernel, xi, targets, side.pairs());
+                    }
+                    start.push(index.len() as u32);
                     near.start.push(near.index.len() as u32);
                 }
             },
@@ -163,31 +282,30 @@ impl NeighbourList {
         n_blocks
     }
 
-    /// Fills every query's row with the candidates within `radius`, letting `store(block, d,
-    /// r²)` add what the list keeps per pair beside the index.
+    /// Fills every query's row with the candidates within `radius`, letting `store(gradients,
+    /// inverse_distances, x_i, (targets, squared distances))` add what the list keeps per
+    /// pair beside the index.
     fn fill(
         &mut self,
         queries: &[Vec3],
         targets: &[Vec3],
         radius: f32,
         candidates: &GridCells<'_>,
-        store: impl Fn(&mut Block, Vec3, f32) + Sync,
+        store: impl Fn(&mut Vec<Vec3>, &mut Vec<f32>, Vec3, (&[u32], &[f32])) + Sync,
     ) {
         let r2 = radius * radius;
         let n_blocks = self.prepare(queries.len());
+        self.each_pair_once = false;
+        candidates.slab_starts(&mut self.slab_starts);
         self.blocks[..n_blocks].par_iter_mut().enumerate().for_each(|(b, block)| {
             block.reset();
-            let first = b * BLOCK;
-            for (i, &xi) in queries.iter().enumerate().skip(first).take(BLOCK) {
-                candidates.for_each(i, xi, |j| {
-                    let d = xi - targets[j];
-                    let d2 = d.length_squared();
-                    if d2 < r2 {
-                        block.index.push(j as u32);
-                        store(block, d, d2);
-                    }
-                });
-                block.start.push(block.index.len() as u32);
+            let Block { start, index, gradient, inverse_distance, after, .. } = block;
+            for (i, &xi) in queries.iter().enumerate().skip(b * BLOCK).take(BLOCK) {
+                after.len = 0;
+                candidates.add_within(i, xi, targets, r2, after);
+                index.extend_from_slice(after.pairs().0);
+                store(gradient, inverse_distance, xi, after.pairs());
+                start.push(index.len() as u32);
             }
         });
     }
@@ -232,6 +350,54 @@ impl NeighbourList {
         block.start[k] == block.start[k + 1]
     }
 
+    /// Calls `visit(slab, window, offset)` for every slab of queries, where `window` holds the
+    /// accumulators `out[offset..]` of the slab and the next one: for every pair (i, j) of the
+    /// list with i in `slab` and j > i, both `i − offset` and `j − offset` index `window`.
+    /// Slabs of one colour (even, then odd) share no accumulator and run in parallel; each
+    /// slab runs its queries in order, so sums come out the same on any number of threads.
+    /// Only for lists whose queries are their targets; `out` has one entry per query.
+    pub fn for_each_slab<T: Send>(&self, out: &mut [T], visit: impl Fn(Range<usize>, &mut [T], usize) + Sync) {
+        assert_eq!(out.len(), self.len, "one accumulator per query");
+        let Some(slabs) = self.slab_starts.len().checked_sub(1) else {
+            assert_eq!(self.len, 0, "slabs are recorded for lists whose queries are their targets");
+            return;
+        };
+        for colour in 0..2.min(slabs) {
+            let first = self.slab_starts[colour] as usize;
+            let windows = (slabs - colour).div_ceil(2);
+            self.visit_windows(colour, 0..windows, &mut out[first..], first, &visit);
+        }
+    }
+
+    /// Splits `windows` (window k: slab `colour + 2k` and the next) in halves down to one,
+    /// `out` being the accumulators from the first window's start on.
+    fn visit_windows<T: Send>(
+        &self,
+        colour: usize,
+        windows: Range<usize>,
+        out: &mut [T],
+        offset: usize,
+        visit: &(impl Fn(Range<usize>, &mut [T], usize) + Sync),
+    ) {
+        let start = |k: usize| self.slab_starts[colour + 2 * k] as usize;
+        if windows.len() == 1 {
+            let slab = colour + 2 * windows.start;
+            visit(start(windows.start)..self.slab_starts[slab + 1] as usize, out, offset);
+            return;
+        }
+        let middle = windows.start + windows.len() / 2;
+        let (low, high) = out.split_at_mut(start(middle) - offset);
+        rayon::join(
+            || self.visit_windows(colour, windows.start..middle, low, offset, visit),
+            || self.visit_windows(colour, middle..windows.end, high, start(middle), visit),
+        );
+    }
+
+    /// Whether rows hold only the pairs j > i (otherwise every pair, from both sides).
+    pub fn lists_each_pair_once(&self) -> bool {
+        self.each_pair_once
+    }
+
     /// Total number of stored pairs.
     pub fn pair_count(&self) -> usize {
         self.blocks[..self.len.div_ceil(BLOCK)].iter().map(|b| b.index.len()).sum()
@@ -247,7 +413,8 @@ impl NeighbourList {
                     + b.gradient.capacity() * 12
                     + b.inverse_distance.capacity() * 4
             })
-            .sum()
+            .sum::<usize>()
+            + self.slab_starts.capacity() * 4
     }
 }
 
@@ -319,29 +486,116 @@ mod tests {
         assert_eq!(mismatches, 0);
     }
 
+    /// `n` points in [−0.1, 1.1]³, some outside a unit-cube grid (clamped into its border).
+    fn cloud_beyond_the_grid(n: usize, seed: u64) -> Vec<Vec3> {
+        random_cloud(n, seed).into_iter().map(|p| p * 1.2 - Vec3::splat(0.1)).collect()
+    }
+
     #[test]
     fn lists_built_together_at_two_radii_equal_brute_force() {
-        let positions = random_cloud(3000, 11);
+        let positions = cloud_beyond_the_grid(3000, 11);
         let (h, big_r) = (0.06, 0.084);
         let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, big_r, 2);
         let mut cells = CellSort::default();
         cells.sort(&grid, &positions);
         let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
-        let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
-        wide.build_with_narrower(&mut narrow, &sorted, &sorted, &cells, &grid, (big_r, h), &Spiky::new(h), true);
         let mut alone = NeighbourList::default();
         alone.build(&sorted, &sorted, &cells, &grid, h, &Spiky::new(h), true);
-        for i in 0..sorted.len() {
-            let mut w: Vec<usize> = wide.neighbours(i).iter().map(|&j| j as usize).collect();
-            w.sort_unstable();
-            assert_eq!(w, brute_force_neighbours(&sorted, i, big_r));
-            let (index, inverse) = wide.pairs_with_inverse_distance(i);
-            for (&j, &inv) in index.iter().zip(inverse) {
-                assert_eq!(inv, 1.0 / (sorted[i] - sorted[j as usize]).length(), "pair {i}–{j}");
+        for each_pair_once in [false, true] {
+            let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
+            let modes = (true, each_pair_once);
+            wide.build_with_narrower(&mut narrow, &sorted, &sorted, &cells, &grid, (big_r, h), &Spiky::new(h), modes);
+            assert_eq!(wide.lists_each_pair_once(), each_pair_once);
+            for i in 0..sorted.len() {
+                // Rows ascend, so they equal brute force without sorting.
+                let w: Vec<usize> = wide.neighbours(i).iter().map(|&j| j as usize).collect();
+                let all = brute_force_neighbours(&sorted, i, big_r);
+                let expected: Vec<usize> = all.into_iter().filter(|&j| !each_pair_once || j > i).collect();
+                assert_eq!(w, expected, "particle {i}, each pair once: {each_pair_once}");
+                let (index, inverse) = wide.pairs_with_inverse_distance(i);
+                for (&j, &inv) in index.iter().zip(inverse) {
+                    assert_eq!(inv, 1.0 / (sorted[i] - sorted[j as usize]).length(), "pair {i}–{j}");
+                }
+                // The same pairs in the same order, with the same gradients, as a list of its own.
+                assert_eq!(listed(&narrow, i), brute_force_neighbours(&sorted, i, h));
+                assert_eq!(narrow.pairs(i), alone.pairs(i));
             }
-            assert_eq!(listed(&narrow, i), brute_force_neighbours(&sorted, i, h));
-            // The same pairs in the same order, with the same gradients, as a list of its own.
-            assert_eq!(narrow.pairs(i), alone.pairs(i));
         }
+    }
+
+    #[test]
+    fn lists_of_other_targets_built_together_equal_brute_force() {
+        let queries = cloud_beyond_the_grid(1500, 3);
+        let targets = cloud_beyond_the_grid(2000, 5);
+        let (h, big_r) = (0.06, 0.084);
+        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, big_r, 2);
+        let mut cells = CellSort::default();
+        cells.sort(&grid, &targets);
+        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| targets[o as usize]).collect();
+        let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
+        wide.build_with_narrower(
+            &mut narrow,
+            &queries,
+            &sorted,
+            &cells,
+            &grid,
+            (big_r, h),
+            &Spiky::new(h),
+            (false, false),
+        );
+        let within = |x: Vec3, radius: f32| -> Vec<usize> {
+            (0..sorted.len()).filter(|&j| (x - sorted[j]).length_squared() < radius * radius).collect()
+        };
+        for (i, &x) in queries.iter().enumerate() {
+            assert_eq!(wide.neighbours(i).iter().map(|&j| j as usize).collect::<Vec<_>>(), within(x, big_r));
+            assert_eq!(listed(&narrow, i), within(x, h));
+        }
+    }
+
+    #[test]
+    fn slabs_give_every_later_pair_a_window_and_share_none() {
+        let positions = cloud_beyond_the_grid(4000, 17);
+        let (h, big_r) = (0.05, 0.07);
+        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, big_r, 2);
+        let mut cells = CellSort::default();
+        cells.sort(&grid, &positions);
+        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
+        let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
+        wide.build_with_narrower(
+            &mut narrow,
+            &sorted,
+            &sorted,
+            &cells,
+            &grid,
+            (big_r, h),
+            &Spiky::new(h),
+            (true, true),
+        );
+        // Each query visited once, all its later pairs inside its window; each slot written
+        // by one window per colour (the counter would race otherwise, and Rust would not let
+        // two windows share a slice anyway: this checks the window bounds).
+        let mut visits = vec![(0u32, 0u32); sorted.len()];
+        let slabs = std::sync::Mutex::new(Vec::new());
+        wide.for_each_slab(&mut visits, |slab, window, offset| {
+            slabs.lock().unwrap().push(slab.clone());
+            for i in slab {
+                window[i - offset].0 += 1;
+                for &j in wide.neighbours(i) {
+                    assert!(j as usize > i && (j as usize - offset) < window.len(), "pair {i}–{j} outside its window");
+                    window[j as usize - offset].1 += 1;
+                }
+            }
+        });
+        assert!(visits.iter().all(|v| v.0 == 1), "every query in exactly one slab");
+        let mut mirrored = vec![0u32; sorted.len()];
+        for i in 0..sorted.len() {
+            for &j in wide.neighbours(i) {
+                mirrored[j as usize] += 1;
+            }
+        }
+        assert!(visits.iter().zip(&mirrored).all(|(v, &m)| v.1 == m));
+        let slabs = slabs.into_inner().unwrap();
+        println!("{} slabs for {} particles", slabs.len(), sorted.len());
+        assert!(slabs.len() >= 6, "a unit cube at R = 0.07 has 8 slabs of two half-size layers");
     }
 }

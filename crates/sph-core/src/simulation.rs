@@ -666,16 +666,23 @@ impl Simulation {
     /// step (`lists_current`) the cover-vector detector reads the interaction force's R-list
     /// when it reaches R2, instead of sorting the particles into a grid of its own.
     fn detect_surface(&mut self, lists_current: bool) {
+        let from_list = lists_current && self.detector_reads_interaction_list();
         let fluid = &mut self.fluid;
         let bodies = self.per_body.then_some(fluid.body.as_slice());
-        let list_radius = self.interaction.as_ref().map_or(0.0, |f| f.radius());
         match &mut self.detector {
-            Detector::CoverVector(d) if lists_current && list_radius >= d.params().r2 => {
+            Detector::CoverVector(d) if from_list => {
                 d.classify_with_list(&fluid.position, &self.fluid_interaction_neighbours, bodies, &mut fluid.surface)
             }
             d => d.classify(&fluid.position, bodies, &mut fluid.surface),
         }
         update_films(&mut self.bubbles, &mut self.fluid, &mut self.film_scratch);
+    }
+
+    /// Whether the detector, inside a step, reads the fluid R-list (the cover vector, when R
+    /// reaches its R2): that list must then hold every pair from both sides.
+    fn detector_reads_interaction_list(&self) -> bool {
+        let list_radius = self.interaction.as_ref().map_or(0.0, |f| f.radius());
+        matches!(&self.detector, Detector::CoverVector(d) if list_radius >= d.params().r2)
     }
 
     /// Removes a bubble's particles now (its ids are retired) so that the others rearrange
@@ -1226,6 +1233,8 @@ impl Simulation {
             // One grid scan at R gives the R-lists and the h-lists.
             Some(force) => {
                 let radii = (force.radius(), h);
+                // The force needs each fluid pair once; the detector may need all of them.
+                let each_pair_once = !(self.detect_each_step && self.detector_reads_interaction_list());
                 self.fluid_interaction_neighbours.build_with_narrower(
                     &mut self.fluid_neighbours,
                     pos,
@@ -1234,7 +1243,7 @@ impl Simulation {
                     grid,
                     radii,
                     gradient,
-                    true,
+                    (true, each_pair_once),
                 );
                 self.boundary_interaction_neighbours.build_with_narrower(
                     &mut self.boundary_neighbours,
@@ -1244,7 +1253,7 @@ impl Simulation {
                     grid,
                     radii,
                     gradient,
-                    false,
+                    (false, false),
                 );
             }
             None => {

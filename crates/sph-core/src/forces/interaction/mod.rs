@@ -265,32 +265,60 @@ impl PredictedForce for PairwiseForce {
 impl PairwiseForce {
     /// The force sum; `FILMS` selects Eq. 11's mixed coefficients over the table's entries,
     /// `UNIFORM` one factor for every fluid pair (compile-time switches, so that scenes
-    /// without bubbles pay nothing for them).
+    /// without bubbles pay nothing for them). Each fluid pair is evaluated once, by its lower
+    /// index, and added to both particles: the R-list holds only the pairs j > i or, when the
+    /// surface detector needs every pair, sorted rows whose ends are those pairs; the list's
+    /// slabs keep the two writes of parallel rows apart.
     fn accumulate<const FILMS: bool, const UNIFORM: bool>(&self, ctx: &FluidContext<'_>, accel: &mut [Vec3]) {
         let fluid = ctx.fluid;
         let boundary = ctx.boundary;
         let (table, solid_table) = (&self.table, &self.solid_table);
         let n = self.phases;
         let uniform = self.uniform_fluid_factor.unwrap_or(0.0);
-        accel.par_iter_mut().enumerate().for_each(|(i, a)| {
-            let xi = self.positions[i];
+        accel.par_iter_mut().for_each(|a| *a = Vec3::ZERO);
+        if self.fluid_pairs {
+            let list = ctx.fluid_interaction_neighbours;
+            let once = list.lists_each_pair_once();
             let fluid_position = |j: usize| self.positions[j];
-            let wall_position = |b: usize| [boundary.position[b]; 2];
-            let row = fluid.phase[i] as usize * n;
-            let mut force = Vec3::ZERO;
-            if self.fluid_pairs {
-                let (neighbours, inverse) = ctx.fluid_interaction_neighbours.pairs_with_inverse_distance(i);
-                force += if FILMS {
-                    table.pair_sum(xi, neighbours, inverse, fluid_position, |j| self.film_factor(fluid, i, j))
-                } else if UNIFORM {
-                    table.pair_sum(xi, neighbours, inverse, fluid_position, |_| uniform)
-                } else {
-                    table.pair_sum(xi, neighbours, inverse, fluid_position, |j| {
-                        self.factor[row + fluid.phase[j] as usize]
-                    })
-                };
-            }
+            list.for_each_slab(accel, |slab, window, offset| {
+                for i in slab {
+                    let (neighbours, inverse) = list.pairs_with_inverse_distance(i);
+                    let later = if once { 0 } else { neighbours.partition_point(|&j| j as usize <= i) };
+                    let (neighbours, inverse) = (&neighbours[later..], &inverse[later..]);
+                    let xi = self.positions[i];
+                    let row = fluid.phase[i] as usize * n;
+                    let mirror = |j: usize, term: Vec3| window[j - offset] -= term;
+                    let force = if FILMS {
+                        table.pair_sum_mirrored(
+                            xi,
+                            neighbours,
+                            inverse,
+                            fluid_position,
+                            |j| self.film_factor(fluid, i, j),
+                            mirror,
+                        )
+                    } else if UNIFORM {
+                        table.pair_sum_mirrored(xi, neighbours, inverse, fluid_position, |_| uniform, mirror)
+                    } else {
+                        table.pair_sum_mirrored(
+                            xi,
+                            neighbours,
+                            inverse,
+                            fluid_position,
+                            |j| self.factor[row + fluid.phase[j] as usize],
+                            mirror,
+                        )
+                    };
+                    window[i - offset] += force;
+                }
+            });
+        }
+        accel.par_iter_mut().enumerate().for_each(|(i, a)| {
+            let mut force = *a;
             if self.solid_pairs {
+                let xi = self.positions[i];
+                let wall_position = |b: usize| [boundary.position[b]; 2];
+                let row = fluid.phase[i] as usize * n;
                 let (walls, inverse) = ctx.boundary_interaction_neighbours.pairs_with_inverse_distance(i);
                 force += if FILMS {
                     solid_table.pair_sum(xi, walls, inverse, wall_position, |b| {

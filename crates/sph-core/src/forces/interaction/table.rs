@@ -98,6 +98,21 @@ impl ShapeTable {
         position: impl Fn(usize) -> [Vec3; 2],
         weight: impl Fn(usize) -> f32,
     ) -> Vec3 {
+        self.pair_sum_mirrored(xi, neighbours, inverse_distances, position, weight, |_, _| {})
+    }
+
+    /// [`ShapeTable::pair_sum`], also handing each pair's term to `mirror(j, term)`: a caller
+    /// that subtracts it from particle j's sum evaluates each pair once for both particles.
+    #[inline]
+    pub fn pair_sum_mirrored(
+        &self,
+        xi: [Vec3; 2],
+        neighbours: &[u32],
+        inverse_distances: &[f32],
+        position: impl Fn(usize) -> [Vec3; 2],
+        weight: impl Fn(usize) -> f32,
+        mut mirror: impl FnMut(usize, Vec3),
+    ) -> Vec3 {
         debug_assert_eq!(neighbours.len(), inverse_distances.len());
         let mut acc = [[0.0f32; LANES]; 3];
         let mut chunks = neighbours.chunks_exact(LANES);
@@ -119,18 +134,25 @@ impl ShapeTable {
                     }
                 }
             }
+            let mut term = [[0.0f32; LANES]; 3];
             for l in 0..LANES {
                 let ws = w[l] * s[l];
-                for (acc, d) in acc.iter_mut().zip(&d) {
-                    acc[l] += d[l] * ws;
+                for ((acc, term), d) in acc.iter_mut().zip(&mut term).zip(&d) {
+                    term[l] = d[l] * ws;
+                    acc[l] += term[l];
                 }
+            }
+            for (l, &j) in chunk.iter().enumerate() {
+                mirror(j as usize, Vec3::new(term[0][l], term[1][l], term[2][l]));
             }
         }
         let mut sum = Vec3::new(acc[0].iter().sum(), acc[1].iter().sum(), acc[2].iter().sum());
         for (&j, &inverse) in chunks.remainder().iter().zip(inverse_chunks.remainder()) {
             let [now, pred] = position(j as usize);
             let r2_pred = (pred - xi[1]).length_squared();
-            sum += (now - xi[0]) * (weight(j as usize) * inverse * self.value(r2_pred));
+            let term = (now - xi[0]) * (weight(j as usize) * inverse * self.value(r2_pred));
+            sum += term;
+            mirror(j as usize, term);
         }
         sum
     }
@@ -223,6 +245,46 @@ mod tests {
         }
         println!("|Σ F| / Σ |F| = {:.2e}", total.length() / magnitude);
         assert!(total.length() < 1e-5 * magnitude);
+    }
+
+    #[test]
+    fn mirrored_sums_over_later_pairs_equal_the_sums_over_every_pair() {
+        let h = 0.02;
+        let table = ShapeTable::new(&InteractionShape::Cosine(Cosine::new(1.4 * h)));
+        let now: Vec<Vec3> = (0..216)
+            .map(|k| {
+                let jitter = Vec3::new((k * 37 % 11) as f32, (k * 53 % 13) as f32, (k * 71 % 7) as f32) * 2e-4;
+                Vec3::new((k % 6) as f32, ((k / 6) % 6) as f32, (k / 36) as f32) * (0.5 * h) + jitter
+            })
+            .collect();
+        let predicted: Vec<Vec3> = now.iter().map(|&x| x + Vec3::new(0.03 * x.y, 0.0, -0.02 * x.x)).collect();
+        let n = now.len();
+        let position = |j: usize| [now[j], predicted[j]];
+        let weight = |i: usize, j: usize| 1.0 + ((i + j) % 3) as f32;
+        let inverse = |i: usize, row: &[u32]| -> Vec<f32> {
+            row.iter().map(|&j| inverse_distance((now[j as usize] - now[i]).length())).collect()
+        };
+        let mut mirrored = vec![Vec3::ZERO; n];
+        for i in 0..n {
+            let later: Vec<u32> = (i as u32 + 1..n as u32).collect();
+            let own = table.pair_sum_mirrored(
+                position(i),
+                &later,
+                &inverse(i, &later),
+                position,
+                |j| weight(i, j),
+                |j, term| mirrored[j] -= term,
+            );
+            mirrored[i] += own;
+        }
+        let mut worst = 0.0f32;
+        for (i, got) in mirrored.iter().enumerate() {
+            let every: Vec<u32> = (0..n as u32).filter(|&j| j as usize != i).collect();
+            let full = table.pair_sum(position(i), &every, &inverse(i, &every), position, |j| weight(i, j));
+            worst = worst.max((*got - full).length() / (1.0 + full.length()));
+        }
+        println!("largest difference of a mirrored sum from the full sum: {worst:.2e} (relative)");
+        assert!(worst < 1e-5);
     }
 
     #[test]

@@ -3,7 +3,9 @@
 //! particles and as a 50 653-particle cube) with and without its pairwise interaction force,
 //! and of a 39k-particle cube with and without surface detection in every step (plus the
 //! detector alone on the same particles), after 10 warm-up steps. `sphrs bench` gives the same
-//! figures with the stage breakdown; docs/performance.md has the measured numbers.
+//! figures with the stage breakdown; docs/performance.md has the measured numbers. The
+//! `neighbour_lists` group builds only the lists of a jittered 37³ lattice: the h-list alone
+//! (no interaction force), and the R- and h-lists together with full rows or each pair once.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sph_core::Simulation;
@@ -84,5 +86,56 @@ fn surface_detection(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step, interaction, surface_detection);
+fn neighbour_lists(c: &mut Criterion) {
+    use sph_core::glam::Vec3;
+    use sph_core::grid::{CellSort, UniformGrid};
+    use sph_core::kernels::CubicSpline;
+    use sph_core::neighbours::NeighbourList;
+    // The 50k cube's lattice (Δx = 1 cm, h = 2Δx, R = 1.4h), jittered by 0.1Δx.
+    let (dx, h, big_r, side) = (0.01f32, 0.02f32, 0.028f32, 37);
+    let mut state = 5u64;
+    let mut jitter = || (sph_core::rng::unit(&mut state) - 0.5) * 0.1 * dx;
+    let mut positions = Vec::new();
+    for a in 0..side {
+        for b in 0..side {
+            for c in 0..side {
+                let x = Vec3::new(a as f32, b as f32, c as f32) * dx;
+                positions.push(x + Vec3::new(jitter(), jitter(), jitter()));
+            }
+        }
+    }
+    let (lo, hi) = (Vec3::splat(-0.1), Vec3::splat(0.5));
+    let kernel = CubicSpline::new(h);
+    let mut group = c.benchmark_group("neighbour_lists");
+    group.sample_size(20).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
+    for (label, radius, cells_per_radius, each_pair_once) in [
+        ("h-list alone", h, 1, None),
+        ("R and h, full rows", big_r, 2, Some(false)),
+        ("R and h, each pair once", big_r, 2, Some(true)),
+    ] {
+        let grid = UniformGrid::new(lo, hi, radius, cells_per_radius);
+        let mut cells = CellSort::default();
+        cells.sort(&grid, &positions);
+        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
+        let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
+        group.bench_function(format!("{label} ({} particles)", sorted.len()), |b| {
+            b.iter(|| match each_pair_once {
+                None => narrow.build(&sorted, &sorted, &cells, &grid, h, &kernel, true),
+                Some(once) => wide.build_with_narrower(
+                    &mut narrow,
+                    &sorted,
+                    &sorted,
+                    &cells,
+                    &grid,
+                    (big_r, h),
+                    &kernel,
+                    (true, once),
+                ),
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step, interaction, surface_detection, neighbour_lists);
 criterion_main!(benches);

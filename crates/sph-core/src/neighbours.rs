@@ -491,14 +491,19 @@ mod tests {
         random_cloud(n, seed).into_iter().map(|p| p * 1.2 - Vec3::splat(0.1)).collect()
     }
 
+    /// `positions` sorted on a unit-cube grid of half-size cells at `radius`.
+    fn sorted_on_half_cells(positions: &[Vec3], radius: f32) -> (UniformGrid, CellSort, Vec<Vec3>) {
+        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, radius, 2);
+        let mut cells = CellSort::default();
+        cells.sort(&grid, positions);
+        let sorted = cells.order.iter().map(|&o| positions[o as usize]).collect();
+        (grid, cells, sorted)
+    }
+
     #[test]
     fn lists_built_together_at_two_radii_equal_brute_force() {
-        let positions = cloud_beyond_the_grid(3000, 11);
         let (h, big_r) = (0.06, 0.084);
-        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, big_r, 2);
-        let mut cells = CellSort::default();
-        cells.sort(&grid, &positions);
-        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
+        let (grid, cells, sorted) = sorted_on_half_cells(&cloud_beyond_the_grid(3000, 11), big_r);
         let mut alone = NeighbourList::default();
         alone.build(&sorted, &sorted, &cells, &grid, h, &Spiky::new(h), true);
         for each_pair_once in [false, true] {
@@ -526,12 +531,8 @@ mod tests {
     #[test]
     fn lists_of_other_targets_built_together_equal_brute_force() {
         let queries = cloud_beyond_the_grid(1500, 3);
-        let targets = cloud_beyond_the_grid(2000, 5);
         let (h, big_r) = (0.06, 0.084);
-        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, big_r, 2);
-        let mut cells = CellSort::default();
-        cells.sort(&grid, &targets);
-        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| targets[o as usize]).collect();
+        let (grid, cells, sorted) = sorted_on_half_cells(&cloud_beyond_the_grid(2000, 5), big_r);
         let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
         wide.build_with_narrower(
             &mut narrow,
@@ -554,12 +555,8 @@ mod tests {
 
     #[test]
     fn slabs_give_every_later_pair_a_window_and_share_none() {
-        let positions = cloud_beyond_the_grid(4000, 17);
         let (h, big_r) = (0.05, 0.07);
-        let grid = UniformGrid::new(Vec3::ZERO, Vec3::ONE, big_r, 2);
-        let mut cells = CellSort::default();
-        cells.sort(&grid, &positions);
-        let sorted: Vec<Vec3> = cells.order.iter().map(|&o| positions[o as usize]).collect();
+        let (grid, cells, sorted) = sorted_on_half_cells(&cloud_beyond_the_grid(4000, 17), big_r);
         let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
         wide.build_with_narrower(
             &mut narrow,
@@ -571,9 +568,9 @@ mod tests {
             &Spiky::new(h),
             (true, true),
         );
-        // Each query visited once, all its later pairs inside its window; each slot written
-        // by one window per colour (the counter would race otherwise, and Rust would not let
-        // two windows share a slice anyway: this checks the window bounds).
+        // Count, per particle, its visits as a query and as the later particle of a pair:
+        // each query once, each pair inside the window of its query's slab (an index outside
+        // it would panic).
         let mut visits = vec![(0u32, 0u32); sorted.len()];
         let slabs = std::sync::Mutex::new(Vec::new());
         wide.for_each_slab(&mut visits, |slab, window, offset| {

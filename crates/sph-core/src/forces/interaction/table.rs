@@ -164,6 +164,17 @@ mod tests {
     use crate::forces::interaction::{AkinciAdhesion, AkinciCohesion, Cosine, Dpd};
     use crate::neighbours::inverse_distance;
 
+    /// `side`³ points at spacing h/2, each shifted by a fixed pattern of up to 13·`jitter`.
+    fn jittered_lattice(side: usize, h: f32, jitter: f32) -> Vec<Vec3> {
+        (0..side * side * side)
+            .map(|k| {
+                let shift = Vec3::new((k * 37 % 11) as f32, (k * 53 % 13) as f32, (k * 71 % 7) as f32) * jitter;
+                let cell = Vec3::new((k % side) as f32, ((k / side) % side) as f32, (k / (side * side)) as f32);
+                cell * (0.5 * h) + shift
+            })
+            .collect()
+    }
+
     #[test]
     fn the_table_reads_every_shape() {
         let h = 0.02;
@@ -210,13 +221,7 @@ mod tests {
         let table = ShapeTable::new(&InteractionShape::Cosine(Cosine::new(1.4 * h)));
         // A jittered lattice, some pairs beyond R, one pair very close (the near branch), one
         // particle on top of another (no direction), and rows of every length mod LANES.
-        let mut positions: Vec<Vec3> = (0..125)
-            .map(|k| {
-                let (a, b, c) = ((k % 5) as f32, ((k / 5) % 5) as f32, (k / 25) as f32);
-                let jitter = Vec3::new((k * 37 % 11) as f32, (k * 53 % 13) as f32, (k * 71 % 7) as f32) * 1e-4;
-                Vec3::new(a, b, c) * (0.5 * h) + jitter
-            })
-            .collect();
+        let mut positions = jittered_lattice(5, h, 1e-4);
         positions.push(positions[62] + Vec3::new(0.05 * h, 0.0, 0.0));
         positions.push(positions[62]);
         let weight = |j: usize| 1.0 + (j % 3) as f32;
@@ -251,12 +256,7 @@ mod tests {
     fn mirrored_sums_over_later_pairs_equal_the_sums_over_every_pair() {
         let h = 0.02;
         let table = ShapeTable::new(&InteractionShape::Cosine(Cosine::new(1.4 * h)));
-        let now: Vec<Vec3> = (0..216)
-            .map(|k| {
-                let jitter = Vec3::new((k * 37 % 11) as f32, (k * 53 % 13) as f32, (k * 71 % 7) as f32) * 2e-4;
-                Vec3::new((k % 6) as f32, ((k / 6) % 6) as f32, (k / 36) as f32) * (0.5 * h) + jitter
-            })
-            .collect();
+        let now = jittered_lattice(6, h, 2e-4);
         let predicted: Vec<Vec3> = now.iter().map(|&x| x + Vec3::new(0.03 * x.y, 0.0, -0.02 * x.x)).collect();
         let n = now.len();
         let position = |j: usize| [now[j], predicted[j]];
@@ -292,12 +292,7 @@ mod tests {
         let h = 0.02;
         let table = ShapeTable::new(&InteractionShape::Cosine(Cosine::new(1.4 * h)));
         // x(t) on a jittered lattice, x* displaced by a shear and a spin, as a step would.
-        let now: Vec<Vec3> = (0..125)
-            .map(|k| {
-                let jitter = Vec3::new((k * 37 % 11) as f32, (k * 53 % 13) as f32, (k * 71 % 7) as f32) * 1e-4;
-                Vec3::new((k % 5) as f32, ((k / 5) % 5) as f32, (k / 25) as f32) * (0.5 * h) + jitter
-            })
-            .collect();
+        let now = jittered_lattice(5, h, 1e-4);
         let predicted: Vec<Vec3> =
             now.iter().map(|&x| x + 0.05 * Vec3::new(x.y, -x.x, 0.0) + Vec3::new(0.0, 0.0, 0.1 * x.x)).collect();
         let n = now.len();

@@ -524,8 +524,9 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
                         if let Some(theta) = e.contact_angle_deg.filter(|t| !(low..=high).contains(t)) {
                             warnings.push(Warning(format!(
                                 "interaction[{k}] ({}): contact_angle_deg = {theta} is outside {low}°–{high}°, where asked \
-                                 angles were measured to come out within ±3°; below {low}° a drop spreads or stops near \
-                                 60° depending on how it starts (docs/validation.md)",
+                                 angles were measured to come out within ±3°; below {low}° a drop started flat stays near \
+                                 its start (and on a solid without wall friction, `viscosity`, can go unstable) \
+                                 while one started tall stops near 60° (docs/validation.md)",
                                 e.phases.join("–")
                             )));
                         }

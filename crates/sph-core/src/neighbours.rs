@@ -40,7 +40,8 @@ struct Block {
     gradient: Vec<Vec3>,
     /// 1/|x_i − x_j| per pair (0 at zero distance), for index lists.
     inverse_distance: Vec<f32>,
-    /// One query's candidates before and after it in the sorted order, during a scan.
+    /// One query's candidates during a scan: those before it in the sorted order when a scan
+    /// of each pair once splits them off (empty otherwise), and the rest.
     before: Candidates,
     after: Candidates,
 }
@@ -500,16 +501,31 @@ mod tests {
         (grid, cells, sorted)
     }
 
+    /// The R-list (wide) and h-list (narrow, gradients of `kernel`) of `queries` built in one
+    /// scan.
+    fn lists_at_two_radii(
+        queries: &[Vec3],
+        (grid, cells, sorted): (&UniformGrid, &CellSort, &[Vec3]),
+        (big_r, kernel): (f32, &Spiky),
+        modes: (bool, bool),
+    ) -> (NeighbourList, NeighbourList) {
+        let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
+        let h = kernel.support();
+        wide.build_with_narrower(&mut narrow, queries, sorted, cells, grid, (big_r, h), kernel, modes);
+        (wide, narrow)
+    }
+
     #[test]
     fn lists_built_together_at_two_radii_equal_brute_force() {
         let (h, big_r) = (0.06, 0.084);
         let (grid, cells, sorted) = sorted_on_half_cells(&cloud_beyond_the_grid(3000, 11), big_r);
+        // One kernel for both builds: its constants must be the same to the bit.
+        let kernel = Spiky::new(h);
         let mut alone = NeighbourList::default();
-        alone.build(&sorted, &sorted, &cells, &grid, h, &Spiky::new(h), true);
+        alone.build(&sorted, &sorted, &cells, &grid, h, &kernel, true);
         for each_pair_once in [false, true] {
-            let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
-            let modes = (true, each_pair_once);
-            wide.build_with_narrower(&mut narrow, &sorted, &sorted, &cells, &grid, (big_r, h), &Spiky::new(h), modes);
+            let (wide, narrow) =
+                lists_at_two_radii(&sorted, (&grid, &cells, &sorted), (big_r, &kernel), (true, each_pair_once));
             assert_eq!(wide.lists_each_pair_once(), each_pair_once);
             for i in 0..sorted.len() {
                 // Rows ascend, so they equal brute force without sorting.
@@ -533,17 +549,8 @@ mod tests {
         let queries = cloud_beyond_the_grid(1500, 3);
         let (h, big_r) = (0.06, 0.084);
         let (grid, cells, sorted) = sorted_on_half_cells(&cloud_beyond_the_grid(2000, 5), big_r);
-        let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
-        wide.build_with_narrower(
-            &mut narrow,
-            &queries,
-            &sorted,
-            &cells,
-            &grid,
-            (big_r, h),
-            &Spiky::new(h),
-            (false, false),
-        );
+        let (wide, narrow) =
+            lists_at_two_radii(&queries, (&grid, &cells, &sorted), (big_r, &Spiky::new(h)), (false, false));
         let within = |x: Vec3, radius: f32| -> Vec<usize> {
             (0..sorted.len()).filter(|&j| (x - sorted[j]).length_squared() < radius * radius).collect()
         };
@@ -557,17 +564,7 @@ mod tests {
     fn slabs_give_every_later_pair_a_window_and_share_none() {
         let (h, big_r) = (0.05, 0.07);
         let (grid, cells, sorted) = sorted_on_half_cells(&cloud_beyond_the_grid(4000, 17), big_r);
-        let (mut wide, mut narrow) = (NeighbourList::default(), NeighbourList::default());
-        wide.build_with_narrower(
-            &mut narrow,
-            &sorted,
-            &sorted,
-            &cells,
-            &grid,
-            (big_r, h),
-            &Spiky::new(h),
-            (true, true),
-        );
+        let (wide, _) = lists_at_two_radii(&sorted, (&grid, &cells, &sorted), (big_r, &Spiky::new(h)), (true, true));
         // Count, per particle, its visits as a query and as the later particle of a pair:
         // each query once, each pair inside the window of its query's slab (an index outside
         // it would panic).

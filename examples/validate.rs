@@ -87,6 +87,7 @@ fn main() {
             let header = format!(
                 "# The measured wetting calibration (sph_core::phase::contact_calibration): every run of\n\
                  #   cargo run --release --example validate -- {}\n\
+                 # (standard agitation below c_σβ/c_ββ = 0.85, strong from it: tests/common/validation.rs, Agitation)\n\
                  # conditions: kernel = cubic, interaction_model = cosine, interaction_ratio = 1.4, support_ratio = 2\n",
                 std::env::args().skip(1).collect::<Vec<_>>().join(" ")
             );

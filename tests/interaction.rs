@@ -218,10 +218,23 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
     let ratio = sph_core::phase::contact_calibration::shipped().ratio(0.0);
     println!("measured relation: θ = 90° at c_σβ/c_ββ = {ratio:.4} (vacuum 0.5)");
     assert!((table.get(0, 2) / table.get(0, 0) - ratio as f32).abs() < 1e-6 && ratio > 0.55);
-    // An angle outside the range asked angles were measured to come out in is warned about.
-    let low = cubic.replace("contact_angle_deg = 90.0", "contact_angle_deg = 40.0");
-    let (_, warnings) = SceneSource::from_text("t.toml", SourceFormat::Toml, &low).load(&[]).unwrap();
-    let warning = warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>().join("; ");
+    // An angle outside the range asked angles were measured to come out in is warned about,
+    // and so is a strongly wetting angle on a frictionless solid, but not on one with friction.
+    let warnings_for = |text: &str| {
+        let (_, warnings) = SceneSource::from_text("t.toml", SourceFormat::Toml, text).load(&[]).unwrap();
+        warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>().join("; ")
+    };
+    let low = cubic.replace("contact_angle_deg = 90.0", "contact_angle_deg = 30.0");
+    let warning = warnings_for(&low);
     println!("warnings: {warning}");
-    assert!(warning.contains("interaction[1] (plate–water): contact_angle_deg = 40 is outside 55°–140°"), "{warning}");
+    assert!(warning.contains("interaction[1] (plate–water): contact_angle_deg = 30 is outside 40°–140°"), "{warning}");
+    assert!(
+        warning.contains("contact_angle_deg = 30 below 60° was measured on a solid with wall friction"),
+        "{warning}"
+    );
+    let wetting = cubic.replace("contact_angle_deg = 90.0", "contact_angle_deg = 45.0");
+    let warning = warnings_for(&wetting);
+    assert!(!warning.contains("outside 40°") && warning.contains("below 60°"), "{warning}");
+    let with_friction = wetting.replace("kind = \"solid\"", "kind = \"solid\"\nviscosity = 1e-3");
+    assert!(!warnings_for(&with_friction).contains("below 60°"));
 }

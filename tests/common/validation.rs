@@ -38,7 +38,8 @@ struct Setup<'a> {
 const KERNEL: &str = "cubic";
 
 /// Extra `[simulation]` lines for every run, from the command line of the example
-/// (`--kernel poly6_spiky` → `kernel = "poly6_spiky"`, `--xsph 0.2` → `xsph = 0.2`).
+/// (`--kernel poly6_spiky` → `kernel = "poly6_spiky"`, `--xsph 0.2` → `xsph = 0.2`,
+/// `--dpd-weights A,B` → `dpd = { a = A, b = B }`).
 fn simulation_extra() -> String {
     let args: Vec<String> = std::env::args().collect();
     let mut extra = String::new();
@@ -49,6 +50,10 @@ fn simulation_extra() -> String {
         match pair[0].as_str() {
             "--kernel" => extra += &format!("kernel = \"{}\"\n", pair[1]),
             "--xsph" => extra += &format!("xsph = {}\n", pair[1]),
+            "--dpd-weights" => {
+                let (a, b) = pair[1].split_once(',').expect("--dpd-weights A,B");
+                extra += &format!("dpd = {{ a = {a}, b = {b} }}\n");
+            }
             _ => {}
         }
     }
@@ -997,15 +1002,52 @@ pub fn predicted_angle(relation: sph_core::phase::wetting::WettingRelation, rati
 /// (3Δx ≥ kh), for given c_σβ/c_ββ (the sweep behind the measured calibration) or for asked
 /// angles (`contact_angle_deg`, converted by the scene's default relation: ask θ, get θ?).
 ///
+/// How a contact-angle run vibrates its drop to free the contact line: random, momentum-free
+/// velocity kicks of `kick`·Δx per frame (each component uniform in ±kick·Δx·fps m/s) from
+/// the start, falling linearly to 0 over `anneal` s, in a run of `duration` s over a plate
+/// with wall friction `wall_nu`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Agitation {
+    pub kick: f32,
+    pub anneal: f32,
+    pub duration: f32,
+    pub wall_nu: f32,
+}
+
+impl Agitation {
+    /// The sweep's protocol: 1Δx per frame over 2 s of a 4 s run (1.5 of 3 with `quick`),
+    /// frictionless plate.
+    pub fn standard(quick: bool) -> Self {
+        let duration = if quick { 3.0 } else { 4.0 };
+        Self { kick: 1.0, anneal: 0.5 * duration, duration, wall_nu: 0.0 }
+    }
+
+    /// For strong adhesion, where the standard kicks leave the lines pinned (hysteresis 16° at
+    /// c_σβ/c_ββ = 0.85, 38° at 0.9): twice the kicks over 5 s of a 7 s run. The plate gets
+    /// friction 1e-3 m²/s because a frictionless plate under these kicks lets the flat start
+    /// run away through Algorithm 1's wall term (docs/validation.md).
+    pub fn strong() -> Self {
+        Self { kick: 2.0, anneal: 5.0, duration: 7.0, wall_nu: 1e-3 }
+    }
+
+    /// The protocol for c_σβ/c_ββ = `ratio`: strong from [`STRONG_ADHESION_RATIO`] on.
+    pub fn for_ratio(ratio: f32, quick: bool) -> Self {
+        if ratio >= STRONG_ADHESION_RATIO { Self::strong() } else { Self::standard(quick) }
+    }
+}
+
+/// The ratio from which the sweep vibrates with [`Agitation::strong`]: the first of the
+/// standard sweep's ratios whose hysteresis passed 10°.
+pub const STRONG_ADHESION_RATIO: f32 = 0.85;
+
 /// Command-line options of the example: `--ratios 0.25,0.5` the coefficients, or `--angles
-/// 60,90` the angles to ask for; `--duration S` (4 s, 3 with `quick`); `--offset D` the starts'
-/// distance from their middle [25°], which is the asked angle, or for a ratio `--centre C`
-/// above the vacuum prediction [15°]; `--cells R` the hemisphere's radius in Δx [15];
-/// `--agitate K` random, momentum-free velocity kicks of K·Δx per frame [1.0] (each component
-/// uniform in ±K·Δx·fps m/s) from the start, falling linearly to 0 over `--agitate-time` s
-/// [half the run] (`--agitate 0`: none, and the lines pin); `--seed N` the kicks' generator
-/// [1]; `--wall-nu N` the plate's wall friction [0, free slip: with friction the lines pin
-/// too]. `quick`: the angle 90° only, 3 s (kicks over 1.5 s).
+/// 60,90` the angles to ask for; `--offset D` the starts' distance from their middle [25°],
+/// which is the asked angle, or for a ratio `--centre C` above the vacuum prediction [15°; 45°
+/// itself from ratio 1 on];
+/// `--cells R` the hemisphere's radius in Δx [15]; `--protocol standard|strong|auto` the
+/// [`Agitation`] [auto: [`Agitation::for_ratio`]], whose parts `--agitate K` (kicks of K·Δx
+/// per frame; 0: none, and the lines pin), `--agitate-time S`, `--duration S` and `--wall-nu
+/// N` override; `--seed N` the kicks' generator [1]. `quick`: the angle 90° only.
 pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let mut runs = Vec::new();
     use sph_core::phase::wetting::WettingRelation;
@@ -1019,25 +1061,37 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
         (Some(angles), _) => angles.into_iter().map(|t| (0.0, Some(t as f64))).collect(),
         (None, Some(ratios)) => ratios.into_iter().map(|r| (r, None)).collect(),
         (None, None) if quick => vec![(0.0, Some(90.0))],
-        (None, None) => {
-            [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
-                .map(|r| (r, None))
-                .to_vec()
+        (None, None) => [
+            0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.875, 0.9,
+            0.925, 0.95, 1.0, 1.1, 1.2,
+        ]
+        .map(|r| (r, None))
+        .to_vec(),
+    };
+    let protocol = text_argument("--protocol").unwrap_or_else(|| "auto".into());
+    let agitation = |ratio: f32| {
+        let base = match protocol.as_str() {
+            "standard" => Agitation::standard(quick),
+            "strong" => Agitation::strong(),
+            "auto" => Agitation::for_ratio(ratio, quick),
+            other => panic!("--protocol {other}: expected standard, strong or auto"),
+        };
+        let duration = scalar_argument("--duration").unwrap_or(base.duration);
+        Agitation {
+            kick: scalar_argument("--agitate").unwrap_or(base.kick),
+            anneal: scalar_argument("--agitate-time").unwrap_or(base.anneal.min(duration)),
+            duration,
+            wall_nu: scalar_argument("--wall-nu").unwrap_or(base.wall_nu),
         }
     };
-    let duration = scalar_argument("--duration").unwrap_or(if quick { 3.0 } else { 4.0 });
     let offset = scalar_argument("--offset").unwrap_or(25.0) as f64;
     // The starts straddle the vacuum prediction plus this much, near where the drops end
     // (the sweep's mean offset from the vacuum relation, +15.6°), so that neither start has
     // much farther to travel than the other.
     let centre = scalar_argument("--centre").unwrap_or(15.0) as f64;
-    // Without agitation the contact line pins (hysteresis 20–50°, docs/validation.md).
-    let agitate = scalar_argument("--agitate").unwrap_or(1.0);
-    let agitate_time = scalar_argument("--agitate-time").unwrap_or(0.5 * duration);
     let seed = scalar_argument("--seed").unwrap_or(1.0) as u64;
-    let wall_nu = scalar_argument("--wall-nu").unwrap_or(0.0);
     println!(
-        "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {cells}Δx hemisphere, 3-layer plate, {duration} s, starts ±{offset}° about the asked θ, or for a ratio about vacuum θ {centre:+}°, kicks {agitate}Δx/frame falling to 0 over {agitate_time} s)\n",
+        "\n### Contact angle (cosine, k = 1.4, c_ββ = {c_fluid}, drop volume of a {cells}Δx hemisphere, 3-layer plate, starts ±{offset}° about the asked θ, or for a ratio about vacuum θ {centre:+}°, protocol {protocol})\n",
     );
     println!(
         "Angle through the fluid, mean over the last second; cap = 2·atan(height/base radius), sphere = fit to the outer layer above kh \
@@ -1045,22 +1099,25 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
          trace = mean of cap and sphere angle at ¼ ½ ¾ 1 of the run; drift = its slope over the last second.\n"
     );
     println!(
-        "| c_σβ/c_ββ | vacuum θ | paper θ | start | start θ | cap θ | sphere θ | trace at ¼ ½ ¾ 1 | drift | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
+        "| c_σβ/c_ββ | vacuum θ | paper θ | kicks (Δx/frame), over, run, plate ν | start | start θ | cap θ | sphere θ | trace at ¼ ½ ¾ 1 | drift | outside main body | E_kin/E_peak at ¼ ½ ¾ 1 |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut rows = Vec::new();
     for &(given_ratio, asked) in &cases {
         let adhesion = match asked {
             Some(theta) => format!("contact_angle_deg = {theta}"),
             None => format!("c = {}", given_ratio * c_fluid),
         };
-        let middle = asked.unwrap_or_else(|| predicted_angle(WettingRelation::Vacuum, given_ratio as f64) + centre);
-        let (mut means, mut ratio) = (Vec::new(), given_ratio);
-        for (label, start) in [("advancing", (middle - offset).max(20.0)), ("receding", (middle + offset).min(160.0))] {
+        // From c_σβ/c_ββ = 1 on the vacuum relation is at full wetting and the drops end near
+        // 40° (docs/validation.md): there the starts straddle 45°.
+        let middle = asked.unwrap_or_else(|| {
+            if given_ratio < 1.0 { predicted_angle(WettingRelation::Vacuum, given_ratio as f64) + centre } else { 45.0 }
+        });
+        // The drop started as a cap of `start` degrees.
+        let setup = |start: f64, agitation: Agitation| {
             // A sphere of radius R_s with its centre R_s·cos θ below the plate is a cap of
             // angle θ; R_s keeps the volume.
-            let theta = (start as f32).to_radians();
-            let cos = theta.cos();
+            let cos = (start as f32).to_radians().cos();
             let cap = std::f32::consts::PI / 3.0 * (2.0 + cos) * (1.0 - cos).powi(2);
             let sphere_radius = (volume / cap).cbrt();
             let body = format!(
@@ -1068,6 +1125,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
                  [[interaction]]\nphases = [\"water\", \"plate\"]\n{adhesion}\n\
                  [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [{plate}, {plate}] }}\nlayers = 3\n\
                  [[fluid]]\nphase = \"water\"\nshape = {{ type = \"sphere\", centre = [0.0, {y}, 0.0], radius = {sphere_radius} }}\n",
+                wall_nu = agitation.wall_nu,
                 // Wider than the whole sphere: fluid is only removed behind the plate's
                 // rectangle, so a flat cap's sphere must not reach past its edge.
                 plate = (2.0 * (sphere_radius + 5.0 * dx)).max(0.7),
@@ -1076,12 +1134,22 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
                 // 0.5Δx from the wall particles and be blown off by the first pressure solve.
                 y = ((-sphere_radius * cos / dx - 0.5).round() + 0.5) * dx,
             );
-            let setup = Setup { viscosity: 2e-3, ..Setup::zero_gravity(dx, duration, format!("c = {c_fluid}"), body) };
-            let mut sim = setup.simulation();
-            if asked.is_some() {
-                let table = sim.coefficients();
-                ratio = table.get(0, 1) / table.get(0, 0);
+            Setup { viscosity: 2e-3, ..Setup::zero_gravity(dx, agitation.duration, format!("c = {c_fluid}"), body) }
+        };
+        // The ratio an asked angle resolves to picks the protocol.
+        let ratio = match asked {
+            Some(_) => {
+                let table = setup(middle, Agitation::standard(quick)).simulation().coefficients().clone();
+                table.get(0, 1) / table.get(0, 0)
             }
+            None => given_ratio,
+        };
+        let agitation = agitation(ratio);
+        let Agitation { kick: agitate, anneal: agitate_time, duration, wall_nu } = agitation;
+        let protocol_cell = format!("{agitate}, {agitate_time} s, {duration} s, {wall_nu}");
+        let mut means = Vec::new();
+        for (label, start) in [("advancing", (middle - offset).max(20.0)), ("receding", (middle + offset).min(160.0))] {
+            let mut sim = setup(start, agitation).simulation();
             let predicted = |r: WettingRelation| predicted_angle(r, ratio as f64);
             let (vacuum, paper) = (predicted(WettingRelation::Vacuum), predicted(WettingRelation::Paper));
             let frames = sim.frame_count();
@@ -1113,7 +1181,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
             });
             let row = match result {
                 Err(e) => format!(
-                    "| {ratio} | {vacuum:.1}° | {paper:.1}° | {label} | {start:.0}° | – | – | – | – | – | stopped: {e} |"
+                    "| {ratio} | {vacuum:.1}° | {paper:.1}° | {protocol_cell} | {label} | {start:.0}° | – | – | – | – | – | stopped: {e} |"
                 ),
                 Ok(history) => {
                     let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
@@ -1140,7 +1208,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
                         t[last..].iter().zip(&trace[last..]).filter(|(_, a)| a.is_finite()).unzip();
                     let drift = analysis::linear_fit(&ts, &angles).slope;
                     format!(
-                        "| {ratio} | {vacuum:.1}° | {paper:.1}° | {label} | {start:.0}° | {cap:.1}° | {sphere:.1}° | {:.0}° / {:.0}° / {:.0}° / {:.0}° | {drift:+.1}°/s | {outside} | {} |",
+                        "| {ratio} | {vacuum:.1}° | {paper:.1}° | {protocol_cell} | {label} | {start:.0}° | {cap:.1}° | {sphere:.1}° | {:.0}° / {:.0}° / {:.0}° / {:.0}° | {drift:+.1}°/s | {outside} | {} |",
                         at(0.25),
                         at(0.5),
                         at(0.75),

@@ -34,7 +34,10 @@ def test_clamped_angles_say_which_way() -> None:
     assert (ball.degrees, ball.clamp) == (180.0, "non_wetting")
     assert wetting.contact_angle(0.5, 1.0) == wetting.contact_angle(1.0, 2.0)
     assert repr(wetting.contact_angle(0.5, 1.0, "vacuum")) == 'ContactAngle(degrees=90, cosine=0, clamp="none")'
-    assert wetting.contact_angle(1.2, 1.0).clamp == "full_wetting"
+    # The measured drops still bead at c_σβ/c_ββ = 1.2 (25°); the curve continued reaches full
+    # wetting near 1.35.
+    assert wetting.contact_angle(1.2, 1.0).clamp == "none"
+    assert wetting.contact_angle(1.5, 1.0).clamp == "full_wetting"
     assert wetting.contact_angle(-0.2, 1.0).clamp == "non_wetting"
 
 

@@ -7,11 +7,11 @@
 //! header), not a fit to it: per ratio the angle is the mean of the advancing and receding
 //! runs' cap and sphere fits, the angles are made monotone in the ratio by pooling adjacent
 //! violators (a stronger adhesion never wets less), and the curve is piecewise linear in
-//! (c_σβ/c_ββ, cos θ) between the pooled points. It ends at the two points the sweep shows
-//! without an angle to fit: no adhesion (ratio 0, the drop leaves the plate: 180°) and
-//! adhesion equal to cohesion (ratio 1, the drop spreads into a film: 0°). Past those ends it
-//! continues linearly, so a cosine beyond ±1 still says how far past full or no wetting the
-//! coefficients are, as the analytic relations' cosines do.
+//! (c_σβ/c_ββ, cos θ) between the pooled points. It starts at no adhesion (ratio 0, where the
+//! drop leaves the plate: 180°) and ends at the strongest adhesion swept (1.2: the drops still
+//! bead there, at about 30°, where the vacuum relation has long reached full wetting). Past
+//! either end it continues linearly, so a cosine beyond ±1 still says how far past full or no
+//! wetting the coefficients are, as the analytic relations' cosines do.
 //!
 //! The sweep ran with one interaction set-up; [`CONDITIONS`] names it, and a scene with another
 //! (kernel, shape, k or h/Δx) converts its contact angles with the vacuum relation instead, with a
@@ -45,10 +45,19 @@ pub const CONDITIONS: CalibrationConditions = CalibrationConditions {
 };
 
 /// The asked angles that `validate -- contact --angles 40,50,55,60,80,100,120,140` measured
-/// within ±3° of the asked (docs/validation.md); below 55° strongly adhesive walls let an
-/// advancing drop spread on while a receding one stops near 60°. Scenes asking for angles
-/// outside get a warning.
-pub const VALIDATED_DEG: (f32, f32) = (55.0, 140.0);
+/// within ±5° of the asked (docs/validation.md). Scenes asking for angles outside get a
+/// warning.
+pub const VALIDATED_DEG: (f32, f32) = (40.0, 140.0);
+
+/// Below this asked angle (c_σβ/c_ββ ≥ 0.85) the sweep and its check ran on a plate with wall
+/// friction [`VALIDATION_WALL_VISCOSITY`]: without it, the strong vibration those ratios need
+/// made the flat start run away along the plate (Algorithm 1 evaluates the adhesion at
+/// predicted positions, which gives a sliding particle a negative friction). Scenes asking for
+/// such angles on a frictionless solid get a warning.
+pub const WALL_FRICTION_BELOW_DEG: f32 = 60.0;
+
+/// The plate's `viscosity` (m²/s) in the strongly adhesive part of the sweep.
+pub const VALIDATION_WALL_VISCOSITY: f32 = 1e-3;
 
 impl CalibrationConditions {
     /// Whether `scene` runs with these conditions; if not, what differs, as a sentence part.
@@ -139,7 +148,7 @@ pub fn angles_per_ratio(runs: &[SweepRun]) -> Vec<(f64, [Option<f64>; 2])> {
     out
 }
 
-/// cos θ against c_σβ/c_ββ, strictly increasing in both, from (0, −1) to (1, 1).
+/// cos θ against c_σβ/c_ββ, strictly increasing in both, from (0, −1) to the last ratio swept.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactCalibration {
     ratios: Vec<f64>,
@@ -159,7 +168,7 @@ pub fn shipped() -> &'static ContactCalibration {
 
 impl ContactCalibration {
     /// From a sweep's CSV ([`parse_sweep`]). A ratio counts where both starts have a finite
-    /// angle (a NaN is a drop that left the plate or broke up); those must lie in (0, 1).
+    /// angle (a NaN is a drop that left the plate or broke up); those must be above 0.
     pub fn from_sweep_csv(text: &str) -> Result<Self, String> {
         let runs = angles_per_ratio(&parse_sweep(text)?);
         let mut points: Vec<(f64, f64)> = runs
@@ -171,9 +180,9 @@ impl ContactCalibration {
                 _ => None,
             })
             .collect();
-        if let Some((ratio, _)) = points.iter().find(|(r, _)| !(*r > 0.0 && *r < 1.0)) {
+        if let Some((ratio, _)) = points.iter().find(|(r, _)| r.is_nan() || *r <= 0.0) {
             return Err(format!(
-                "contact calibration: ratio {ratio} has an angle, but the curve's ends at 0 and 1 are fixed (180° and 0°)"
+                "contact calibration: ratio {ratio} has an angle, but the curve starts at ratio 0 (no adhesion: 180°)"
             ));
         }
         if points.len() < 2 {
@@ -187,13 +196,9 @@ impl ContactCalibration {
             ratios.push(r);
             cosines.push(c);
         }
-        ratios.push(1.0);
-        cosines.push(1.0);
         let strictly_increasing = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
         if !strictly_increasing(&ratios) || !strictly_increasing(&cosines) {
-            return Err(
-                "contact calibration: a measured angle of exactly 0° or 180° leaves no room for the end points".into(),
-            );
+            return Err("contact calibration: a measured angle of exactly 180° leaves no room for the end point".into());
         }
         Ok(Self { ratios, cosines })
     }
@@ -248,7 +253,8 @@ mod tests {
         0.25,advancing,120,124\n0.25,receding,126,130\n\
         0.5,advancing,104,106\n0.5,receding,106,108\n\
         0.6,advancing,108,108\n0.6,receding,110,110\n\
-        0.75,advancing,80,80\n0.75,receding,NaN,NaN\n";
+        0.75,advancing,80,80\n0.75,receding,NaN,NaN\n\
+        1.1,advancing,30,30\n1.1,receding,40,40\n";
 
     #[test]
     fn the_curve_runs_from_no_wetting_to_full_wetting_through_the_sweep() {
@@ -260,7 +266,7 @@ mod tests {
         assert!((points[1].0 - 0.25).abs() < 1e-12 && (points[1].1 - 125.0).abs() < 1e-9, "{points:?}");
         let pooled = 0.5 * (106f64.to_radians().cos() + 109f64.to_radians().cos());
         assert!((points[2].0 - 0.55).abs() < 1e-12 && (points[2].1.to_radians().cos() - pooled).abs() < 1e-12);
-        assert_eq!(points[3], (1.0, 0.0));
+        assert!((points[3].0 - 1.1).abs() < 1e-12 && (points[3].1 - 35.0).abs() < 1e-9, "{points:?}");
     }
 
     #[test]
@@ -269,7 +275,8 @@ mod tests {
         for ratio in [-0.2, 0.0, 0.1, 0.25, 0.4, 0.55, 0.8, 1.0, 1.3] {
             assert!((c.ratio(c.cosine(ratio)) - ratio).abs() < 1e-12, "{ratio}");
         }
-        assert!(c.cosine(1.2) > 1.0 && c.cosine(-0.1) < -1.0);
+        // The last segment (0.55 to 1.1) continued reaches full wetting near 1.19.
+        assert!(c.cosine(1.2) > 1.0 && c.cosine(1.15) < 1.0 && c.cosine(-0.1) < -1.0);
         assert!((c.cosine(0.125) - 0.5 * (-1.0 + 125f64.to_radians().cos())).abs() < 1e-12);
     }
 
@@ -286,7 +293,7 @@ mod tests {
         let cases = [
             ("0.5,advancing,100\n", "line 1"),
             ("0.5,sideways,100,100\n", "advancing or receding"),
-            ("1.5,advancing,100,100\n1.5,receding,100,100\n", "ratio 1.5 has an angle"),
+            ("0,advancing,100,100\n0,receding,100,100\n", "ratio 0 has an angle"),
             ("0.5,advancing,x,100\n", "not a number"),
             ("0.5,advancing,100,100\n0.5,advancing,100,100\n", "a second advancing"),
             ("0.5,advancing,100,100\n0.5,receding,100,100\n", "fewer than two"),

@@ -520,14 +520,27 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
                 ))),
                 Ok(()) => {
                     let (low, high) = contact_calibration::VALIDATED_DEG;
+                    let frictionless = |name: &str| {
+                        scene.phases.iter().any(|p| p.name == name && p.kind == PhaseKind::Solid && p.viscosity == 0.0)
+                    };
                     for (k, e) in scene.interactions.iter().enumerate() {
-                        if let Some(theta) = e.contact_angle_deg.filter(|t| !(low..=high).contains(t)) {
+                        let Some(theta) = e.contact_angle_deg else { continue };
+                        let pair = e.phases.join("–");
+                        if !(low..=high).contains(&theta) {
                             warnings.push(Warning(format!(
-                                "interaction[{k}] ({}): contact_angle_deg = {theta} is outside {low}°–{high}°, where asked \
-                                 angles were measured to come out within ±3°; below {low}° a drop started flat stays near \
-                                 its start (and on a solid without wall friction, `viscosity`, can go unstable) \
-                                 while one started tall stops near 60° (docs/validation.md)",
-                                e.phases.join("–")
+                                "interaction[{k}] ({pair}): contact_angle_deg = {theta} is outside {low}°–{high}°, where \
+                                 asked angles were measured to come out within ±5° (docs/validation.md)"
+                            )));
+                        }
+                        if theta < contact_calibration::WALL_FRICTION_BELOW_DEG
+                            && e.phases.iter().any(|p| frictionless(p))
+                        {
+                            warnings.push(Warning(format!(
+                                "interaction[{k}] ({pair}): contact_angle_deg = {theta} below {}° was measured on a solid \
+                                 with wall friction (viscosity = {} m²/s); on this frictionless solid a drop started \
+                                 flatter than {theta}° can run away along it (docs/validation.md)",
+                                contact_calibration::WALL_FRICTION_BELOW_DEG,
+                                contact_calibration::VALIDATION_WALL_VISCOSITY
                             )));
                         }
                     }

@@ -796,10 +796,26 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
 /// the record [all]; `--trace` prints D_z and the kinetic energies every 0.2 s and `--csv
 /// FILE` writes them per frame. Returns ω measured / ω(γ asked) (of the mean over seeds).
 pub fn oscillation(quick: bool) -> Option<f64> {
+    oscillation_of(quick, None)
+}
+
+/// A run that a test fixes instead of the command line: model, drop radius in Δx, duration
+/// after the start of the oscillation (s), seeds averaged.
+#[derive(Clone, Copy, Debug)]
+pub struct OscillationCase {
+    pub model: &'static str,
+    pub cells: f32,
+    pub duration: f32,
+    pub seeds: u64,
+}
+
+/// [`oscillation`] with `case`'s settings in place of their options.
+pub fn oscillation_of(quick: bool, case: Option<OscillationCase>) -> Option<f64> {
     let gamma = 1.0f64;
     let dx = 0.01f32;
-    let cells = scalar_argument("--cells").unwrap_or(if quick { 6.0 } else { 10.0 });
-    let duration = scalar_argument("--duration").unwrap_or(if quick { 4.0 } else { 5.0 });
+    let cells = case.map(|c| c.cells).or_else(|| scalar_argument("--cells")).unwrap_or(if quick { 6.0 } else { 10.0 });
+    let duration =
+        case.map(|c| c.duration).or_else(|| scalar_argument("--duration")).unwrap_or(if quick { 4.0 } else { 5.0 });
     let amplitude = scalar_argument("--amplitude").unwrap_or(0.03) as f64;
     // A jittered lattice releases energy ∝ 1/Δt² in its first step (about 0.1 J at 2 ms and
     // 7.6 J at 0.5 ms for 0.2Δx, against a surface energy of 0.125 J at 10Δx) and at low ν
@@ -812,7 +828,8 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     // Kick sizes in Δx per frame.
     let kick_per_frame = scalar_argument("--kick").unwrap_or(0.3);
     let stir_per_frame = scalar_argument("--stir").unwrap_or(0.0);
-    let model = text_argument("--model").unwrap_or_else(|| "cosine".into());
+    let model =
+        case.map(|c| c.model.to_string()).or_else(|| text_argument("--model")).unwrap_or_else(|| "cosine".into());
     let base = Setup::zero_gravity(
         dx,
         melt_time + settle + duration,
@@ -848,7 +865,10 @@ pub fn oscillation(quick: bool) -> Option<f64> {
     let first_seed = scalar_argument("--seed").unwrap_or(0.0) as u64;
     // One melt is one random packing, and the frequency depends on it: single seeds of the
     // quick 6Δx drop read 0.92–1.14 (docs/validation.md), so `quick` fits the mean of four.
-    let seeds = (scalar_argument("--seeds").unwrap_or(if quick { 4.0 } else { 1.0 }) as u64).max(1);
+    let seeds = case.map_or_else(
+        || (scalar_argument("--seeds").unwrap_or(if quick { 4.0 } else { 1.0 }) as u64).max(1),
+        |c| c.seeds.max(1),
+    );
     println!(
         "\n### Oscillating droplet ({model}, k = {}, `surface_tension = {gamma}` N/m, R = {radius:.4} m = {:.1}Δx, {n} particles, ν = {}, Δt = {}, jitter {jitter}Δx, a = {amplitude}ω, melt {melt_time} s + settle {settle} s, stir {stir_per_frame}Δx/frame, seeds {first_seed}…{})\n",
         setup.k,

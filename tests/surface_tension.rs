@@ -47,6 +47,31 @@ fn a_drop_asked_for_90_degrees_settles_at_90_degrees() {
     assert!(row.hysteresis < 10.0, "the agitated starts end {:.1}° apart: the contact line pinned", row.hysteresis);
 }
 
+/// Strong adhesion, reduced: 50° resolves to c_σβ/c_ββ ≈ 0.89, where the driver vibrates with
+/// its strong protocol (2Δx per frame over 5 s of 7 s, plate friction 1e-3). Neither start may
+/// break up, their mean must be within ±5° of 50° (52.2°) and they must end less than 20°
+/// apart (14.1°; the standard protocol left them 38° apart), both nearer the vacuum relation
+/// than the paper's.
+#[test]
+fn a_drop_asked_for_50_degrees_settles_at_50_degrees_under_strong_vibration() {
+    let (rows, runs) = validation::contact_angles_of(true, Some(50.0));
+    let row = rows.first().expect("one angle");
+    let [asked, vacuum, paper] = row.predicted;
+    println!(
+        "asked {asked:.1}°: measured {:.1}° (hysteresis {:.1}°) at c_σβ/c_ββ = {:.4}, where vacuum predicts {vacuum:.1}°, paper {paper:.1}°",
+        row.measured, row.hysteresis, row.ratio
+    );
+    assert!(row.ratio >= validation::STRONG_ADHESION_RATIO, "50° resolved to {}, below the strong protocol", row.ratio);
+    assert_eq!(runs.len(), 2);
+    for run in &runs {
+        let angle = 0.5 * (run.cap_deg + run.sphere_deg);
+        assert!(angle.is_finite(), "a start broke up or left the plate: {run:?}");
+        assert!((angle - vacuum).abs() < (angle - paper).abs(), "{angle:.1}° is nearer the paper relation");
+    }
+    assert!((row.measured - 50.0).abs() < 5.0, "asked for 50°, got {:.1}°", row.measured);
+    assert!(row.hysteresis < 20.0, "the agitated starts end {:.1}° apart: the contact line pinned", row.hysteresis);
+}
+
 /// Young–Laplace, reduced: melted 8 and 10Δx drops at Δx = 0.01 m, two seeds each, the same
 /// melt as the full table but 75 frames instead of 100 (the full table: five radii 8–16Δx,
 /// more seeds, two resolutions, `cargo run --release --example validate -- laplace`). Each

@@ -1069,6 +1069,11 @@ pub const STRONG_ADHESION_RATIO: f32 = 0.85;
 /// per frame; 0: none, and the lines pin), `--agitate-time S`, `--duration S` and `--wall-nu
 /// N` override; `--seed N` the kicks' generator [1]. `quick`: the angle 90° only.
 pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
+    contact_angles_of(quick, None)
+}
+
+/// [`contact_angles`] for the one angle `asked` (degrees) in place of `--angles`/`--ratios`.
+pub fn contact_angles_of(quick: bool, asked: Option<f64>) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let mut runs = Vec::new();
     use sph_core::phase::wetting::WettingRelation;
     let dx = 0.01f32;
@@ -1078,6 +1083,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let volume = 2.0 / 3.0 * std::f32::consts::PI * radius.powi(3);
     // (c_σβ/c_ββ, None) or (0, Some(asked θ)): the scene resolves the ratio of an asked angle.
     let cases: Vec<(f32, Option<f64>)> = match (list_argument("--angles"), list_argument("--ratios")) {
+        _ if asked.is_some() => vec![(0.0, asked)],
         (Some(angles), _) => angles.into_iter().map(|t| (0.0, Some(t as f64))).collect(),
         (None, Some(ratios)) => ratios.into_iter().map(|r| (r, None)).collect(),
         (None, None) if quick => vec![(0.0, Some(90.0))],

@@ -1017,11 +1017,6 @@ pub fn predicted_angle(relation: sph_core::phase::wetting::WettingRelation, rati
     sph_core::phase::wetting::contact_angle(relation, ratio, 1.0).map_or(f64::NAN, |a| a.degrees)
 }
 
-/// Contact angle of a drop on a plate, started flatter (advancing) and taller (receding) than
-/// expected, as spherical caps of one volume (a hemisphere of radius 15Δx) on a 3-layer plate
-/// (3Δx ≥ kh), for given c_σβ/c_ββ (the sweep behind the measured calibration) or for asked
-/// angles (`contact_angle_deg`, converted by the scene's default relation: ask θ, get θ?).
-///
 /// How a contact-angle run vibrates its drop to free the contact line: random, momentum-free
 /// velocity kicks of `kick`·Δx per frame (each component uniform in ±kick·Δx·fps m/s) from
 /// the start, falling linearly to 0 over `anneal` s, in a run of `duration` s over a plate
@@ -1060,6 +1055,11 @@ impl Agitation {
 /// standard sweep's ratios whose hysteresis passed 10°.
 pub const STRONG_ADHESION_RATIO: f32 = 0.85;
 
+/// Contact angle of a drop on a plate, started flatter (advancing) and taller (receding) than
+/// expected, as spherical caps of one volume (a hemisphere of radius 15Δx) on a 3-layer plate
+/// (3Δx ≥ kh), for given c_σβ/c_ββ (the sweep behind the measured calibration) or for asked
+/// angles (`contact_angle_deg`, converted by the scene's default relation: ask θ, get θ?).
+///
 /// Command-line options of the example: `--ratios 0.25,0.5` the coefficients, or `--angles
 /// 60,90` the angles to ask for; `--offset D` the starts' distance from their middle [25°],
 /// which is the asked angle, or for a ratio `--centre C` above the vacuum prediction [15°; 45°
@@ -1095,7 +1095,7 @@ pub fn contact_angles_of(quick: bool, asked: Option<f64>) -> (Vec<ContactRow>, V
         .to_vec(),
     };
     let protocol = text_argument("--protocol").unwrap_or_else(|| "auto".into());
-    let agitation = |ratio: f32| {
+    let protocol_for = |ratio: f32| {
         let base = match protocol.as_str() {
             "standard" => Agitation::standard(quick),
             "strong" => Agitation::strong(),
@@ -1134,8 +1134,8 @@ pub fn contact_angles_of(quick: bool, asked: Option<f64>) -> (Vec<ContactRow>, V
             Some(theta) => format!("contact_angle_deg = {theta}"),
             None => format!("c = {}", given_ratio * c_fluid),
         };
-        // From c_σβ/c_ββ = 1 on the vacuum relation is at full wetting and the drops end near
-        // 40° (docs/validation.md): there the starts straddle 45°.
+        // From c_σβ/c_ββ = 1 on the vacuum relation is at full wetting while the drops end at
+        // 25–42° (docs/validation.md): there the starts straddle 45°.
         let middle = asked.unwrap_or_else(|| {
             if given_ratio < 1.0 { predicted_angle(WettingRelation::Vacuum, given_ratio as f64) + centre } else { 45.0 }
         });
@@ -1170,7 +1170,7 @@ pub fn contact_angles_of(quick: bool, asked: Option<f64>) -> (Vec<ContactRow>, V
             }
             None => given_ratio,
         };
-        let agitation = agitation(ratio);
+        let agitation = protocol_for(ratio);
         let Agitation { kick: agitate, anneal: agitate_time, duration, wall_nu } = agitation;
         let protocol_cell = format!("{agitate}, {agitate_time} s, {duration} s, {wall_nu}");
         let mut means = Vec::new();

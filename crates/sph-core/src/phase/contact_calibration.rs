@@ -9,7 +9,7 @@
 //! violators (a stronger adhesion never wets less), and the curve is piecewise linear in
 //! (c_σβ/c_ββ, cos θ) between the pooled points. It starts at no adhesion (ratio 0, where the
 //! drop leaves the plate: 180°) and ends at the strongest adhesion swept (1.2: the drops still
-//! bead there, at about 30°, where the vacuum relation has long reached full wetting). Past
+//! bead there, at 25°, where the vacuum relation has long reached full wetting). Past
 //! either end it continues linearly, so a cosine beyond ±1 still says how far past full or no
 //! wetting the coefficients are, as the analytic relations' cosines do.
 //!

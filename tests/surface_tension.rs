@@ -28,20 +28,8 @@ fn the_enlarged_radius_pulls_a_cube_into_a_sphere() {
 /// contact`, docs/validation.md).
 #[test]
 fn a_drop_asked_for_90_degrees_settles_at_90_degrees() {
-    let (rows, runs) = validation::contact_angles(true);
-    let row = rows.first().expect("one angle");
-    let [asked, vacuum, paper] = row.predicted;
-    println!(
-        "asked {asked:.1}°: measured {:.1}° (hysteresis {:.1}°) at c_σβ/c_ββ = {:.4}, where vacuum predicts {vacuum:.1}°, paper {paper:.1}°",
-        row.measured, row.hysteresis, row.ratio
-    );
-    assert_eq!(runs.len(), 2);
-    for run in &runs {
-        let angle = 0.5 * (run.cap_deg + run.sphere_deg);
-        let start = if run.receding { "receding" } else { "advancing" };
-        println!("  {start}: cap {:.1}°, sphere {:.1}°", run.cap_deg, run.sphere_deg);
-        assert!((angle - vacuum).abs() < (angle - paper).abs(), "{angle:.1}° is nearer the paper relation");
-    }
+    let row = contact_runs_for(90.0);
+    let asked = row.predicted[0];
     assert!((asked - 90.0).abs() < 1e-3, "the measured relation does not round-trip: {asked}");
     assert!((row.measured - 90.0).abs() < 5.0, "asked for 90°, got {:.1}°", row.measured);
     assert!(row.hysteresis < 10.0, "the agitated starts end {:.1}° apart: the contact line pinned", row.hysteresis);
@@ -54,22 +42,31 @@ fn a_drop_asked_for_90_degrees_settles_at_90_degrees() {
 /// than the paper's.
 #[test]
 fn a_drop_asked_for_50_degrees_settles_at_50_degrees_under_strong_vibration() {
-    let (rows, runs) = validation::contact_angles_of(true, Some(50.0));
-    let row = rows.first().expect("one angle");
+    let row = contact_runs_for(50.0);
+    assert!(row.ratio >= validation::STRONG_ADHESION_RATIO, "50° resolved to {}, below the strong protocol", row.ratio);
+    assert!((row.measured - 50.0).abs() < 5.0, "asked for 50°, got {:.1}°", row.measured);
+    assert!(row.hysteresis < 20.0, "the agitated starts end {:.1}° apart: the contact line pinned", row.hysteresis);
+}
+
+/// The reduced contact-angle run asking for `asked` degrees: both starts must end with an
+/// angle (neither broke up nor left the plate), nearer the vacuum relation than the paper's.
+fn contact_runs_for(asked: f64) -> validation::ContactRow {
+    let (rows, runs) = validation::contact_angles_of(true, Some(asked));
+    let row = *rows.first().expect("one angle");
     let [asked, vacuum, paper] = row.predicted;
     println!(
         "asked {asked:.1}°: measured {:.1}° (hysteresis {:.1}°) at c_σβ/c_ββ = {:.4}, where vacuum predicts {vacuum:.1}°, paper {paper:.1}°",
         row.measured, row.hysteresis, row.ratio
     );
-    assert!(row.ratio >= validation::STRONG_ADHESION_RATIO, "50° resolved to {}, below the strong protocol", row.ratio);
     assert_eq!(runs.len(), 2);
     for run in &runs {
         let angle = 0.5 * (run.cap_deg + run.sphere_deg);
+        let start = if run.receding { "receding" } else { "advancing" };
+        println!("  {start}: cap {:.1}°, sphere {:.1}°", run.cap_deg, run.sphere_deg);
         assert!(angle.is_finite(), "a start broke up or left the plate: {run:?}");
         assert!((angle - vacuum).abs() < (angle - paper).abs(), "{angle:.1}° is nearer the paper relation");
     }
-    assert!((row.measured - 50.0).abs() < 5.0, "asked for 50°, got {:.1}°", row.measured);
-    assert!(row.hysteresis < 20.0, "the agitated starts end {:.1}° apart: the contact line pinned", row.hysteresis);
+    row
 }
 
 /// Young–Laplace, reduced: melted 8 and 10Δx drops at Δx = 0.01 m, two seeds each, the same

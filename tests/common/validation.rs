@@ -1063,8 +1063,8 @@ pub const STRONG_ADHESION_RATIO: f32 = 0.85;
 /// Command-line options of the example: `--ratios 0.25,0.5` the coefficients, or `--angles
 /// 60,90` the angles to ask for; `--offset D` the starts' distance from their middle [25°],
 /// which is the asked angle, or for a ratio `--centre C` above the vacuum prediction [15°; 45°
-/// itself from ratio 1 on];
-/// `--cells R` the hemisphere's radius in Δx [15]; `--protocol standard|strong|auto` the
+/// itself from ratio 1 on]; `--cells R` the hemisphere's radius in Δx [15]; `--protocol
+/// standard|strong|auto` the
 /// [`Agitation`] [auto: [`Agitation::for_ratio`]], whose parts `--agitate K` (kicks of K·Δx
 /// per frame; 0: none, and the lines pin), `--agitate-time S`, `--duration S` and `--wall-nu
 /// N` override; `--seed N` the kicks' generator [1]. `quick`: the angle 90° only.

@@ -51,7 +51,24 @@ shape = { type = "box", min = [0.08, 0.0, 0.0], max = [0.16, 0.08, 0.08] }
 
 #[test]
 fn momentum_is_conserved_with_every_pair_force_on() {
-    let mut sim = load(TWO_PHASES);
+    momentum_is_conserved(TWO_PHASES, "cosine", 10_000);
+}
+
+/// The same for `akinci2013`, whose curvature term pairs particles of masses 1000 and 700
+/// (×Δx³) across the interface: with Akinci's m_i per particle the pair's two forces differ
+/// and the momentum drifted by 1.4e-2 of Σm|v| in 2000 steps; with the pair's harmonic-mean
+/// mass it stays at 1.2e-7.
+#[test]
+fn the_akinci2013_curvature_term_conserves_momentum_between_two_phases() {
+    let text = TWO_PHASES.replace("[simulation]\n", "[simulation]\ninteraction_model = \"akinci2013\"\n");
+    momentum_is_conserved(&text, "akinci2013", 2_000);
+}
+
+/// Random velocities, `steps` steps: the pair and pressure forces sum to zero each step
+/// (|ΣF|/Σ|F| < 1e-5) and the momentum drifts by less than 1e-4 of Σm|v| (every force).
+fn momentum_is_conserved(text: &str, model: &str, steps: usize) {
+    let mut sim = load(text);
+    assert_eq!(sim.scene().simulation.interaction_model.name(), model);
     let n = sim.fluid().len();
     let mut state = 12345u64;
     let mut unit = || {
@@ -65,7 +82,6 @@ fn momentum_is_conserved_with_every_pair_force_on() {
     };
     let p0 = momentum(&sim);
     let scale: f64 = (0..n).map(|k| sim.fluid().velocity[k].as_dvec3().length() * mass(&sim, k)).sum();
-    let steps = 10_000;
     let (mut worst_interaction, mut worst_pressure, mut worst_drift) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..steps {
         sim.step().unwrap();
@@ -83,7 +99,7 @@ fn momentum_is_conserved_with_every_pair_force_on() {
         worst_drift = worst_drift.max((momentum(&sim) - p0).length() / scale);
     }
     println!(
-        "momentum, {n} particles of two phases, {steps} steps: worst |ΣF|/Σ|F| interaction {worst_interaction:.2e}, \
+        "momentum ({model}), {n} particles of two phases, {steps} steps: worst |ΣF|/Σ|F| interaction {worst_interaction:.2e}, \
          pressure {worst_pressure:.2e}; worst momentum drift {worst_drift:.2e} of Σm|v|"
     );
     assert!(worst_interaction < 1e-5 && worst_pressure < 1e-5);

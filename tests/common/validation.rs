@@ -651,9 +651,10 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
     let kick = scalar_argument("--kick").unwrap_or(0.3);
     let model = text_argument("--model").unwrap_or_else(|| "cosine".into());
     println!(
-        "\n### Young–Laplace ({model}, k = {}, `surface_tension = {gamma}` N/m, cosine ratio {})\n",
+        "\n### Young–Laplace ({model}, k = {}, `surface_tension = {gamma}` N/m, discrete ratio {})\n",
         scalar_argument("--k").unwrap_or(1.4),
-        sph_core::forces::interaction::calibration::COSINE_DISCRETE_RATIO
+        serde_json::from_value(serde_json::Value::String(model.clone()))
+            .map_or(f64::NAN, sph_core::forces::interaction::calibration::discrete_ratio)
     );
     println!(
         "Capillary time t_c = √(ρΔx³/γ); Δt = 0.063 t_c, frame = 1.26 t_c, ν = 1.26 Δx²/t_c; kicks of {kick}Δx per frame over the first {melt} of the run; {seeds} seed(s) per radius. \

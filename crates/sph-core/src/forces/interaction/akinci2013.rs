@@ -4,7 +4,10 @@
 //!
 //!   F_i = −γ_ab·m_i·Σ_j (n_i − n_j),   n_i = h·Σ_j (1/n0)·∇W_ij,
 //!
-//! evaluated once per step at x(t) (a [`NonPressureForce`]). γ_ab = −c_ab/|C(0; R)| makes the
+//! evaluated once per step at x(t) (a [`NonPressureForce`]). Between phases of different
+//! particle mass m_i is replaced by the harmonic mean of the pair's masses, 2·m_i·m_j/(m_i + m_j):
+//! that is m_i for Akinci's single fluid, and makes each pair's two forces cancel exactly, as the pairwise
+//! force's do. γ_ab = −c_ab/|C(0; R)| makes the
 //! cohesion part identical to the `akinci` model's pair force. The adhesion kernel is
 //!
 //!   A(r) = 0.007/R^3.25 · (−4r²/R + 6r − 2R)^¼ for R/2 < r ≤ R, 0 otherwise,
@@ -57,7 +60,8 @@ impl PairShape for AkinciAdhesion {
 #[derive(Debug)]
 pub struct AkinciCurvature {
     phases: usize,
-    /// γ_ab = −c_ab/|C(0; R)| for fluid pairs, 0 otherwise.
+    /// γ_ab·2m_b/(m_a + m_b) with γ_ab = −c_ab/|C(0; R)| for fluid pairs, 0 otherwise: the
+    /// acceleration of an a particle per unit n_i − n_j.
     gamma: Vec<f32>,
     /// n_i, reused every step.
     normals: Vec<Vec3>,
@@ -72,8 +76,9 @@ impl AkinciCurvature {
         let mut gamma = vec![0.0f32; n * n];
         for a in 0..n {
             for b in 0..n {
-                if phases.get(a).kind == PhaseKind::Fluid && phases.get(b).kind == PhaseKind::Fluid {
-                    gamma[a * n + b] = -table.get(a, b) / c0;
+                let (pa, pb) = (phases.get(a), phases.get(b));
+                if pa.kind == PhaseKind::Fluid && pb.kind == PhaseKind::Fluid {
+                    gamma[a * n + b] = -table.get(a, b) / c0 * (2.0 * pb.mass / (pa.mass + pb.mass));
                 }
             }
         }
@@ -103,7 +108,7 @@ impl NonPressureForce for AkinciCurvature {
                 let j = j as usize;
                 sum -= (normals[i] - normals[j]) * self.gamma[row + fluid.phase[j] as usize];
             }
-            // F_i / m_i = −γ Σ (n_i − n_j).
+            // F_i / m_i = −Σ γ_ab·(2m_j/(m_i + m_j))·(n_i − n_j).
             *a += sum;
         });
     }

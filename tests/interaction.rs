@@ -253,4 +253,18 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
     assert!(!warning.contains("outside 40°") && warning.contains("below 60°"), "{warning}");
     let with_friction = wetting.replace("kind = \"solid\"", "kind = \"solid\"\nviscosity = 1e-3");
     assert!(!warnings_for(&with_friction).contains("below 60°"));
+    // surface_tension is warned about off the set-up its discrete ratio was measured with, or
+    // under a model whose ratio was not measured.
+    let calibration_warning = "interaction[0] (water–water): surface_tension's calibration was measured with";
+    assert!(!warning.contains(calibration_warning), "{warning}");
+    let poly6 = warnings_for(text);
+    assert!(
+        poly6.contains(calibration_warning) && poly6.contains("this scene has kernel = \"poly6_spiky\""),
+        "{poly6}"
+    );
+    let wide = warnings_for(&cubic.replace("kernel = \"cubic\"", "kernel = \"cubic\"\ninteraction_ratio = 2.0"));
+    println!("warnings at k = 2: {wide}");
+    assert!(wide.contains(calibration_warning) && wide.contains("this scene has interaction_ratio = 2"), "{wide}");
+    let dpd = warnings_for(&cubic.replace("kernel = \"cubic\"", "kernel = \"cubic\"\ninteraction_model = \"dpd\""));
+    assert!(dpd.contains("surface_tension under interaction_model = \"dpd\" uses the continuum estimate"), "{dpd}");
 }

@@ -62,6 +62,30 @@ pub const VALIDATION_WALL_VISCOSITY: f32 = 1e-3;
 impl CalibrationConditions {
     /// Whether `scene` runs with these conditions; if not, what differs, as a sentence part.
     pub fn check(&self, scene: &Scene) -> Result<(), String> {
+        let differences = self.differences(scene);
+        if differences.is_empty() {
+            return Ok(());
+        }
+        Err(format!(
+            "the measured wetting calibration was made with {}, and this scene has {}",
+            self.describe(),
+            differences.join(", ")
+        ))
+    }
+
+    /// The settings as a scene file spells them.
+    pub fn describe(&self) -> String {
+        format!(
+            "kernel = \"{}\", interaction_model = \"{}\", interaction_ratio = {}, support_ratio = {}",
+            self.kernel.name(),
+            self.model.name(),
+            self.interaction_ratio,
+            self.support_ratio
+        )
+    }
+
+    /// The settings of `scene` that differ from these, as a scene file spells them.
+    pub fn differences(&self, scene: &Scene) -> Vec<String> {
         let sim = &scene.simulation;
         let mut differences = Vec::new();
         if sim.kernel != self.kernel {
@@ -76,18 +100,7 @@ impl CalibrationConditions {
         if (sim.support_ratio - self.support_ratio).abs() > 1e-4 {
             differences.push(format!("support_ratio = {}", sim.support_ratio));
         }
-        if differences.is_empty() {
-            return Ok(());
-        }
-        Err(format!(
-            "the measured wetting calibration was made with kernel = \"{}\", interaction_model = \"{}\", \
-             interaction_ratio = {}, support_ratio = {}, and this scene has {}",
-            self.kernel.name(),
-            self.model.name(),
-            self.interaction_ratio,
-            self.support_ratio,
-            differences.join(", ")
-        ))
+        differences
     }
 }
 

@@ -4,6 +4,7 @@
 use super::load::{Segment, display_path};
 use super::{CameraSettings, FORMAT, PhaseKind, Scene, Shape, TimeStepMode};
 use crate::error::{Problem, SceneError};
+use crate::forces::interaction::calibration;
 use crate::phase::contact_calibration;
 use crate::phase::wetting::WettingRelation;
 use std::collections::HashMap;
@@ -508,6 +509,28 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
                     "no [[interaction]] for {}: these pairs do not interact (c = 0)",
                     unset.join(", ")
                 )));
+            }
+        }
+        if let Some(k) = scene.interactions.iter().position(|e| e.surface_tension.is_some()) {
+            let model = sim.interaction_model;
+            let pair = scene.interactions[k].phases.join("–");
+            match calibration::measured_conditions(model) {
+                None => warnings.push(Warning(format!(
+                    "interaction[{k}] ({pair}): surface_tension under interaction_model = \"{}\" uses the continuum \
+                     estimate of γ, which was not measured for this model (the measured ones: cosine, akinci2013)",
+                    model.name()
+                ))),
+                Some(conditions) => {
+                    let differences = conditions.differences(scene);
+                    if !differences.is_empty() {
+                        warnings.push(Warning(format!(
+                            "interaction[{k}] ({pair}): surface_tension's calibration was measured with {}, and this \
+                             scene has {}: its γ may differ from the one asked (docs/validation.md)",
+                            conditions.describe(),
+                            differences.join(", ")
+                        )));
+                    }
+                }
             }
         }
         if sim.wetting_relation == WettingRelation::Measured

@@ -88,14 +88,7 @@ fn droplet_pressure_follows_young_laplace_with_the_calibrated_surface_tension() 
     }
 }
 
-/// l = 2 oscillation, reduced: a 6Δx drop (the smallest Young–Laplace radius), melted 1 s and
-/// settled 1 s, kicked to D_z = 0.15, ν = 3e-4, rings within 10 % of √(8γ/ρR³) at the γ
-/// asked, fitted on the mean D_z of four seeds (1.050; single seeds read 0.97–1.14, since
-/// each melt is its own packing). Larger drops are stiffer than a liquid: 1.27× at 10Δx,
-/// 1.56× at 14Δx (the cold packing's elasticity, docs/validation.md); `akinci2013` holds
-/// from 8Δx to 14Δx (below), and no one model holds at every size, which is why the full item
-/// is not met.
-/// The same start, `akinci2013` at 10Δx, one seed, 5 s: its curvature term carries most of
+/// The start of [`a_small_drop_rings_at_the_capillary_frequency`] with `akinci2013` at 10Δx, one seed, 5 s: its curvature term carries most of
 /// its γ and adds no elasticity, so this drop rings within 10 % where the cosine one reads
 /// 1.27 (0.968 and 0.972 for seeds 0 and 1, docs/validation.md).
 #[test]
@@ -106,6 +99,13 @@ fn an_akinci2013_drop_of_10_spacings_rings_at_the_capillary_frequency() {
     assert!((ratio - 1.0).abs() < 0.1, "ω is {ratio:.3} × the capillary frequency");
 }
 
+/// l = 2 oscillation, reduced: a 6Δx drop (the smallest Young–Laplace radius), melted 1 s and
+/// settled 1 s, kicked to D_z = 0.15, ν = 3e-4, rings within 10 % of √(8γ/ρR³) at the γ
+/// asked, fitted on the mean D_z of four seeds (0.948; single seeds read 0.83–0.99, since
+/// each melt is its own packing). Larger drops are stiffer than a liquid: 1.27× at 10Δx,
+/// 1.56× at 14Δx (the cold packing's elasticity, docs/validation.md); `akinci2013` holds
+/// from 8Δx to 14Δx (above), and no one model holds at every size, which is why the full item
+/// is not met.
 #[test]
 fn a_small_drop_rings_at_the_capillary_frequency() {
     let ratio = validation::oscillation(true).expect("an l = 2 oscillation is fitted");

@@ -5,10 +5,10 @@
 //!   F_i = −γ_ab·m_i·Σ_j (n_i − n_j),   n_i = h·Σ_j (1/n0)·∇W_ij,
 //!
 //! evaluated once per step at x(t) (a [`NonPressureForce`]). Between phases of different
-//! particle mass m_i is replaced by the harmonic mean of the pair's masses, 2·m_i·m_j/(m_i + m_j):
-//! that is m_i for Akinci's single fluid, and makes each pair's two forces cancel exactly, as the pairwise
-//! force's do. γ_ab = −c_ab/|C(0; R)| makes the
-//! cohesion part identical to the `akinci` model's pair force. The adhesion kernel is
+//! particle mass, m_i is replaced by the pair's harmonic mean 2·m_i·m_j/(m_i + m_j): that is
+//! m_i for Akinci's single fluid, and it makes each pair's two forces cancel exactly, as the
+//! pairwise force's do. γ_ab = −c_ab/|C(0; R)| makes the cohesion part identical to the
+//! `akinci` model's pair force. The adhesion kernel is
 //!
 //!   A(r) = 0.007/R^3.25 · (−4r²/R + 6r − 2R)^¼ for R/2 < r ≤ R, 0 otherwise,
 //!

@@ -75,7 +75,7 @@ pub fn discrete_ratio(model: InteractionModel) -> f64 {
 /// k = 1.4); None for the shapes not measured. Other set-ups give another γ: at k = 2.0 the
 /// `akinci2013` coefficient of `surface_tension = 1` reads γ = 0.60 (docs/validation.md).
 pub fn measured_conditions(model: InteractionModel) -> Option<CalibrationConditions> {
-    (discrete_ratio(model) != 1.0).then_some(CalibrationConditions {
+    matches!(model, InteractionModel::Cosine | InteractionModel::Akinci2013).then_some(CalibrationConditions {
         kernel: KernelChoice::Cubic,
         model,
         interaction_ratio: 1.4,

@@ -88,9 +88,10 @@ fn droplet_pressure_follows_young_laplace_with_the_calibrated_surface_tension() 
     }
 }
 
-/// The start of [`a_small_drop_rings_at_the_capillary_frequency`] with `akinci2013` at 10Δx, one seed, 5 s: its curvature term carries most of
-/// its γ and adds no elasticity, so this drop rings within 10 % where the cosine one reads
-/// 1.27 (0.968 and 0.972 for seeds 0 and 1, docs/validation.md).
+/// The start of [`a_small_drop_rings_at_the_capillary_frequency`] with `akinci2013` at 10Δx,
+/// one seed, 5 s: its curvature term carries most of its γ and adds no elasticity, so this
+/// drop rings within 10 % where the cosine one reads 1.27 (0.968 and 0.972 for seeds 0 and 1,
+/// docs/validation.md).
 #[test]
 fn an_akinci2013_drop_of_10_spacings_rings_at_the_capillary_frequency() {
     let case = validation::OscillationCase { model: "akinci2013", cells: 10.0, duration: 5.0, seeds: 1 };

@@ -10,8 +10,8 @@
 //! γ = 0.04236·|c|·ρ0²·R⁵: at fixed γ, c scales as R⁻⁵.
 
 use super::PairShape;
-use crate::phase::contact_calibration::CalibrationConditions;
-use crate::scene::{InteractionModel, KernelChoice};
+use crate::phase::contact_calibration::{self, CalibrationConditions};
+use crate::scene::InteractionModel;
 
 /// Intervals of the Simpson rule: S is continuous and piecewise smooth, so this is exact to
 /// about 1e-12 relative.
@@ -71,16 +71,12 @@ pub fn discrete_ratio(model: InteractionModel) -> f64 {
     }
 }
 
-/// The set-up [`discrete_ratio`] was measured with for `model` (the cubic spline at h = 2Δx,
-/// k = 1.4); None for the shapes not measured. Other set-ups give another γ: at k = 2.0 the
+/// The set-up [`discrete_ratio`] was measured with for `model`: the wetting sweep's (the cubic
+/// spline at h = 2Δx, k = 1.4) with `model` itself; None for the shapes not measured. Other set-ups give another γ: at k = 2.0 the
 /// `akinci2013` coefficient of `surface_tension = 1` reads γ = 0.60 (docs/validation.md).
 pub fn measured_conditions(model: InteractionModel) -> Option<CalibrationConditions> {
-    matches!(model, InteractionModel::Cosine | InteractionModel::Akinci2013).then_some(CalibrationConditions {
-        kernel: KernelChoice::Cubic,
-        model,
-        interaction_ratio: 1.4,
-        support_ratio: 2.0,
-    })
+    matches!(model, InteractionModel::Cosine | InteractionModel::Akinci2013)
+        .then_some(CalibrationConditions { model, ..contact_calibration::CONDITIONS })
 }
 
 /// See [`discrete_ratio`].

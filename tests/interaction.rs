@@ -2,8 +2,9 @@
 //! on, the sign convention (a cube contracts), and the coefficient table a scene resolves to.
 
 use sph_core::Simulation;
+use sph_core::forces::interaction::calibration;
 use sph_core::glam::{DVec3, Vec3};
-use sph_core::scene::{SceneSource, load::SourceFormat};
+use sph_core::scene::{InteractionModel, SceneSource, load::SourceFormat};
 
 /// Mass of fluid particle k.
 fn mass(sim: &Simulation, k: usize) -> f64 {
@@ -216,7 +217,7 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
     // γ = 0.0728 N/m at R = 1.4·2Δx = 0.028 m: c = −99.87 by the continuum estimate (SPEC §6.3),
     // divided by the measured discrete ratio of the cosine model.
     println!("c_water,water = {water:.3} (γ = 0.0728 N/m), c_water,plate = {plate:.3} (θ = 90°, vacuum relation)");
-    let expected = -99.865 / sph_core::forces::interaction::calibration::COSINE_DISCRETE_RATIO;
+    let expected = -99.865 / calibration::COSINE_DISCRETE_RATIO;
     assert!((water / expected - 1.0).abs() < 1e-3, "{water} against {expected}");
     // The scene keeps the default Poly6/Spiky kernel, not the measured calibration's cubic
     // spline, so its contact angle falls back to the vacuum relation, with a warning:
@@ -253,18 +254,32 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
     assert!(!warning.contains("outside 40°") && warning.contains("below 60°"), "{warning}");
     let with_friction = wetting.replace("kind = \"solid\"", "kind = \"solid\"\nviscosity = 1e-3");
     assert!(!warnings_for(&with_friction).contains("below 60°"));
-    // surface_tension is warned about off the set-up its discrete ratio was measured with, or
-    // under a model whose ratio was not measured.
-    let calibration_warning = "interaction[0] (water–water): surface_tension's calibration was measured with";
+    // surface_tension is warned about off the set-up its model's discrete ratio was measured
+    // with: another kernel, a k outside the measured range, a DPD shape of the scene's own.
+    let calibration_warning = "interaction[0] (water–water): surface_tension's calibration for interaction_model";
     assert!(!warning.contains(calibration_warning), "{warning}");
     let poly6 = warnings_for(text);
     assert!(
         poly6.contains(calibration_warning) && poly6.contains("this scene has kernel = \"poly6_spiky\""),
         "{poly6}"
     );
-    let wide = warnings_for(&cubic.replace("kernel = \"cubic\"", "kernel = \"cubic\"\ninteraction_ratio = 2.0"));
-    println!("warnings at k = 2: {wide}");
-    assert!(wide.contains(calibration_warning) && wide.contains("this scene has interaction_ratio = 2"), "{wide}");
-    let dpd = warnings_for(&cubic.replace("kernel = \"cubic\"", "kernel = \"cubic\"\ninteraction_model = \"dpd\""));
-    assert!(dpd.contains("surface_tension under interaction_model = \"dpd\" uses the continuum estimate"), "{dpd}");
+    let with_k = |k: f32| cubic.replace("kernel = \"cubic\"", &format!("kernel = \"cubic\"\ninteraction_ratio = {k}"));
+    let measured = calibration::measured_ratios(InteractionModel::Cosine);
+    let (low, high) = (measured[0].interaction_ratio, measured[measured.len() - 1].interaction_ratio);
+    let middle = 0.5 * (low + high);
+    assert!(!warnings_for(&with_k(middle)).contains(calibration_warning));
+    // The coefficient is divided by the ratio at the scene's own k (c ∝ R⁻⁵ at fixed γ).
+    let (scene, _) = SceneSource::from_text("t.toml", SourceFormat::Toml, with_k(middle)).load(&[]).unwrap();
+    let water = Simulation::new(scene).unwrap().coefficients().get(0, 0) as f64;
+    let ratio = calibration::discrete_ratio(InteractionModel::Cosine, middle);
+    let expected = -99.865 * (1.4 / middle as f64).powi(5) / ratio;
+    println!("k = {middle}: c_water,water = {water:.3}, discrete ratio {ratio:.4}");
+    assert!((water / expected - 1.0).abs() < 1e-3, "{water} against {expected}");
+    let wide = warnings_for(&with_k(high + 0.5));
+    println!("warnings at k = {}: {wide}", high + 0.5);
+    assert!(wide.contains(&format!("this scene has interaction_ratio = {} (measured: ", high + 0.5)), "{wide}");
+    let dpd = cubic.replace("kernel = \"cubic\"", "kernel = \"cubic\"\ninteraction_model = \"dpd\"");
+    assert!(!warnings_for(&dpd).contains(calibration_warning));
+    let own_dpd = warnings_for(&format!("{dpd}\n[simulation.dpd]\nk2 = 0.8\n"));
+    assert!(own_dpd.contains("a [simulation.dpd] of its own"), "{own_dpd}");
 }

@@ -88,6 +88,21 @@ fn droplet_pressure_follows_young_laplace_with_the_calibrated_surface_tension() 
     }
 }
 
+/// The calibration follows k: `akinci2013` at k = 2.0, where the k = 1.4 ratio gave 0.63 × the
+/// γ asked (docs/validation.md), melted 8 and 10Δx drops as above. Each radius's P_in·R/2 must
+/// be within 15 % of the γ asked for.
+#[test]
+fn an_akinci2013_drop_at_k_2_keeps_the_surface_tension_asked_for() {
+    let case = validation::LaplaceCase { model: "akinci2013", k: 2.0, radii: vec![8.0, 10.0] };
+    let fits = validation::young_laplace_of(true, Some(case));
+    let fit = fits.first().expect("one resolution");
+    println!("akinci2013, k = 2: slope γ ÷ γ asked {:.3}; per radius P·R/(2γ): {:?}", fit.ratio, fit.per_radius);
+    assert_eq!(fit.drops, 4, "every drop ran");
+    for &(cells, ratio) in &fit.per_radius {
+        assert!((ratio - 1.0).abs() < 0.15, "{cells}Δx drop: P_in·R/2 = {ratio:.3} × the γ asked for");
+    }
+}
+
 /// The start of [`a_small_drop_rings_at_the_capillary_frequency`] with `akinci2013` at 10Δx,
 /// one seed, 5 s: its curvature term carries most of its γ and adds no elasticity, so this
 /// drop rings within 10 % where the cosine one reads 1.13–1.30 (0.968 and 0.972 for seeds 0

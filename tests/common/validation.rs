@@ -577,6 +577,7 @@ fn relaxed_droplet(setup: &Setup, cells: f32, seed: u64) -> Result<Droplet, Stri
     // Largest distance from the centroid of each interior.
     let reach = INTERIORS.map(|(_, d)| if d >= 0.0 { radius - d * kh } else { -d * radius });
     let mut sum = [0.0f64; INTERIORS.len()];
+    let mut counted = [0usize; INTERIORS.len()];
     let mut interior = [0usize; INTERIORS.len()];
     let mut samples = 0usize;
     let probe = VirialProbe::new(&sim);
@@ -603,6 +604,7 @@ fn relaxed_droplet(setup: &Setup, cells: f32, seed: u64) -> Result<Droplet, Stri
                 let inside: Vec<usize> = (0..f.len()).filter(|&i| distance[i] < reach).collect();
                 if !inside.is_empty() {
                     sum[k] += inside.iter().map(|&i| f.pressure[i] as f64).sum::<f64>() / inside.len() as f64;
+                    counted[k] += 1;
                     if k == 0 {
                         mechanical += probe.mean(sim, &inside);
                     }
@@ -616,7 +618,9 @@ fn relaxed_droplet(setup: &Setup, cells: f32, seed: u64) -> Result<Droplet, Stri
         return Err(format!("no particle is deeper than kh = {kh:.4} m in a drop of radius {radius:.4} m"));
     }
     let outside = analysis::outside_main_body(&positions(&sim), 2.0 * dx as f64);
-    let interior_pressure = sum.map(|s| s / samples as f64);
+    // NaN for an interior no particle reached (a small drop at large k has none deeper than 2kh).
+    let interior_pressure: [f64; INTERIORS.len()] =
+        std::array::from_fn(|k| if counted[k] == 0 { f64::NAN } else { sum[k] / counted[k] as f64 });
     let mechanical = mechanical / samples as f64;
     Ok(Droplet { particles, radius, interior_pressure, interior, mechanical, outside, history })
 }
@@ -663,23 +667,44 @@ fn mean_and_error(v: &[f64]) -> (f64, f64) {
 /// interiors. Radii from 8Δx: a 6Δx drop has no particle farther than 1.2kh from the surface
 /// and reads about 15 % above the line.
 pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
+    young_laplace_of(quick, None)
+}
+
+/// A Young–Laplace run that a test fixes instead of the command line: model, k, radii in Δx
+/// (one resolution, Δx = 0.01 m, unless `--spacings` says otherwise).
+#[derive(Clone, Debug)]
+pub struct LaplaceCase {
+    pub model: &'static str,
+    pub k: f32,
+    pub radii: Vec<f32>,
+}
+
+/// [`young_laplace`] with `case`'s settings in place of their options.
+pub fn young_laplace_of(quick: bool, case: Option<LaplaceCase>) -> Vec<LaplaceFit> {
     let gamma = 1.0f64;
     let resolutions: Vec<f32> =
         list_argument("--spacings").unwrap_or(if quick { vec![0.01] } else { vec![0.01, 0.005] });
-    let radii: Vec<f32> =
-        list_argument("--radii").unwrap_or(if quick { vec![8.0, 10.0] } else { vec![8.0, 10.0, 12.0, 14.0, 16.0] });
+    let radii: Vec<f32> = case
+        .as_ref()
+        .map(|c| c.radii.clone())
+        .or_else(|| list_argument("--radii"))
+        .unwrap_or(if quick { vec![8.0, 10.0] } else { vec![8.0, 10.0, 12.0, 14.0, 16.0] });
     // `--seeds N` drops per radius, or one count per radius (`--seeds 6,4,3,3,2`).
     let seed_list = list_argument("--seeds").unwrap_or(vec![2.0]);
     let seeds_for = |k: usize| seed_list.get(k).or(seed_list.last()).map_or(1, |&s| s.max(1.0) as u64);
     let seeds = seed_list.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ");
     let melt = scalar_argument("--melt").unwrap_or(0.25);
     let kick = scalar_argument("--kick").unwrap_or(0.3);
-    let model = text_argument("--model").unwrap_or_else(|| "cosine".into());
+    let model = case
+        .as_ref()
+        .map(|c| c.model.to_string())
+        .or_else(|| text_argument("--model"))
+        .unwrap_or_else(|| "cosine".into());
+    let interaction_ratio = case.as_ref().map(|c| c.k).or_else(|| scalar_argument("--k")).unwrap_or(1.4);
     println!(
-        "\n### Young–Laplace ({model}, k = {}, `surface_tension = {gamma}` N/m, discrete ratio {})\n",
-        scalar_argument("--k").unwrap_or(1.4),
+        "\n### Young–Laplace ({model}, k = {interaction_ratio}, `surface_tension = {gamma}` N/m, discrete ratio {})\n",
         serde_json::from_value(serde_json::Value::String(model.clone()))
-            .map_or(f64::NAN, sph_core::forces::interaction::calibration::discrete_ratio)
+            .map_or(f64::NAN, |m| { sph_core::forces::interaction::calibration::discrete_ratio(m, interaction_ratio) })
     );
     println!(
         "Capillary time t_c = √(ρΔx³/γ); Δt = 0.063 t_c, frame = 1.26 t_c, ν = 1.26 Δx²/t_c; kicks of {kick}Δx per frame over the first {melt} of the run; {seeds} seed(s) per radius. \
@@ -693,7 +718,7 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
             dt: 0.002 * scale,
             fps: 25.0 / scale,
             viscosity: scalar_argument("--nu").unwrap_or(4e-3 * (dx / 0.01).sqrt()),
-            k: scalar_argument("--k").unwrap_or(1.4),
+            k: interaction_ratio,
             model: &model,
             ..Setup::zero_gravity(dx, duration, format!("surface_tension = {gamma}"), String::new())
         };
@@ -759,6 +784,11 @@ pub fn young_laplace(quick: bool) -> Vec<LaplaceFit> {
             let stats: Vec<(f64, f64)> =
                 per_radius.iter().map(|r| mean_and_error(&r.2.iter().map(|v| v[k]).collect::<Vec<_>>())).collect();
             let means: Vec<f64> = stats.iter().map(|s| s.0).collect();
+            if means.iter().any(|m| !m.is_finite()) {
+                println!("| {label} | – (a drop has no particle this deep) | – | – | – | – | – |");
+                fit_of.push(analysis::LinearFit { slope: f64::NAN, intercept: f64::NAN, r2: f64::NAN });
+                continue;
+            }
             let fit = analysis::linear_fit(&inv_r, &means);
             let listed: Vec<String> = per_radius
                 .iter()

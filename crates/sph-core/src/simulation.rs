@@ -992,8 +992,14 @@ impl Simulation {
         let c = self.coefficients.get(phase, phase) as f64;
         let p = self.phases.get(phase);
         (p.kind == PhaseKind::Fluid && c != 0.0).then(|| {
-            let model = self.scene.simulation.interaction_model;
-            calibration::surface_tension_for_coefficient(force.shape(), model, c, p.rest_density as f64)
+            let sim = &self.scene.simulation;
+            calibration::surface_tension_for_coefficient(
+                force.shape(),
+                sim.interaction_model,
+                sim.interaction_ratio,
+                c,
+                p.rest_density as f64,
+            )
         })
     }
 

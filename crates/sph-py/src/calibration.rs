@@ -43,6 +43,8 @@ fn check_positive(name: &str, value: f64) -> PyResult<()> {
 pub struct PyShape {
     pub shape: InteractionShape,
     pub model: InteractionModel,
+    /// k in R = k·h, which the discrete ratio depends on.
+    pub interaction_ratio: f32,
 }
 
 #[pymethods]
@@ -76,7 +78,11 @@ impl PyShape {
             "dpd": dpd,
         }))
         .map_err(|e| value_error(format!("dpd: {e}")))?;
-        Ok(Self { shape: InteractionShape::for_settings(&settings, support_radius as f32), model: parsed })
+        Ok(Self {
+            shape: InteractionShape::for_settings(&settings, support_radius as f32),
+            model: parsed,
+            interaction_ratio: interaction_ratio as f32,
+        })
     }
 
     /// The shape a scene uses: the fluid–fluid shape, or with `solid=True` the fluid–solid
@@ -88,13 +94,19 @@ impl PyShape {
         let h = sim.support_ratio * sim.particle_spacing;
         let shape =
             if solid { InteractionShape::solid_for_settings(sim, h) } else { InteractionShape::for_settings(sim, h) };
-        Self { shape, model: sim.interaction_model }
+        Self { shape, model: sim.interaction_model, interaction_ratio: sim.interaction_ratio }
     }
 
     /// The model name.
     #[getter]
     fn model(&self) -> &'static str {
         self.model.name()
+    }
+
+    /// k in R = k·h (`simulation.interaction_ratio`).
+    #[getter]
+    fn interaction_ratio(&self) -> f32 {
+        self.interaction_ratio
     }
 
     /// Support R (m): S = 0 from here on.
@@ -138,19 +150,32 @@ fn _calibration_continuum_coefficient(shape: PyRef<'_, PyShape>, gamma: f64, res
 /// The coefficient that gives γ = `gamma` in the simulation.
 #[pyfunction]
 fn _calibration_coefficient_for_surface_tension(shape: PyRef<'_, PyShape>, gamma: f64, rest_density: f64) -> f64 {
-    calibration::coefficient_for_surface_tension(&shape.shape, shape.model, gamma, rest_density)
+    calibration::coefficient_for_surface_tension(
+        &shape.shape,
+        shape.model,
+        shape.interaction_ratio,
+        gamma,
+        rest_density,
+    )
 }
 
 /// The γ (N/m) coefficient `c` gives in the simulation.
 #[pyfunction]
 fn _calibration_surface_tension_for_coefficient(shape: PyRef<'_, PyShape>, c: f64, rest_density: f64) -> f64 {
-    calibration::surface_tension_for_coefficient(&shape.shape, shape.model, c, rest_density)
+    calibration::surface_tension_for_coefficient(&shape.shape, shape.model, shape.interaction_ratio, c, rest_density)
 }
 
-/// Simulated γ over the continuum estimate for a model.
+/// Simulated γ over the continuum estimate for a model at R = k·h.
 #[pyfunction]
-fn _calibration_discrete_ratio(model_name: &str) -> PyResult<f64> {
-    Ok(calibration::discrete_ratio(model(model_name)?))
+fn _calibration_discrete_ratio(model_name: &str, interaction_ratio: f64) -> PyResult<f64> {
+    check_positive("interaction_ratio", interaction_ratio)?;
+    Ok(calibration::discrete_ratio(model(model_name)?, interaction_ratio as f32))
+}
+
+/// The (k, ratio) points a model's discrete ratio was measured at.
+#[pyfunction]
+fn _calibration_measured_ratios(model_name: &str) -> PyResult<Vec<(f32, f64)>> {
+    Ok(calibration::measured_ratios(model(model_name)?).iter().map(|p| (p.interaction_ratio, p.ratio)).collect())
 }
 
 /// Registers the class and functions.
@@ -161,6 +186,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_calibration_coefficient_for_surface_tension, m)?)?;
     m.add_function(wrap_pyfunction!(_calibration_surface_tension_for_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(_calibration_discrete_ratio, m)?)?;
+    m.add_function(wrap_pyfunction!(_calibration_measured_ratios, m)?)?;
     m.add("INTERACTION_MODELS", MODELS.to_vec())?;
     m.add("COSINE_DISCRETE_RATIO", calibration::COSINE_DISCRETE_RATIO)?;
     Ok(())

@@ -88,11 +88,32 @@ def test_cosine_shape_matches_its_closed_form() -> None:
     assert gamma == pytest.approx(0.04236 * 100 * 1e6 * shape.radius**5, rel=1e-3)
     assert calibration.continuum_coefficient(shape, gamma, 1000.0) == pytest.approx(-100.0)
     assert calibration.discrete_ratio("cosine") == calibration.COSINE_DISCRETE_RATIO == 1.05
-    assert calibration.discrete_ratio("dpd") == 1.0
     assert calibration.discrete_ratio("akinci2013") == 2.57
     c = calibration.coefficient_for_surface_tension(shape, 0.0728, 1000.0)
     assert c == pytest.approx(calibration.continuum_coefficient(shape, 0.0728, 1000.0) / 1.05)
     assert calibration.surface_tension_for_coefficient(shape, c, 1000.0) == pytest.approx(0.0728)
+
+
+def test_the_discrete_ratio_follows_the_measured_points_in_k() -> None:
+    for model in calibration.MODELS:
+        points = calibration.measured_ratios(model)
+        if not points:
+            assert calibration.discrete_ratio(model, 1.4) == 1.0
+            continue
+        for k, ratio in points:
+            assert calibration.discrete_ratio(model, k) == pytest.approx(ratio)
+        for (k0, r0), (k1, r1) in zip(points, points[1:]):
+            assert calibration.discrete_ratio(model, 0.5 * (k0 + k1)) == pytest.approx(0.5 * (r0 + r1), rel=1e-5)
+        assert calibration.discrete_ratio(model, points[-1][0] + 1.0) == pytest.approx(points[-1][1])
+    # The shape's k decides which ratio its coefficient is divided by.
+    k0 = calibration.measured_ratios("cosine")[0][0]
+    wide = calibration.InteractionShape(0.02, "cosine", interaction_ratio=k0)
+    assert wide.interaction_ratio == pytest.approx(k0)
+    c = calibration.coefficient_for_surface_tension(wide, 0.0728, 1000.0)
+    expected = calibration.continuum_coefficient(wide, 0.0728, 1000.0) / calibration.discrete_ratio("cosine", k0)
+    assert c == pytest.approx(expected)
+    with pytest.raises(ValueError, match="interaction_ratio"):
+        calibration.discrete_ratio("cosine", -1.0)
 
 
 def test_shapes_of_every_model() -> None:

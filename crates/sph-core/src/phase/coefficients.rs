@@ -79,8 +79,13 @@ impl CoefficientTable {
                 (Some(c), _) => (c as f64 * given_scale, CoefficientSource::Given),
                 (None, Some(gamma)) => {
                     let rho0 = phases.get(a).rest_density as f64;
-                    let model = scene.simulation.interaction_model;
-                    let c = calibration::coefficient_for_surface_tension(shape, model, gamma as f64, rho0);
+                    let c = calibration::coefficient_for_surface_tension(
+                        shape,
+                        sim.interaction_model,
+                        sim.interaction_ratio,
+                        gamma as f64,
+                        rho0,
+                    );
                     (c, CoefficientSource::SurfaceTension(gamma as f64))
                 }
                 (None, None) => unreachable!("validated: one value per entry"),

@@ -512,25 +512,24 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
             }
         }
         if let Some(k) = scene.interactions.iter().position(|e| e.surface_tension.is_some()) {
-            let model = sim.interaction_model;
             let pair = scene.interactions[k].phases.join("–");
-            match calibration::measured_conditions(model) {
-                None => warnings.push(Warning(format!(
+            let outside = calibration::unmeasured_settings(scene);
+            if calibration::measured_ratios(sim.interaction_model).is_empty() {
+                warnings.push(Warning(format!(
                     "interaction[{k}] ({pair}): surface_tension under interaction_model = \"{}\" uses the continuum \
-                     estimate of γ, which was not measured for this model (the measured ones: cosine, akinci2013)",
-                    model.name()
-                ))),
-                Some(conditions) => {
-                    let differences = conditions.differences(scene);
-                    if !differences.is_empty() {
-                        warnings.push(Warning(format!(
-                            "interaction[{k}] ({pair}): surface_tension's calibration was measured with {}, and this \
-                             scene has {}: its γ may differ from the one asked (docs/validation.md)",
-                            conditions.describe(),
-                            differences.join(", ")
-                        )));
-                    }
-                }
+                     estimate of γ, as this model's discrete ratio was never measured (docs/validation.md)",
+                    sim.interaction_model.name()
+                )));
+            } else if !outside.is_empty() {
+                warnings.push(Warning(format!(
+                    "interaction[{k}] ({pair}): surface_tension's calibration for interaction_model = \"{}\" was \
+                     measured with kernel = \"{}\" and support_ratio = {}, and this scene has {}: its γ may \
+                     differ from the one asked (docs/validation.md)",
+                    sim.interaction_model.name(),
+                    contact_calibration::CONDITIONS.kernel.name(),
+                    contact_calibration::CONDITIONS.support_ratio,
+                    outside.join(", ")
+                )));
             }
         }
         if sim.wetting_relation == WettingRelation::Measured

@@ -206,6 +206,9 @@ class InteractionShape:
     @property
     def model(self) -> str: ...
     @property
+    def interaction_ratio(self) -> float:
+        """k in R = k·h."""
+    @property
     def radius(self) -> float:
         """Support R (m)."""
     def values(self, r: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -228,7 +231,8 @@ def _calibration_coefficient_for_surface_tension(
     shape: InteractionShape, gamma: float, rest_density: float
 ) -> float: ...
 def _calibration_surface_tension_for_coefficient(shape: InteractionShape, c: float, rest_density: float) -> float: ...
-def _calibration_discrete_ratio(model_name: str) -> float: ...
+def _calibration_discrete_ratio(model_name: str, interaction_ratio: float) -> float: ...
+def _calibration_measured_ratios(model_name: str) -> list[tuple[float, float]]: ...
 def _surface_detect(
     positions: npt.ArrayLike,
     spacing: float,

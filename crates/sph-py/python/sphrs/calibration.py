@@ -2,10 +2,10 @@
 
 For a pair force c·m_i·m_j·S(r) of support R at rest density ρ0 the continuum estimate is
 γ = (π/8)·ρ0²·c·I_S with I_S = ∫₀^R r⁴ S(r) dr (cohesive shapes have I_S < 0, so γ > 0 needs
-c < 0). The simulated γ differs from it by a measured factor per model
-(:func:`discrete_ratio`; 1.05 for the cosine shape, 2.57 for ``akinci2013``, 1 where not
-measured), which :func:`coefficient_for_surface_tension` and
-:func:`surface_tension_for_coefficient` include.
+c < 0). The simulated γ differs from it by a factor measured per model at several k
+(:func:`measured_ratios`; at k = 1.4: 1.05 for the cosine shape, 2.57 for ``akinci2013``)
+and interpolated in k between them (:func:`discrete_ratio`), which
+:func:`coefficient_for_surface_tension` and :func:`surface_tension_for_coefficient` include.
 This is what a scene's ``surface_tension = …`` entry goes through.
 
 The shape comes from :class:`InteractionShape`: give h and the model as in a scene's
@@ -25,6 +25,7 @@ __all__ = [
     "continuum_coefficient",
     "continuum_surface_tension",
     "discrete_ratio",
+    "measured_ratios",
     "surface_tension_for_coefficient",
 ]
 
@@ -45,14 +46,22 @@ def continuum_coefficient(shape: InteractionShape, gamma: float, rest_density: f
     return _sphrs._calibration_continuum_coefficient(shape, gamma, rest_density)
 
 
-def discrete_ratio(model: str) -> float:
-    """Simulated γ over the continuum estimate for ``model`` (1.05 for "cosine", 2.57 for "akinci2013", else 1)."""
-    return _sphrs._calibration_discrete_ratio(model)
+def discrete_ratio(model: str, interaction_ratio: float = 1.4) -> float:
+    """Simulated γ over the continuum estimate for ``model`` at R = ``interaction_ratio``·h: linear
+    in k between the :func:`measured_ratios`, the nearest measured value beyond them."""
+    return _sphrs._calibration_discrete_ratio(model, interaction_ratio)
+
+
+def measured_ratios(model: str) -> list[tuple[float, float]]:
+    """The (k, ratio) points ``model``'s discrete ratio was measured at (Young–Laplace drops,
+    cubic spline at h = 2Δx; docs/validation.md), in increasing k."""
+    return _sphrs._calibration_measured_ratios(model)
 
 
 def coefficient_for_surface_tension(shape: InteractionShape, gamma: float, rest_density: float) -> float:
     """The c that gives γ = ``gamma`` (N/m) in the simulation: the continuum coefficient over the
-    shape's model's :func:`discrete_ratio` (what a scene's ``surface_tension`` entry becomes)."""
+    shape's model's :func:`discrete_ratio` at its ``interaction_ratio`` (what a scene's
+    ``surface_tension`` entry becomes)."""
     return _sphrs._calibration_coefficient_for_surface_tension(shape, gamma, rest_density)
 
 

@@ -11,7 +11,7 @@
 
 use super::PairShape;
 use crate::phase::contact_calibration::{self, CalibrationConditions};
-use crate::scene::InteractionModel;
+use crate::scene::{DpdSettings, InteractionModel, Scene};
 
 /// Intervals of the Simpson rule: S is continuous and piecewise smooth, so this is exact to
 /// about 1e-12 relative.
@@ -39,63 +39,135 @@ pub fn continuum_coefficient(shape: &impl PairShape, gamma: f64, rho0: f64) -> f
     8.0 * gamma / (std::f64::consts::PI * rho0 * rho0 * fourth_moment(shape))
 }
 
-/// γ of the discrete model over the continuum estimate: how much more surface tension a
-/// coefficient gives in the simulation than the formula says. A `surface_tension` entry is
-/// divided by it, so that the simulated drop has the γ asked for.
+/// One Young–Laplace measurement of a model's discrete ratio: γ of the simulated drops over
+/// the continuum estimate, at R = `interaction_ratio`·h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeasuredRatio {
+    pub interaction_ratio: f32,
+    pub ratio: f64,
+}
+
+/// The measured discrete ratios of `model`, in increasing k, all with the cubic spline at
+/// h = 2Δx and, for `dpd`, the default `[simulation.dpd]` (docs/validation.md, "Young–Laplace
+/// and the calibration").
 ///
-/// Cosine: 1.05, from Young–Laplace at h = 2Δx, k = 1.4, cubic spline (`cargo run --release
-/// --example validate -- laplace --seeds 3`, docs/validation.md): melted drops of 8–16Δx
-/// (random momentum-free kicks of 0.3Δx per frame over the first quarter of a run of 126
-/// capillary times √(ρΔx³/γ)), three seeds per radius, each carving its own lattice shells;
-/// interior pressure = the mechanical (virial) pressure of the particles deeper than kh,
-/// fitted against 1/R: with the earlier 0.86 the slope was 2·1.224·γ, R² 0.9942, intercept
-/// −1.9 Pa, so the discrete model has 0.86 × 1.224 = 1.05 × the continuum γ. The protocol is
-/// exactly scale invariant, so Δx = 0.01 and 0.005 m give the same ratio. Known
-/// systematics: one drop's P·R/2 reads 5–11 % below the slope's γ (the fit's small negative
-/// intercept); twice the kick amplitude read about 10 % less. The earlier 0.86 came from one
-/// carving per radius and the non-central force of before 2026-12-17, the 1.37 before it from
-/// unmelted lattice drops.
+/// Each point is the slope of the mechanical interior pressure against 1/R of melted drops of
+/// 8–16Δx (random momentum-free kicks of 0.3Δx per frame over the first quarter of a run of
+/// 126 capillary times √(ρΔx³/γ)), each radius carved anew per seed, the scene's
+/// `surface_tension` converted with the ratio shipped before the point was measured: the
+/// point is that ratio times the γ the slope read over the γ asked. A point is shipped only
+/// where the fit has R² > 0.99 (SPEC §10). The protocol is exactly scale invariant, so
+/// Δx = 0.01 and 0.005 m give the same ratio.
 ///
-/// Akinci 2013 (cohesion kernel and curvature term): 2.57, from the same protocol
-/// (`validate -- laplace --model akinci2013`, 8–16Δx, two seeds of one carving each): the
-/// curvature term adds 1.57 × the cohesion's continuum γ. Slope R² 0.9985, intercept
-/// −5.3 Pa. Uncalibrated, its l = 2 oscillation rings at the γ its Young–Laplace drops show
-/// (docs/validation.md).
-///
-/// The DPD and bare Akinci shapes are not measured and use the continuum estimate (ratio 1).
-pub fn discrete_ratio(model: InteractionModel) -> f64 {
+/// - Cosine at k = 1.4: 1.05 (`cargo run --release --example validate -- laplace --seeds 3`):
+///   with the earlier 0.86 the slope read 1.224 × the γ asked, R² 0.9942, intercept −1.9 Pa.
+///   One drop's P·R/2 reads 5–11 % below the slope's γ (the fit's small negative intercept);
+///   twice the kick amplitude read about 10 % less. The earlier 0.86 came from one carving per
+///   radius and the non-central force of before 2026-12-17, the 1.37 before it from unmelted
+///   lattice drops.
+/// - Akinci 2013 (cohesion kernel and curvature term) at k = 1.4: 2.57 (`--model akinci2013`,
+///   two seeds of one carving each): the curvature term adds 1.57 × the cohesion's continuum
+///   γ. Slope R² 0.9985, intercept −5.3 Pa. Uncalibrated, its l = 2 oscillation rings at the
+///   γ its Young–Laplace drops show.
+/// - DPD (the default `[simulation.dpd]`) and the bare Akinci cohesion at k = 1.4: 1.07 and
+///   0.948 (`validate -- laplace --spacings 0.01 --seeds 4 --model dpd|akinci`, from ratio 1:
+///   R² 0.9992 and 0.9991, intercepts −2.1 and −1.3 Pa).
+/// - The other points: `validate -- laplace --spacings 0.01 --seeds 2 --model M --k K`, two
+///   seeds per radius (the table in docs/validation.md). `akinci2013` at k = 1.2 read with
+///   R² 0.976 and is not shipped.
+pub fn measured_ratios(model: InteractionModel) -> &'static [MeasuredRatio] {
     match model {
-        InteractionModel::Cosine => COSINE_DISCRETE_RATIO,
-        InteractionModel::Akinci2013 => AKINCI2013_DISCRETE_RATIO,
-        InteractionModel::Dpd | InteractionModel::Akinci => 1.0,
+        InteractionModel::Cosine => COSINE_RATIOS,
+        InteractionModel::Dpd => DPD_RATIOS,
+        InteractionModel::Akinci => AKINCI_RATIOS,
+        InteractionModel::Akinci2013 => AKINCI2013_RATIOS,
     }
 }
 
-/// The set-up [`discrete_ratio`] was measured with for `model`: the wetting sweep's (the cubic
-/// spline at h = 2Δx, k = 1.4) with `model` itself; None for the shapes not measured. Other
-/// set-ups give another γ: at k = 2.0 the `akinci2013` coefficient of `surface_tension = 1`
-/// reads γ = 0.60 (docs/validation.md).
-pub fn measured_conditions(model: InteractionModel) -> Option<CalibrationConditions> {
-    matches!(model, InteractionModel::Cosine | InteractionModel::Akinci2013)
-        .then_some(CalibrationConditions { model, ..contact_calibration::CONDITIONS })
+const fn at(interaction_ratio: f32, ratio: f64) -> MeasuredRatio {
+    MeasuredRatio { interaction_ratio, ratio }
 }
 
-/// See [`discrete_ratio`].
+const COSINE_RATIOS: &[MeasuredRatio] =
+    &[at(1.2, 0.819), at(1.4, COSINE_DISCRETE_RATIO), at(1.7, 1.047), at(2.0, 0.989)];
+const DPD_RATIOS: &[MeasuredRatio] = &[at(1.4, 1.07)];
+const AKINCI_RATIOS: &[MeasuredRatio] = &[at(1.4, 0.948)];
+const AKINCI2013_RATIOS: &[MeasuredRatio] = &[at(1.4, AKINCI2013_DISCRETE_RATIO), at(1.7, 1.791), at(2.0, 1.614)];
+
+/// γ of the discrete model over the continuum estimate at R = `interaction_ratio`·h: how much
+/// more surface tension a coefficient gives in the simulation than the formula says. A
+/// `surface_tension` entry is divided by it, so that the simulated drop has the γ asked for.
+/// Linear in k between the [`measured_ratios`], the nearest measured value beyond them
+/// ([`unmeasured_settings`] names such set-ups, and the scene loader warns about them), 1
+/// (the continuum estimate) for a model never measured.
+pub fn discrete_ratio(model: InteractionModel, interaction_ratio: f32) -> f64 {
+    let points = measured_ratios(model);
+    let (Some(&first), Some(&last)) = (points.first(), points.last()) else { return 1.0 };
+    if interaction_ratio <= first.interaction_ratio {
+        return first.ratio;
+    }
+    points.windows(2).find(|pair| interaction_ratio <= pair[1].interaction_ratio).map_or(last.ratio, |pair| {
+        let (a, b) = (pair[0], pair[1]);
+        let t = ((interaction_ratio - a.interaction_ratio) / (b.interaction_ratio - a.interaction_ratio)) as f64;
+        a.ratio + t * (b.ratio - a.ratio)
+    })
+}
+
+/// The settings of `scene` that lie outside the set-up its model's [`measured_ratios`] were
+/// measured with, as a scene file spells them: another kernel or h/Δx than the wetting
+/// sweep's, a k outside the measured range, or `[simulation.dpd]` weights or supports of its
+/// own. Empty when `surface_tension` means what it says to the accuracy of the measurement.
+pub fn unmeasured_settings(scene: &Scene) -> Vec<String> {
+    let sim = &scene.simulation;
+    let conditions = CalibrationConditions { model: sim.interaction_model, ..contact_calibration::CONDITIONS };
+    let mut outside: Vec<String> =
+        conditions.differences(scene).into_iter().filter(|d| !d.starts_with("interaction_ratio")).collect();
+    let points = measured_ratios(sim.interaction_model);
+    let (Some(first), Some(last)) = (points.first(), points.last()) else {
+        return vec![format!(
+            "interaction_model = \"{}\", whose ratio was never measured",
+            sim.interaction_model.name()
+        )];
+    };
+    let (low, high) = (first.interaction_ratio, last.interaction_ratio);
+    if !(low - 1e-4..=high + 1e-4).contains(&sim.interaction_ratio) {
+        let range = if low == high { format!("{low:.1}") } else { format!("{low:.1}–{high:.1}") };
+        outside.push(format!("interaction_ratio = {} (measured: {range})", sim.interaction_ratio));
+    }
+    if sim.interaction_model == InteractionModel::Dpd && sim.dpd != DpdSettings::default() {
+        outside.push("a [simulation.dpd] of its own".into());
+    }
+    outside
+}
+
+/// The cosine model's ratio at the default k = 1.4.
 pub const COSINE_DISCRETE_RATIO: f64 = 1.05;
 
-/// See [`discrete_ratio`].
+/// The Akinci 2013 model's ratio at the default k = 1.4.
 pub const AKINCI2013_DISCRETE_RATIO: f64 = 2.57;
 
 /// The coefficient that gives γ = `gamma` in the simulation: the continuum coefficient
-/// divided by `model`'s discrete ratio.
-pub fn coefficient_for_surface_tension(shape: &impl PairShape, model: InteractionModel, gamma: f64, rho0: f64) -> f64 {
-    continuum_coefficient(shape, gamma, rho0) / discrete_ratio(model)
+/// divided by the [`discrete_ratio`] of `model` at `interaction_ratio`.
+pub fn coefficient_for_surface_tension(
+    shape: &impl PairShape,
+    model: InteractionModel,
+    interaction_ratio: f32,
+    gamma: f64,
+    rho0: f64,
+) -> f64 {
+    continuum_coefficient(shape, gamma, rho0) / discrete_ratio(model, interaction_ratio)
 }
 
 /// The γ (N/m) coefficient `c` gives in the simulation (inverse of
 /// [`coefficient_for_surface_tension`]).
-pub fn surface_tension_for_coefficient(shape: &impl PairShape, model: InteractionModel, c: f64, rho0: f64) -> f64 {
-    continuum_surface_tension(shape, c, rho0) * discrete_ratio(model)
+pub fn surface_tension_for_coefficient(
+    shape: &impl PairShape,
+    model: InteractionModel,
+    interaction_ratio: f32,
+    c: f64,
+    rho0: f64,
+) -> f64 {
+    continuum_surface_tension(shape, c, rho0) * discrete_ratio(model, interaction_ratio)
 }
 
 #[cfg(test)]
@@ -121,5 +193,45 @@ mod tests {
         assert!((gamma / closed - 1.0).abs() < 1e-3);
         let c = continuum_coefficient(&Cosine::new(big_r), gamma, 1000.0);
         assert!((c + 100.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_discrete_ratio_is_the_measured_one_at_each_measured_k_and_linear_between() {
+        use InteractionModel::*;
+        for model in [Cosine, Dpd, Akinci, Akinci2013] {
+            let points = measured_ratios(model);
+            let (Some(&first), Some(&last)) = (points.first(), points.last()) else {
+                assert_eq!(discrete_ratio(model, 1.4), 1.0, "{model:?} was never measured");
+                continue;
+            };
+            assert!(
+                points.windows(2).all(|p| p[0].interaction_ratio < p[1].interaction_ratio),
+                "{model:?}: k increasing"
+            );
+            assert!(points.iter().any(|p| p.interaction_ratio == 1.4), "{model:?}: the default k is measured");
+            for p in points {
+                assert_eq!(
+                    discrete_ratio(model, p.interaction_ratio),
+                    p.ratio,
+                    "{model:?} at k = {}",
+                    p.interaction_ratio
+                );
+            }
+            for pair in points.windows(2) {
+                let middle = 0.5 * (pair[0].interaction_ratio + pair[1].interaction_ratio);
+                let expected = 0.5 * (pair[0].ratio + pair[1].ratio);
+                assert!((discrete_ratio(model, middle) - expected).abs() < 1e-6, "{model:?} at k = {middle}");
+            }
+            assert_eq!(discrete_ratio(model, first.interaction_ratio - 0.3), first.ratio);
+            assert_eq!(discrete_ratio(model, last.interaction_ratio + 0.5), last.ratio);
+            println!(
+                "{model:?}: {}",
+                points
+                    .iter()
+                    .map(|p| format!("k = {}: {}", p.interaction_ratio, p.ratio))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
     }
 }

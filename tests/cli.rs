@@ -130,6 +130,10 @@ fn wetting_and_info_print_the_interaction_table() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("cosine model, k = 1.4") && text.contains("80 prototype neighbours within R"), "{text}");
     assert!(text.contains("γ of water") && text.contains("0.07280 N/m"), "{text}");
+    assert!(text.contains("discrete ratio 1.0500 (γ simulated ÷ continuum estimate; cosine measured at k = 1.2–2.0)"));
+    let o = sphrs(&["info", scene, "--set", "simulation.interaction_ratio=1.55"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("discrete ratio 1.0485"), "{text}");
     // Each phase's ν, and for a solid whether its wall slips (docs/scene-format.md).
     assert!(text.contains("wall friction ν = 0 (free slip)"), "{text}");
     let o = sphrs(&["info", scene, "--set", "phase[2].viscosity=1e-5"]);

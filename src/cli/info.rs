@@ -62,6 +62,10 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
                 "interaction      {} model, k = {}, R = {:.5} m, {} prototype neighbours within R",
                 f.model, f.ratio, f.radius, f.prototype_neighbours
             );
+            println!(
+                "  discrete ratio {:.4} (γ simulated ÷ continuum estimate; {} measured at k = {:.1}–{:.1})",
+                f.discrete_ratio, f.model, f.measured_ratios[0], f.measured_ratios[1]
+            );
             for c in &f.coefficients {
                 println!("  c {:<22} {:>13.5e} ({})", format!("{}–{}", c.phases[0], c.phases[1]), c.c, c.source);
             }

@@ -173,6 +173,11 @@ pub struct InteractionInfo {
     pub radius: f32,
     /// Neighbours of the prototype lattice particle within R.
     pub prototype_neighbours: usize,
+    /// The model's γ over the continuum estimate at this k (SPEC §6.3), which
+    /// `surface_tension` entries are divided by.
+    pub discrete_ratio: f64,
+    /// The k range that ratio was measured over.
+    pub measured_ratios: [f32; 2],
     /// Every pair involving a fluid, a ≤ b.
     pub coefficients: Vec<CoefficientInfo>,
 }
@@ -1022,6 +1027,11 @@ impl Simulation {
             ratio: sim.interaction_ratio,
             radius: force.radius(),
             prototype_neighbours: lattice_neighbourhood(self.dx, force.radius()).len(),
+            discrete_ratio: calibration::discrete_ratio(sim.interaction_model, sim.interaction_ratio),
+            measured_ratios: {
+                let points = calibration::measured_ratios(sim.interaction_model);
+                [points.first(), points.last()].map(|p| p.map_or(f32::NAN, |p| p.interaction_ratio))
+            },
             coefficients,
         }
     }

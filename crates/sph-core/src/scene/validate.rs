@@ -514,13 +514,7 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         if let Some(k) = scene.interactions.iter().position(|e| e.surface_tension.is_some()) {
             let pair = scene.interactions[k].phases.join("–");
             let outside = calibration::unmeasured_settings(scene);
-            if calibration::measured_ratios(sim.interaction_model).is_empty() {
-                warnings.push(Warning(format!(
-                    "interaction[{k}] ({pair}): surface_tension under interaction_model = \"{}\" uses the continuum \
-                     estimate of γ, as this model's discrete ratio was never measured (docs/validation.md)",
-                    sim.interaction_model.name()
-                )));
-            } else if !outside.is_empty() {
+            if !outside.is_empty() {
                 warnings.push(Warning(format!(
                     "interaction[{k}] ({pair}): surface_tension's calibration for interaction_model = \"{}\" was \
                      measured with kernel = \"{}\" and support_ratio = {}, and this scene has {}: its γ may \

@@ -704,7 +704,7 @@ pub fn young_laplace_of(quick: bool, case: Option<LaplaceCase>) -> Vec<LaplaceFi
     println!(
         "\n### Young–Laplace ({model}, k = {interaction_ratio}, `surface_tension = {gamma}` N/m, discrete ratio {})\n",
         serde_json::from_value(serde_json::Value::String(model.clone()))
-            .map_or(f64::NAN, |m| { sph_core::forces::interaction::calibration::discrete_ratio(m, interaction_ratio) })
+            .map_or(f64::NAN, |m| sph_core::forces::interaction::calibration::discrete_ratio(m, interaction_ratio))
     );
     println!(
         "Capillary time t_c = √(ρΔx³/γ); Δt = 0.063 t_c, frame = 1.26 t_c, ν = 1.26 Δx²/t_c; kicks of {kick}Δx per frame over the first {melt} of the run; {seeds} seed(s) per radius. \

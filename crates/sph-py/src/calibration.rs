@@ -23,6 +23,11 @@ pub fn model(name: &str) -> PyResult<InteractionModel> {
     }
 }
 
+/// k as written (1.4, not the 1.3999999761 of the f32 widened), so Python compares it as given.
+fn as_written(k: f32) -> f64 {
+    k.to_string().parse().unwrap_or(k as f64)
+}
+
 fn check_positive(name: &str, value: f64) -> PyResult<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
@@ -105,8 +110,8 @@ impl PyShape {
 
     /// k in R = k·h (`simulation.interaction_ratio`).
     #[getter]
-    fn interaction_ratio(&self) -> f32 {
-        self.interaction_ratio
+    fn interaction_ratio(&self) -> f64 {
+        as_written(self.interaction_ratio)
     }
 
     /// Support R (m): S = 0 from here on.
@@ -174,8 +179,11 @@ fn _calibration_discrete_ratio(model_name: &str, interaction_ratio: f64) -> PyRe
 
 /// The (k, ratio) points a model's discrete ratio was measured at.
 #[pyfunction]
-fn _calibration_measured_ratios(model_name: &str) -> PyResult<Vec<(f32, f64)>> {
-    Ok(calibration::measured_ratios(model(model_name)?).iter().map(|p| (p.interaction_ratio, p.ratio)).collect())
+fn _calibration_measured_ratios(model_name: &str) -> PyResult<Vec<(f64, f64)>> {
+    Ok(calibration::measured_ratios(model(model_name)?)
+        .iter()
+        .map(|p| (as_written(p.interaction_ratio), p.ratio))
+        .collect())
 }
 
 /// Registers the class and functions.

@@ -108,7 +108,7 @@ def test_the_discrete_ratio_follows_the_measured_points_in_k() -> None:
     # The shape's k decides which ratio its coefficient is divided by.
     k0 = calibration.measured_ratios("cosine")[0][0]
     wide = calibration.InteractionShape(0.02, "cosine", interaction_ratio=k0)
-    assert wide.interaction_ratio == pytest.approx(k0)
+    assert wide.interaction_ratio == k0 and (1.4, 1.05) in calibration.measured_ratios("cosine")
     c = calibration.coefficient_for_surface_tension(wide, 0.0728, 1000.0)
     expected = calibration.continuum_coefficient(wide, 0.0728, 1000.0) / calibration.discrete_ratio("cosine", k0)
     assert c == pytest.approx(expected)

@@ -73,8 +73,8 @@ pub struct MeasuredRatio {
 ///   0.948 (`validate -- laplace --spacings 0.01 --seeds 4 --model dpd|akinci`, from ratio 1:
 ///   R² 0.9992 and 0.9991, intercepts −2.1 and −1.3 Pa).
 /// - The other points: `validate -- laplace --spacings 0.01 --seeds 2 --model M --k K`, two
-///   seeds per radius (the table in docs/validation.md). `akinci2013` at k = 1.2 read with
-///   R² 0.976 and is not shipped. The cosine point at k = 1.3 checked the interpolation
+///   seeds per radius (the table in docs/validation.md). `akinci2013` at k = 1.2 and `dpd`
+///   at k = 1.7 read with R² 0.976 and are not shipped. The cosine point at k = 1.3 checked the interpolation
 ///   between 1.2 and 1.4, which was 7 % high there.
 pub fn measured_ratios(model: InteractionModel) -> &'static [MeasuredRatio] {
     match model {
@@ -92,7 +92,7 @@ const fn at(interaction_ratio: f32, ratio: f64) -> MeasuredRatio {
 const COSINE_RATIOS: &[MeasuredRatio] =
     &[at(1.2, 0.819), at(1.3, 0.885), at(1.4, COSINE_DISCRETE_RATIO), at(1.7, 1.047), at(2.0, 0.989)];
 const DPD_RATIOS: &[MeasuredRatio] = &[at(1.4, 1.07)];
-const AKINCI_RATIOS: &[MeasuredRatio] = &[at(1.4, 0.948)];
+const AKINCI_RATIOS: &[MeasuredRatio] = &[at(1.4, 0.948), at(1.7, 0.983)];
 const AKINCI2013_RATIOS: &[MeasuredRatio] = &[at(1.4, AKINCI2013_DISCRETE_RATIO), at(1.7, 1.791), at(2.0, 1.614)];
 
 /// γ of the discrete model over the continuum estimate at R = `interaction_ratio`·h: how much

@@ -264,8 +264,7 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
         "{poly6}"
     );
     let with_k = |k: f32| cubic.replace("kernel = \"cubic\"", &format!("kernel = \"cubic\"\ninteraction_ratio = {k}"));
-    let measured = calibration::measured_ratios(InteractionModel::Cosine);
-    let (low, high) = (measured[0].interaction_ratio, measured[measured.len() - 1].interaction_ratio);
+    let (low, high) = calibration::measured_range(InteractionModel::Cosine).expect("cosine is measured");
     let middle = 0.5 * (low + high);
     assert!(!warnings_for(&with_k(middle)).contains(calibration_warning));
     // The coefficient is divided by the ratio at the scene's own k (c ∝ R⁻⁵ at fixed γ).

@@ -64,7 +64,7 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
             );
             println!(
                 "  discrete ratio {:.4} (γ simulated ÷ continuum estimate; {} measured at k = {:.1}–{:.1})",
-                f.discrete_ratio, f.model, f.measured_ratios[0], f.measured_ratios[1]
+                f.discrete_ratio, f.model, f.measured_k_range[0], f.measured_k_range[1]
             );
             for c in &f.coefficients {
                 println!("  c {:<22} {:>13.5e} ({})", format!("{}–{}", c.phases[0], c.phases[1]), c.c, c.source);

@@ -176,8 +176,8 @@ pub struct InteractionInfo {
     /// The model's γ over the continuum estimate at this k (SPEC §6.3), which
     /// `surface_tension` entries are divided by.
     pub discrete_ratio: f64,
-    /// The k range that ratio was measured over.
-    pub measured_ratios: [f32; 2],
+    /// The smallest and largest k that ratio was measured at (NaN if never measured).
+    pub measured_k_range: [f32; 2],
     /// Every pair involving a fluid, a ≤ b.
     pub coefficients: Vec<CoefficientInfo>,
 }
@@ -1028,10 +1028,8 @@ impl Simulation {
             radius: force.radius(),
             prototype_neighbours: lattice_neighbourhood(self.dx, force.radius()).len(),
             discrete_ratio: calibration::discrete_ratio(sim.interaction_model, sim.interaction_ratio),
-            measured_ratios: {
-                let points = calibration::measured_ratios(sim.interaction_model);
-                [points.first(), points.last()].map(|p| p.map_or(f32::NAN, |p| p.interaction_ratio))
-            },
+            measured_k_range: calibration::measured_range(sim.interaction_model)
+                .map_or([f32::NAN; 2], |(low, high)| [low, high]),
             coefficients,
         }
     }

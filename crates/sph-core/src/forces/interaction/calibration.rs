@@ -95,6 +95,12 @@ const DPD_RATIOS: &[MeasuredRatio] = &[at(1.4, 1.07)];
 const AKINCI_RATIOS: &[MeasuredRatio] = &[at(1.4, 0.948), at(1.7, 0.983)];
 const AKINCI2013_RATIOS: &[MeasuredRatio] = &[at(1.4, AKINCI2013_DISCRETE_RATIO), at(1.7, 1.791), at(2.0, 1.614)];
 
+/// The smallest and largest k `model`'s ratio was measured at; None if never measured.
+pub fn measured_range(model: InteractionModel) -> Option<(f32, f32)> {
+    let points = measured_ratios(model);
+    Some((points.first()?.interaction_ratio, points.last()?.interaction_ratio))
+}
+
 /// γ of the discrete model over the continuum estimate at R = `interaction_ratio`·h: how much
 /// more surface tension a coefficient gives in the simulation than the formula says. A
 /// `surface_tension` entry is divided by it, so that the simulated drop has the γ asked for.
@@ -120,17 +126,19 @@ pub fn discrete_ratio(model: InteractionModel, interaction_ratio: f32) -> f64 {
 /// own. Empty when `surface_tension` means what it says to the accuracy of the measurement.
 pub fn unmeasured_settings(scene: &Scene) -> Vec<String> {
     let sim = &scene.simulation;
-    let conditions = CalibrationConditions { model: sim.interaction_model, ..contact_calibration::CONDITIONS };
-    let mut outside: Vec<String> =
-        conditions.differences(scene).into_iter().filter(|d| !d.starts_with("interaction_ratio")).collect();
-    let points = measured_ratios(sim.interaction_model);
-    let (Some(first), Some(last)) = (points.first(), points.last()) else {
+    // The model and k are the scene's own here: k is checked against the measured range below.
+    let conditions = CalibrationConditions {
+        model: sim.interaction_model,
+        interaction_ratio: sim.interaction_ratio,
+        ..contact_calibration::CONDITIONS
+    };
+    let mut outside = conditions.differences(scene);
+    let Some((low, high)) = measured_range(sim.interaction_model) else {
         return vec![format!(
             "interaction_model = \"{}\", whose ratio was never measured",
             sim.interaction_model.name()
         )];
     };
-    let (low, high) = (first.interaction_ratio, last.interaction_ratio);
     if !(low - 1e-4..=high + 1e-4).contains(&sim.interaction_ratio) {
         let range = if low == high { format!("{low:.1}") } else { format!("{low:.1}–{high:.1}") };
         outside.push(format!("interaction_ratio = {} (measured: {range})", sim.interaction_ratio));

@@ -88,9 +88,9 @@ fn surface_detection(c: &mut Criterion) {
 
 fn neighbour_lists(c: &mut Criterion) {
     use sph_core::glam::Vec3;
-    use sph_core::grid::{CellSort, UniformGrid};
     use sph_core::kernels::CubicSpline;
     use sph_core::neighbours::NeighbourList;
+    use sph_core::neighbours::grid::{CellSort, UniformGrid};
     // The 50k cube's lattice (Δx = 1 cm, h = 2Δx, R = 1.4h), jittered by 0.1Δx.
     let (dx, h, big_r, side) = (0.01f32, 0.02f32, 0.028f32, 37);
     let mut state = 5u64;

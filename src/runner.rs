@@ -21,6 +21,8 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Render each frame to DIR/preview/, a contact sheet and (with ffmpeg) a video.
     pub preview: bool,
+    /// The backend that steps the particles.
+    pub backend: sph_core::BackendChoice,
 }
 
 /// What a finished run produced.
@@ -56,7 +58,7 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Strin
         .or_else(|| scene.output.directory.clone().map(PathBuf::from))
         .unwrap_or_else(|| PathBuf::from("out").join(scene.name.as_deref().unwrap_or("scene")));
     let output = scene.output.clone();
-    let mut sim = Simulation::new(scene).map_err(|e| e.to_string())?;
+    let mut sim = Simulation::with_backend(scene, options.backend).map_err(|e| e.to_string())?;
     let frames = options.frames.unwrap_or_else(|| sim.frame_count());
     if frames == 0 {
         return Err("--frames must be at least 1".into());

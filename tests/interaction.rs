@@ -2,8 +2,8 @@
 //! on, the sign convention (a cube contracts), and the coefficient table a scene resolves to.
 
 use sph_core::Simulation;
-use sph_core::forces::interaction::calibration;
 use sph_core::glam::{DVec3, Vec3};
+use sph_core::interaction::calibration;
 use sph_core::scene::{InteractionModel, SceneSource, load::SourceFormat};
 
 /// Mass of fluid particle k.

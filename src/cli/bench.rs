@@ -3,7 +3,6 @@
 
 use super::SceneArgs;
 use serde::Serialize;
-use sph_core::Simulation;
 use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
@@ -65,8 +64,7 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         }
         rayon::ThreadPoolBuilder::new().num_threads(t).build_global().map_err(|e| e.to_string())?;
     }
-    let scene = args.scene.load()?;
-    let mut sim = Simulation::new(scene).map_err(|e| e.to_string())?;
+    let mut sim = args.scene.simulation()?;
     for _ in 0..args.warmup {
         sim.step().map_err(|e| e.to_string())?;
     }

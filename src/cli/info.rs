@@ -1,7 +1,6 @@
 //! `sphrs info`: what a scene resolves to.
 
 use super::SceneArgs;
-use sph_core::Simulation;
 use sph_core::scene::PhaseKind;
 
 #[derive(clap::Args, Debug)]
@@ -14,13 +13,14 @@ pub struct InfoArgs {
 }
 
 pub fn info(args: InfoArgs) -> Result<(), String> {
-    let sim = Simulation::new(args.scene.load()?).map_err(|e| e.to_string())?;
+    let sim = args.scene.simulation()?;
     let i = sim.info();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&i).expect("info serializes"));
         return Ok(());
     }
     println!("scene            {}", i.name);
+    println!("backend          {}", i.backend);
     println!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary);
     for p in &i.phases {
         let viscosity = match (p.kind, p.viscosity) {

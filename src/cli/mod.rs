@@ -9,8 +9,8 @@ mod surface;
 mod wetting;
 
 use clap::{Parser, Subcommand};
-use sph_core::Scene;
 use sph_core::scene::{Override, SceneSource, Warning};
+use sph_core::{BackendChoice, Scene, Simulation};
 use std::path::PathBuf;
 
 /// SPH fluids with versatile interface interactions (Yang et al., SCA 2016).
@@ -45,6 +45,13 @@ struct SceneArgs {
     /// Override a scene value, e.g. `--set simulation.particle_spacing=0.02` (repeatable).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE", value_parser = parse_override)]
     overrides: Vec<Override>,
+    /// The backend that steps the particles (this build: cpu).
+    #[arg(long, value_name = "NAME", default_value = "cpu", value_parser = parse_backend)]
+    backend: BackendChoice,
+}
+
+fn parse_backend(s: &str) -> Result<BackendChoice, String> {
+    s.parse().map_err(|e: sph_core::BackendError| e.to_string())
 }
 
 fn parse_override(s: &str) -> Result<Override, String> {
@@ -60,6 +67,11 @@ impl SceneArgs {
             eprintln!("warning: {w}");
         }
         Ok(scene)
+    }
+
+    /// Loads the scene and builds it on the chosen backend.
+    fn simulation(&self) -> Result<Simulation, String> {
+        Simulation::with_backend(self.load()?, self.backend).map_err(|e| e.to_string())
     }
 }
 

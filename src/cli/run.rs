@@ -25,6 +25,12 @@ pub struct RunArgs {
 
 pub fn run(args: RunArgs) -> Result<(), String> {
     let scene = args.scene.load()?;
-    let options = RunOptions { out: args.out, frames: args.frames, quiet: args.quiet, preview: args.preview };
+    let options = RunOptions {
+        out: args.out,
+        frames: args.frames,
+        quiet: args.quiet,
+        preview: args.preview,
+        backend: args.scene.backend,
+    };
     run_scene(scene, &options).map(|_| ())
 }

@@ -29,7 +29,7 @@ pub fn surface(args: SurfaceArgs) -> Result<(), String> {
     let scene = args.scene.load()?;
     let name = scene.name.clone().unwrap_or_else(|| "scene".into());
     let detector = scene.simulation.surface.detector.name();
-    let mut sim = Simulation::new(scene).map_err(|e| e.to_string())?;
+    let mut sim = Simulation::with_backend(scene, args.scene.backend).map_err(|e| e.to_string())?;
     while sim.time() < args.time - 1e-9 {
         sim.advance_frame().map_err(|e| e.to_string())?;
     }

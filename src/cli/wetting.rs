@@ -2,7 +2,6 @@
 //! solid of a scene, alone and surrounded by each other fluid (SPEC §6.2).
 
 use super::SceneArgs;
-use sph_core::Simulation;
 use sph_core::phase::coefficients::effective_relation;
 use sph_core::phase::wetting::{WettingError, WettingRelation};
 
@@ -13,7 +12,7 @@ pub struct WettingArgs {
 }
 
 pub fn wetting(args: WettingArgs) -> Result<(), String> {
-    let sim = Simulation::new(args.scene.load()?).map_err(|e| e.to_string())?;
+    let sim = args.scene.simulation()?;
     let phases = sim.phases();
     let predictions = sim.coefficients().contact_angles(phases);
     if predictions.is_empty() {

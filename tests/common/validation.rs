@@ -441,7 +441,7 @@ struct VirialProbe {
     kh: f32,
     kernel: sph_core::scene::KernelChoice,
     /// The fluid pair shape of the scene's model.
-    shape: sph_core::forces::interaction::InteractionShape,
+    shape: sph_core::interaction::InteractionShape,
 }
 
 impl VirialProbe {
@@ -457,7 +457,7 @@ impl VirialProbe {
             h,
             kh,
             kernel: info.kernel,
-            shape: *sim.interaction().expect("a drop with surface tension").shape(),
+            shape: sim.model().interaction.expect("a drop with surface tension").shape,
         }
     }
 
@@ -473,7 +473,7 @@ impl VirialProbe {
     /// between particles within h of the surface, so no interior plane is crossed by it: it
     /// enters the interior stress through the pressure it balances.
     fn mean(&self, sim: &Simulation, inside: &[usize]) -> f64 {
-        use sph_core::forces::interaction::PairShape;
+        use sph_core::interaction::PairShape;
         use std::collections::HashMap;
         let f = sim.fluid();
         let cell = |p: Vec3| (p / self.kh).floor().as_ivec3();
@@ -704,7 +704,7 @@ pub fn young_laplace_of(quick: bool, case: Option<LaplaceCase>) -> Vec<LaplaceFi
     println!(
         "\n### Young–Laplace ({model}, k = {interaction_ratio}, `surface_tension = {gamma}` N/m, discrete ratio {})\n",
         serde_json::from_value(serde_json::Value::String(model.clone()))
-            .map_or(f64::NAN, |m| sph_core::forces::interaction::calibration::discrete_ratio(m, interaction_ratio))
+            .map_or(f64::NAN, |m| sph_core::interaction::calibration::discrete_ratio(m, interaction_ratio))
     );
     println!(
         "Capillary time t_c = √(ρΔx³/γ); Δt = 0.063 t_c, frame = 1.26 t_c, ν = 1.26 Δx²/t_c; kicks of {kick}Δx per frame over the first {melt} of the run; {seeds} seed(s) per radius. \

@@ -17,8 +17,8 @@
 //! is 2Δx = h away from the first fluid layer), while an oversampled surface
 //! (Σ > n0) keeps Akinci's correction.
 
-use crate::grid::{CellSort, UniformGrid};
 use crate::kernels::Kernel;
+use crate::neighbours::grid::{CellSort, UniformGrid};
 use crate::scene::{Shape, SolidSpec};
 use crate::sdf::{LoadedMesh, Sdf};
 use glam::Vec3;

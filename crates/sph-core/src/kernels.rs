@@ -20,6 +20,52 @@ pub trait Kernel: Copy + Send + Sync {
     fn gradient(&self, rij: Vec3, r: f32) -> Vec3;
 }
 
+/// The kernels a scene selects, resolved to concrete types so that hot loops are monomorphic:
+/// the density kernel and the pressure-gradient kernel.
+#[derive(Clone, Copy, Debug)]
+pub enum KernelPair {
+    /// Poly6 for density, Spiky for the pressure gradient (the paper's pair).
+    Poly6Spiky {
+        /// Density kernel.
+        density: Poly6,
+        /// Pressure-gradient kernel.
+        gradient: Spiky,
+    },
+    /// The cubic spline for both.
+    Cubic(CubicSpline),
+}
+
+impl KernelPair {
+    /// The pair `choice` names, with support `h`.
+    pub fn new(choice: crate::scene::KernelChoice, h: f32) -> Self {
+        match choice {
+            crate::scene::KernelChoice::Poly6Spiky => {
+                Self::Poly6Spiky { density: Poly6::new(h), gradient: Spiky::new(h) }
+            }
+            crate::scene::KernelChoice::Cubic => Self::Cubic(CubicSpline::new(h)),
+        }
+    }
+
+    /// n0 = Σ_j W_ij of the prototype lattice of spacing `dx`, with the density kernel.
+    pub fn rest_number_density(&self, dx: f32) -> f32 {
+        match self {
+            Self::Poly6Spiky { density, .. } => lattice_number_density(density, dx),
+            Self::Cubic(k) => lattice_number_density(k, dx),
+        }
+    }
+
+    /// PCISPH's δ·Δt² for unit density and mass 1/n0 (it does not depend on the phase, since
+    /// m/ρ0 = 1/n0), and the lattice normalisation C of the pressure gradient.
+    pub fn delta_dt2_and_normalisation(&self, dx: f32, n0: f32) -> (f32, f32) {
+        match self {
+            Self::Poly6Spiky { gradient, .. } => {
+                (pcisph_delta(gradient, dx, 1.0, 1.0 / n0, 1.0), lattice_gradient_normalisation(gradient, dx, n0))
+            }
+            Self::Cubic(k) => (pcisph_delta(k, dx, 1.0, 1.0 / n0, 1.0), lattice_gradient_normalisation(k, dx, n0)),
+        }
+    }
+}
+
 /// Poly6 kernel, W = 315/(64π h⁹)(h² − r²)³ (Müller et al. 2003). Used for density.
 #[derive(Clone, Copy, Debug)]
 pub struct Poly6 {

@@ -3,27 +3,31 @@
 //! The engine of sphrs: an SPH fluid simulator after Yang et al., *Versatile Interactions at
 //! Interfaces for SPH-Based Simulations* (SCA 2016), on a PCISPH solver.
 //!
-//! Modules follow the method: [`kernels`], [`grid`] and [`neighbours`] (neighbour search),
-//! [`solver`] (PCISPH), [`forces`] (non-pressure forces), [`boundary`] (solid sampling and
+//! A scene is resolved into a backend-neutral [`model`]; a [`backend`] owns the particles and
+//! steps them ([`backend::cpu`]: rayon, with the PCISPH solver and the forces); the
+//! [`simulation`] host loop drives it. Modules follow the method: [`kernels`], [`neighbours`]
+//! (grid and neighbour lists), [`interaction`] (the paper's pair-force shapes and their
+//! calibration), [`boundary`] (solid sampling and
 //! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`sdf`] and
 //! [`mesh`] (curved and OBJ shapes), [`kinematics`] (keyframed solids), [`emitter`] (nozzles),
 //! [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
 //! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), [`surface`] (surface particle
-//! detection, §4.3), and [`simulation`], which runs Algorithm 1.
+//! detection, §4.3). docs/design.md describes the data flow of a step and the backend seam.
 
 pub mod analysis;
+pub mod backend;
 pub mod boundary;
 pub mod bubble;
 pub mod collide;
 pub mod emitter;
 pub mod error;
 pub mod fill;
-pub mod forces;
-pub mod grid;
+pub mod interaction;
 pub mod io;
 pub mod kernels;
 pub mod kinematics;
 pub mod mesh;
+pub mod model;
 pub mod neighbours;
 pub mod particles;
 pub mod phase;
@@ -31,12 +35,13 @@ pub mod rng;
 pub mod scene;
 pub mod sdf;
 pub mod simulation;
-pub mod solver;
 pub mod surface;
 
 /// The vector types of the public API.
 pub use glam;
 
+pub use backend::{Backend, BackendChoice, BackendError};
 pub use error::{SceneError, SimulationError};
+pub use model::Model;
 pub use scene::Scene;
-pub use simulation::{BodyStats, FrameStats, Simulation, SimulationInfo, StepStats};
+pub use simulation::{BodyStats, FrameStats, Simulation, SimulationInfo, StartError, StepStats};

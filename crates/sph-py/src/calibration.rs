@@ -1,4 +1,4 @@
-//! The engine's physical calibration (`sph_core::forces::interaction::calibration`): the surface
+//! The engine's physical calibration (`sph_core::interaction::calibration`): the surface
 //! tension γ (N/m) a pair coefficient c means, for a pair-force shape S(r) of support R.
 //! `sphrs/calibration.py` gives the functions their Python signatures and documentation.
 
@@ -8,7 +8,7 @@ use crate::scene::PyScene;
 use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn};
 use pyo3::prelude::*;
 use serde_json::json;
-use sph_core::forces::interaction::{InteractionShape, PairShape, calibration};
+use sph_core::interaction::{InteractionShape, PairShape, calibration};
 use sph_core::scene::{InteractionModel, SimulationSettings};
 
 /// Interaction model names, as in scene files (`simulation.interaction_model`).

@@ -30,7 +30,7 @@ fn _spin_holding_gil(seconds: f64) {
 #[pymodule]
 fn _sphrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("BACKENDS", simulation::BACKENDS.to_vec())?;
+    m.add("BACKENDS", simulation::backends())?;
     errors::register(m)?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<simulation::PySimulation>()?;

@@ -13,14 +13,16 @@ use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLikeDyn};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sph_core::Simulation;
 use sph_core::io::Snapshot;
+use sph_core::{BackendChoice, Simulation, StartError};
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard, TryLockError};
 use std::time::{Duration, Instant};
 
-/// The backends this build has. "gpu" is a later issue of the project.
-pub const BACKENDS: [&str; 1] = ["cpu"];
+/// The names of the backends this build has.
+pub fn backends() -> Vec<&'static str> {
+    BackendChoice::ALL.iter().map(|c| c.name()).collect()
+}
 
 /// How often a long `step(n)`/`advance_frames(n)` takes the GIL back to look for Ctrl-C. Per
 /// step would stall each step behind any busy Python thread (the GIL switch interval is 5 ms);
@@ -40,7 +42,7 @@ const SIGNAL_CHECK_INTERVAL: Duration = Duration::from_millis(50);
 #[pyclass(module = "sphrs", name = "Simulation", frozen)]
 pub struct PySimulation {
     inner: Mutex<Simulation>,
-    backend: &'static str,
+    backend: BackendChoice,
 }
 
 /// The snapshot of the engine as a dict of numpy arrays.
@@ -166,13 +168,17 @@ impl PySimulation {
     #[new]
     #[pyo3(signature = (scene, backend = "cpu"))]
     fn new(py: Python<'_>, scene: &Bound<'_, PyAny>, backend: &str) -> PyResult<Self> {
-        let Some(&backend) = BACKENDS.iter().find(|b| **b == backend) else {
+        let Ok(backend) = backend.parse::<BackendChoice>() else {
             return Err(BackendError::new_err(format!(
-                "unknown backend {backend:?}: this build of sphrs has {BACKENDS:?} (a GPU backend is planned, not built yet)"
+                "unknown backend {backend:?}: this build of sphrs has {:?} (a GPU backend is planned, not built yet)",
+                backends()
             )));
         };
         let scene = scene_argument(py, scene)?.scene;
-        let sim = py.detach(|| Simulation::new(scene)).map_err(|e| scene_error(py, e, false))?;
+        let sim = py.detach(|| Simulation::with_backend(scene, backend)).map_err(|e| match e {
+            StartError::Scene(e) => scene_error(py, e, false),
+            StartError::Backend(e) => BackendError::new_err(e.to_string()),
+        })?;
         Ok(Self { inner: Mutex::new(sim), backend })
     }
 
@@ -255,7 +261,7 @@ impl PySimulation {
     /// The backend in use ("cpu").
     #[getter]
     fn backend(&self) -> &'static str {
-        self.backend
+        self.backend.name()
     }
 
     /// The scene this simulation runs (as validated; a copy).
@@ -423,7 +429,7 @@ impl PySimulation {
         Ok(format!(
             "Simulation(scene={:?}, backend={:?}, n_particles={}, n_boundary={}, time={:.6}, frame={}, steps={})",
             sim.scene().name.as_deref().unwrap_or(""),
-            self.backend,
+            self.backend.name(),
             sim.fluid().len(),
             sim.boundary().len(),
             sim.time(),

@@ -13,8 +13,8 @@ use super::wetting::{
     ContactAngle, ThreePhase, WettingError, WettingRelation, contact_angle, contact_angle_three_phase,
     solid_fluid_coefficient_for_angle, weighted_coefficient,
 };
-use crate::forces::interaction::InteractionShape;
-use crate::forces::interaction::calibration;
+use crate::interaction::InteractionShape;
+use crate::interaction::calibration;
 use crate::scene::{PhaseKind, Scene};
 
 /// Where a coefficient came from, for `sphrs info` and `sphrs wetting`.
@@ -117,6 +117,18 @@ impl CoefficientTable {
     #[inline]
     pub fn get(&self, a: usize, b: usize) -> f32 {
         self.c[a * self.phases + b]
+    }
+
+    /// The table as a plain row-major n×n array (c_ab at a·n + b), as a device buffer takes it.
+    pub fn as_slice(&self) -> &[f32] {
+        &self.c
+    }
+
+    /// Whether any coefficient involving a fluid is non-zero: only then does a scene have a
+    /// pairwise interaction force.
+    pub fn involves_fluid(&self, phases: &PhaseTable) -> bool {
+        let n = self.phases;
+        (0..n * n).any(|k| self.c[k] != 0.0 && phases.get(k / n).kind == PhaseKind::Fluid)
     }
 
     /// Where c_ab came from.

@@ -4,7 +4,7 @@
 use super::load::{Segment, display_path};
 use super::{CameraSettings, FORMAT, PhaseKind, Scene, Shape, TimeStepMode};
 use crate::error::{Problem, SceneError};
-use crate::forces::interaction::calibration;
+use crate::interaction::calibration;
 use crate::phase::contact_calibration;
 use crate::phase::wetting::WettingRelation;
 use std::collections::HashMap;
@@ -291,7 +291,7 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
         }
     }
     let k1 = sim.dpd.k1.unwrap_or(sim.interaction_ratio);
-    let k2 = sim.dpd.k2.unwrap_or(crate::forces::interaction::default_dpd_k2(sim.interaction_ratio));
+    let k2 = sim.dpd.k2.unwrap_or(crate::interaction::default_dpd_k2(sim.interaction_ratio));
     if k1.max(k2) < 1.0 {
         bad(at_dpd("k1"), "the larger of k1 and k2 must be at least 1: the interaction reaches at least h".into());
     } else if sim.interaction_model == super::InteractionModel::Dpd && sim.dpd.a.is_none() && (k1 - k2).abs() < 0.05 {

@@ -286,7 +286,7 @@ mod tests {
 
     #[test]
     fn a_simulation_neighbour_list_gives_the_same_flags() {
-        use crate::grid::{CellSort, UniformGrid};
+        use crate::neighbours::grid::{CellSort, UniformGrid};
         // A jittered 12³ block cut by a sphere: faces, edges, a curved part and disorder.
         let mut state = 7u64;
         let points: Vec<Vec3> = lattice([12, 12, 12])

@@ -46,7 +46,7 @@ pub use cover_vector::{CoverVectorDetector, CoverVectorParams};
 pub use layers::{NOT_PEELED, peel_layers};
 pub use neighbour_count::NeighbourCountDetector;
 
-use crate::grid::{CellSort, UniformGrid};
+use crate::neighbours::grid::{CellSort, UniformGrid};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 

@@ -161,7 +161,7 @@ impl ShapeTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::forces::interaction::{AkinciAdhesion, AkinciCohesion, Cosine, Dpd};
+    use crate::interaction::{AkinciAdhesion, AkinciCohesion, Cosine, Dpd};
     use crate::neighbours::inverse_distance;
 
     /// `side`³ points at spacing h/2, each shifted by a fixed pattern of up to 13·`jitter`.

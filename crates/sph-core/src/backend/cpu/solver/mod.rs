@@ -2,7 +2,7 @@
 
 pub mod pcisph;
 
-use crate::forces::{FluidContext, PredictedForce};
+use crate::backend::cpu::forces::{FluidContext, PredictedForce};
 use glam::Vec3;
 
 /// Outcome of one pressure solve.

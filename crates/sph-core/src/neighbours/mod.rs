@@ -1,4 +1,4 @@
-//! Neighbour lists, built in one parallel pass: each block of query particles writes its
+//! Neighbour search: the uniform [`grid`] with its cell sort, and neighbour lists built in one parallel pass: each block of query particles writes its
 //! own compressed rows (target index and ∇W(x_i − x_j) at x(t) for every pair), so no
 //! counting pass has to find the pairs twice. The PCISPH pressure loop runs several times per
 //! step on positions x(t) and reuses the stored gradients. Block buffers are kept between
@@ -15,9 +15,11 @@
 //! pair sum can evaluate each pair once and add it to both particles in parallel, in an order
 //! that does not depend on the number of threads.
 
-use crate::grid::{CellSort, UniformGrid};
+pub mod grid;
+
 use crate::kernels::Kernel;
 use glam::{IVec3, Vec3};
+use grid::{CellSort, UniformGrid};
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -422,8 +424,8 @@ impl NeighbourList {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::brute_force_neighbours;
     use crate::kernels::Spiky;
+    use crate::neighbours::grid::brute_force_neighbours;
     use proptest::prelude::*;
 
     /// Sorts `positions` on a unit-cube grid and lists their neighbours within `radius`.

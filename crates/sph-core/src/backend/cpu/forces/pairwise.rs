@@ -1,120 +1,15 @@
-//! The paper's pairwise interaction forces (§3–4.1, SPEC §6.1): surface tension, adhesion and
-//! fluid–fluid interaction in one form. For particles i, j of phases a, b at distance r ≤ R:
-//!
-//!   f_i←j = c_ab · m_i · m_j · S(r) · (x_j − x_i)/r,   f_j←i = −f_i←j exactly,
-//!
-//! with c_ab from the phase-pair table ([`crate::phase::coefficients`]) and a shape S of support
-//! R = k·h normalised to S(0) = 1. A negative c repels below the shape's zero crossing and
-//! attracts beyond it. A boundary particle b of solid phase σ takes part with pseudo-mass
-//! ρ0_a·ψ_b; its force on the fluid is not applied back to the static solid.
-//!
-//! Algorithm 1 evaluates this force from the predicted positions inside the PCISPH loop, so
-//! [`PairwiseForce`] is a [`PredictedForce`]: S at the predicted distance |x*_j − x*_i|,
-//! applied along x_j − x_i of the step's start, where the particles move from (a force along
-//! x*_j − x*_i would not be central there and would not conserve angular momentum). It reads
-//! S(r)/r from a [`ShapeTable`] in r² ([`table`]): the shapes cost a `cos` or a few powers per
-//! pair, and the square root and division a few more. Each shape is one file: [`cosine`]
-//! (Eq. 4, the default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel);
-//! [`akinci2013`] completes the last into the full Akinci 2013 baseline (adhesion kernel,
-//! curvature term); [`calibration`] converts a surface tension in N/m into a coefficient.
-
-pub mod akinci;
-pub mod akinci2013;
-pub mod calibration;
-pub mod cosine;
-pub mod dpd;
-pub mod table;
-
-pub use akinci::AkinciCohesion;
-pub use akinci2013::{AkinciAdhesion, AkinciCurvature};
-pub use cosine::Cosine;
-pub use dpd::Dpd;
-pub use table::ShapeTable;
+//! The CPU pair loop of the paper's interaction force (Eqs. 3–5, 11), a [`PredictedForce`]:
+//! Algorithm 1 evaluates it from the predicted positions inside the PCISPH loop, S at the
+//! predicted distance |x*_j − x*_i|, applied along x_j − x_i of the step's start, where the
+//! particles move from (a force along x*_j − x*_i would not be central there and would not
+//! conserve angular momentum). The shapes and their tables are [`crate::interaction`]'s.
 
 use super::{FluidContext, PredictedForce};
+use crate::interaction::{InteractionShape, PairShape, ShapeTable};
 use crate::phase::PhaseTable;
 use crate::phase::coefficients::CoefficientTable;
-use crate::scene::{InteractionModel, SimulationSettings};
 use glam::Vec3;
 use rayon::prelude::*;
-
-/// The radial shape S(r) of a pair force, S = 0 from `radius()` on; normalised so that
-/// coefficients are comparable across models (S(0) = 1 for the cohesion shapes, peak −1 for
-/// Akinci's adhesion kernel).
-pub trait PairShape: Copy + Send + Sync {
-    /// S(r) for r ≥ 0.
-    fn value(&self, r: f32) -> f32;
-    /// Support R (m).
-    fn radius(&self) -> f32;
-}
-
-/// The shape a scene selects: sampled into a [`ShapeTable`] for the force, integrated directly
-/// by the calibration.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum InteractionShape {
-    /// [`Cosine`].
-    Cosine(Cosine),
-    /// [`Dpd`].
-    Dpd(Dpd),
-    /// [`AkinciCohesion`] (also the cohesion of the `akinci2013` baseline).
-    Akinci(AkinciCohesion),
-    /// [`AkinciAdhesion`]: the fluid–solid shape of the `akinci2013` baseline.
-    AkinciAdhesion(AkinciAdhesion),
-}
-
-impl InteractionShape {
-    /// The shape of `settings.interaction_model` for support radius `h`.
-    pub fn for_settings(settings: &SimulationSettings, h: f32) -> Self {
-        let radius = settings.interaction_ratio * h;
-        match settings.interaction_model {
-            InteractionModel::Cosine => Self::Cosine(Cosine::new(radius)),
-            InteractionModel::Dpd => {
-                let d = &settings.dpd;
-                let k1 = d.k1.unwrap_or(settings.interaction_ratio);
-                let k2 = d.k2.unwrap_or(default_dpd_k2(settings.interaction_ratio));
-                Self::Dpd(Dpd::new(k1 * h, k2 * h, d.a.zip(d.b)))
-            }
-            InteractionModel::Akinci | InteractionModel::Akinci2013 => Self::Akinci(AkinciCohesion::new(radius)),
-        }
-    }
-
-    /// The fluid–solid shape of `settings`: Akinci's adhesion kernel for `akinci2013`, the
-    /// fluid shape otherwise.
-    pub fn solid_for_settings(settings: &SimulationSettings, h: f32) -> Self {
-        match settings.interaction_model {
-            InteractionModel::Akinci2013 => Self::AkinciAdhesion(AkinciAdhesion::new(settings.interaction_ratio * h)),
-            _ => Self::for_settings(settings, h),
-        }
-    }
-}
-
-/// The selected shape is itself a shape (one `match` per evaluation: fine for the table and
-/// the calibration integral, which sample it once).
-impl PairShape for InteractionShape {
-    fn value(&self, r: f32) -> f32 {
-        match self {
-            Self::Cosine(s) => s.value(r),
-            Self::Dpd(s) => s.value(r),
-            Self::Akinci(s) => s.value(r),
-            Self::AkinciAdhesion(s) => s.value(r),
-        }
-    }
-
-    fn radius(&self) -> f32 {
-        match self {
-            Self::Cosine(s) => s.radius(),
-            Self::Dpd(s) => s.radius(),
-            Self::Akinci(s) => s.radius(),
-            Self::AkinciAdhesion(s) => s.radius(),
-        }
-    }
-}
-
-/// The B term's support over h when the scene gives none: 1.0 for the refined model (k > 1),
-/// Liu et al.'s 0.8 for the original (k = 1), so that the two terms never share a support.
-pub fn default_dpd_k2(interaction_ratio: f32) -> f32 {
-    if interaction_ratio > 1.0 { 1.0 } else { 0.8 }
-}
 
 /// The pairwise force of every phase pair, ready for the solver loop.
 #[derive(Clone, Debug)]

@@ -1,9 +1,10 @@
 //! Forces besides pressure. A [`NonPressureForce`] is evaluated once per step at x(t), before
 //! the pressure loop (Algorithm 1, line 5); gravity initialises the acceleration and each adds
 //! to it. A [`PredictedForce`] is evaluated inside the pressure loop from the predicted
-//! positions (Algorithm 1, line 21): the pairwise [`interaction`] forces.
+//! positions (Algorithm 1, line 21): the [`pairwise`] interaction forces.
 
-pub mod interaction;
+pub mod curvature;
+pub mod pairwise;
 pub mod viscosity;
 pub mod xsph;
 

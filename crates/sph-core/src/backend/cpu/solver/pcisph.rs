@@ -33,7 +33,7 @@
 //! next prediction and the final integration; it starts at 0 like the pressure force.
 
 use super::{PressureOutput, PressureSolver, SolveStats};
-use crate::forces::{FluidContext, PredictedForce};
+use crate::backend::cpu::forces::{FluidContext, PredictedForce};
 use crate::kernels::Kernel;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;

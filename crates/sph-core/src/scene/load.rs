@@ -2,6 +2,8 @@
 //! → validation. Errors carry the file, the line (located through the TOML parser's spans)
 //! and the key path.
 
+// Re-exported so that `load::Segment`, the type of the public `Override::path`, keeps its path.
+pub use super::path::{Segment, display_path};
 use super::{Scene, validate};
 use crate::error::{Problem, SceneError};
 use serde_json::Value;
@@ -281,33 +283,6 @@ fn related(a: &str, b: &str) -> bool {
 
 fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
-}
-
-/// One step of a key path.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Segment {
-    /// A table key.
-    Key(String),
-    /// An array index.
-    Index(usize),
-}
-
-/// Formats a path as `phase[1].name`; the scene's array sections use their file names
-/// (`phase`, `fluid`, `solid`).
-pub fn display_path(path: &[Segment]) -> String {
-    let mut s = String::new();
-    for seg in path {
-        match seg {
-            Segment::Key(k) => {
-                if !s.is_empty() {
-                    s.push('.');
-                }
-                s.push_str(k);
-            }
-            Segment::Index(i) => s.push_str(&format!("[{i}]")),
-        }
-    }
-    s
 }
 
 /// A `key.path=value` override, as `sphrs run --set` takes it. The value is read as a TOML

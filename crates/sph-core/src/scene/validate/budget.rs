@@ -1,0 +1,105 @@
+//! The particle budget: an estimate of how many particles a scene creates (fluid volumes,
+//! boundary layers, bubbles, every emitter's stream) against [`MAX_PARTICLES`], and the
+//! `simulation.max_fluid_particles` cap.
+
+use super::bounds::shape_bounds;
+use super::{Issue, key, positive};
+use crate::scene::{Scene, Shape};
+
+/// The most particles a scene may create (fluid and boundary), so that a typo in the spacing
+/// fails at load instead of exhausting memory.
+pub const MAX_PARTICLES: f64 = 5.0e7;
+
+/// `simulation.particle_spacing` against the particle count it implies, and
+/// `simulation.max_fluid_particles`.
+pub(super) fn check_budget(scene: &Scene, issues: &mut Vec<Issue>) {
+    let sim = &scene.simulation;
+    let estimated = estimate_particles(scene);
+    if positive(sim.particle_spacing) && estimated > MAX_PARTICLES {
+        issues.push(Issue {
+            path: vec![key("simulation"), key("particle_spacing")],
+            message: format!(
+                "this spacing makes about {estimated:.3e} particles, above the limit of {MAX_PARTICLES:.0e}; use a larger spacing"
+            ),
+        });
+    }
+    if let Some(m) = sim.max_fluid_particles
+        && !(1..=MAX_PARTICLES as u64).contains(&m)
+    {
+        issues.push(Issue {
+            path: vec![key("simulation"), key("max_fluid_particles")],
+            message: format!(
+                "must be within 1..={MAX_PARTICLES:.0e} (or absent: the initial fluid plus every emitter's stream), got {m}"
+            ),
+        });
+    }
+}
+
+/// Fluid and boundary particles the scene creates over the run. Summed section by section in
+/// a fixed order, so that the figure an error reports rounds the same way every time.
+fn estimate_particles(scene: &Scene) -> f64 {
+    let sim = &scene.simulation;
+    let dx = sim.particle_spacing.max(1e-9) as f64;
+    let mut estimated = 0.0f64;
+    for f in &scene.fluids {
+        estimated += approx_volume(&f.shape) / dx.powi(3);
+    }
+    for s in &scene.solids {
+        estimated += approx_area(&s.shape) * s.layers as f64 / dx.powi(2);
+    }
+    for b in &scene.bubbles {
+        estimated += approx_volume(&b.as_fluid().shape) / dx.powi(3);
+    }
+    for e in &scene.emitters {
+        // An emitter with invalid figures has its own issue; its stream has no size to count.
+        if positive(e.radius) && positive(e.speed) && positive(sim.particle_spacing) && e.start.is_finite() {
+            estimated += crate::emitter::layer_count(e, sim) as f64
+                * crate::emitter::disc_offsets(e.radius, sim.particle_spacing).len() as f64;
+        }
+    }
+    estimated
+}
+
+fn approx_volume(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Box { min, max } => box_volume(((*min).into(), (*max).into())),
+        Shape::Sphere { radius, .. } => 4.0 / 3.0 * std::f64::consts::PI * (*radius as f64).powi(3),
+        Shape::Ellipsoid { radii, .. } => {
+            4.0 / 3.0 * std::f64::consts::PI * radii.iter().map(|r| *r as f64).product::<f64>()
+        }
+        Shape::Cylinder { axis, radius, .. } => {
+            std::f64::consts::PI * (*radius as f64).powi(2) * glam::Vec3::from(*axis).length() as f64
+        }
+        Shape::Mesh { .. } => box_volume(shape_bounds(shape)),
+        Shape::Plane { .. } => 0.0,
+    }
+}
+
+fn box_volume((lo, hi): (glam::Vec3, glam::Vec3)) -> f64 {
+    (0..3).map(|a| (hi[a] - lo[a]).max(0.0) as f64).product()
+}
+
+fn box_area((lo, hi): (glam::Vec3, glam::Vec3)) -> f64 {
+    let d = (hi - lo).max(glam::Vec3::ZERO).as_dvec3();
+    2.0 * (d.x * d.y + d.y * d.z + d.x * d.z)
+}
+
+fn approx_area(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Box { min, max } => box_area(((*min).into(), (*max).into())),
+        Shape::Sphere { radius, .. } => 4.0 * std::f64::consts::PI * (*radius as f64).powi(2),
+        Shape::Plane { size, .. } => size[0] as f64 * size[1] as f64,
+        Shape::Ellipsoid { radii, .. } => {
+            // Knud Thomsen's approximation (within 1.1 %).
+            let p = 1.6075;
+            let [a, b, c] = radii.map(|r| (r as f64).powf(p));
+            4.0 * std::f64::consts::PI * ((a * b + a * c + b * c) / 3.0).powf(1.0 / p)
+        }
+        Shape::Cylinder { axis, radius, .. } => {
+            let r = *radius as f64;
+            2.0 * std::f64::consts::PI * r * (glam::Vec3::from(*axis).length() as f64 + r)
+        }
+        // The bounding box's area: an upper bound, enough for the particle budget.
+        Shape::Mesh { .. } => box_area(shape_bounds(shape)),
+    }
+}

@@ -1,6 +1,6 @@
-//! The interaction-force validations of SPEC §10, printed as the Markdown tables of
-//! docs/validation.md (the drivers live in tests/common/validation.rs, shared with the CI
-//! tests):
+//! The interaction-force validations (docs/validation.md, "Interaction forces"), printed as the
+//! Markdown tables of docs/validation.md (the drivers live in tests/common/validation.rs,
+//! shared with the CI tests):
 //!
 //!   cargo run --release --example validate -- cube          # cube → sphere, k × model
 //!   cargo run --release --example validate -- laplace       # Young–Laplace, two resolutions

@@ -1,6 +1,7 @@
-//! Bubbles in air as droplets (SPEC §8, §10): the film volume is conserved while the surface
-//! changes, the cluster of scenes/popping_bubbles.toml comes to rest, rearranges after a pop
-//! and comes to rest again, and the two-phase forces (Eq. 11) conserve momentum.
+//! Bubbles in air as droplets (§4.2; docs/surface.md, docs/validation.md): the film volume is
+//! conserved while the surface changes, the cluster of scenes/popping_bubbles.toml comes to
+//! rest, rearranges after a pop and comes to rest again, and the two-phase forces (Eq. 11)
+//! conserve momentum.
 
 use sph_core::glam::{DVec3, Vec3};
 use sph_core::scene::{Override, SceneSource};

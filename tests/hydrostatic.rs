@@ -1,5 +1,6 @@
-//! Hydrostatic tank (SPEC §10): after settling the water is at rest, its density error is
-//! within the solver threshold and its pressure grows with depth as ρ0·g·d.
+//! Hydrostatic tank (docs/validation.md, "Hydrostatic tank"): after settling the water is at
+//! rest, its density error is within the solver threshold and its pressure grows with depth as
+//! ρ0·g·d.
 
 use sph_core::Simulation;
 use sph_core::scene::Override;
@@ -20,8 +21,8 @@ fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
 }
 
 /// Runs the tank with one kernel pair and checks it. "At rest" means the largest particle speed
-/// of every step in the last second stays below 1e-2·sqrt(g·depth).
-/// Also checks that the walls' pressure force carries the water's weight within 1 % (SPEC §10).
+/// of every step in the last second stays below 1e-2·sqrt(g·depth). Also checks that the walls'
+/// pressure force carries the water's weight within 1 % (docs/validation.md).
 fn check_tank(kernel: &str) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hydrostatic_tank.toml");
     let settle_s = 6.0;

@@ -1,5 +1,6 @@
-//! Pairwise interaction forces (SPEC §6.1, §10): momentum conservation with every pair force
-//! on, the sign convention (a cube contracts), and the coefficient table a scene resolves to.
+//! Pairwise interaction forces (docs/design.md#the-force-convention, docs/validation.md):
+//! momentum conservation with every pair force on, the sign convention (a cube contracts), and
+//! the coefficient table a scene resolves to.
 
 use sph_core::Simulation;
 use sph_core::forces::interaction::calibration;
@@ -214,8 +215,8 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
         }
     }
     let (water, plate) = (table.get(0, 0) as f64, table.get(0, 2) as f64);
-    // γ = 0.0728 N/m at R = 1.4·2Δx = 0.028 m: c = −99.87 by the continuum estimate (SPEC §6.3),
-    // divided by the measured discrete ratio of the cosine model.
+    // γ = 0.0728 N/m at R = 1.4·2Δx = 0.028 m: c = −99.87 by the continuum estimate
+    // (docs/design.md#calibration), divided by the measured discrete ratio of the cosine model.
     println!("c_water,water = {water:.3} (γ = 0.0728 N/m), c_water,plate = {plate:.3} (θ = 90°, vacuum relation)");
     let expected = -99.865 / calibration::COSINE_DISCRETE_RATIO;
     assert!((water / expected - 1.0).abs() < 1e-3, "{water} against {expected}");

@@ -1,7 +1,8 @@
-//! Surface particle detection (Yang et al. 2016 §4.3, SPEC §7): the cover-vector detector on
-//! perfect and jittered lattices, against the colour-gradient and neighbour-count baselines on
-//! spheres with and without a cavity, the body restriction and the layer peeling of Fig. 6.
-//! `cargo test --release --test surface_detection -- --nocapture` prints the comparison table.
+//! Surface particle detection (Yang et al. 2016 §4.3; docs/surface.md): the cover-vector
+//! detector on perfect and jittered lattices, against the colour-gradient and neighbour-count
+//! baselines on spheres with and without a cavity, the body restriction and the layer peeling
+//! of Fig. 6. `cargo test --release --test surface_detection -- --nocapture` prints the
+//! comparison table.
 
 #[path = "common/surface_shapes.rs"]
 mod surface_shapes;

@@ -1,5 +1,6 @@
-//! Surface-tension validations (SPEC §10) at the reduced sizes CI can afford; the full tables
-//! come from `cargo run --release --example validate` (same drivers, tests/common/validation.rs).
+//! Surface-tension validations (docs/validation.md, "Interaction forces") at the reduced sizes
+//! CI can afford; the full tables come from `cargo run --release --example validate` (same
+//! drivers, tests/common/validation.rs).
 
 mod common;
 

@@ -72,7 +72,11 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
         }
     }
     for p in i.phases.iter().filter(|p| p.surface_tension.is_some()) {
-        println!("  γ of {:<16} {:.5} N/m (what its c means, SPEC §6.3)", p.name, p.surface_tension.unwrap_or(0.0));
+        println!(
+            "  γ of {:<16} {:.5} N/m (what its c means, docs/interaction.md)",
+            p.name,
+            p.surface_tension.unwrap_or(0.0)
+        );
     }
     println!("capacity         {} fluid particles", i.capacity);
     if let Some(note) = &i.capacity_note {

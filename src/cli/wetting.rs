@@ -1,5 +1,5 @@
 //! `sphrs wetting`: the contact angle each wetting relation predicts for every fluid on every
-//! solid of a scene, alone and surrounded by each other fluid (SPEC §6.2).
+//! solid of a scene, alone and surrounded by each other fluid (Eqs. 6–10; docs/interaction.md).
 
 use super::SceneArgs;
 use sph_core::Simulation;

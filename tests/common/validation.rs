@@ -1,8 +1,8 @@
-//! The interaction-force validations of SPEC §10 (issue 3): each driver runs its scenes,
-//! prints a Markdown table for docs/validation.md and returns its figures. Shared by
-//! examples/validate.rs (the full tables) and tests/surface_tension.rs (the `quick` versions
-//! CI checks). Every surface-tension run is zero gravity; every table reports ejected
-//! particles (outside the main body at link 2Δx) and the kinetic-energy history.
+//! The interaction-force validations of docs/validation.md (issue 3): each driver runs its
+//! scenes, prints a Markdown table for docs/validation.md and returns its figures. Shared by
+//! examples/validate.rs (the full tables) and tests/surface_tension.rs (the `quick` versions CI
+//! checks). Every surface-tension run is zero gravity; every table reports ejected particles
+//! (outside the main body at link 2Δx) and the kinetic-energy history.
 #![allow(dead_code)]
 
 use sph_core::Simulation;
@@ -32,9 +32,9 @@ struct Setup<'a> {
     body: String,
 }
 
-/// The kernel pair of every validation run unless the example's command line says
-/// otherwise: with Poly6/Spiky a relaxed drop keeps about 1e-2 of its peak kinetic energy
-/// (SPEC §10's defect (b)), with the cubic spline it decays below 1e-3 (docs/validation.md).
+/// The kernel pair of every validation run unless the example's command line says otherwise:
+/// with Poly6/Spiky a relaxed drop keeps about 1e-2 of its peak kinetic energy (defect (b) of
+/// docs/validation.md), with the cubic spline it decays below 1e-3.
 const KERNEL: &str = "cubic";
 
 /// Extra `[simulation]` lines for every run, from the command line of the example

@@ -1,4 +1,4 @@
-//! Bubbles in air simulated as droplets (§4.2, SPEC §8).
+//! Bubbles in air simulated as droplets (§4.2; docs/surface.md#bubbles).
 //!
 //! A bubble is a droplet of gas-phase particles. After each surface detection every surface
 //! particle of the bubble gets the same film fraction

@@ -2,7 +2,8 @@
 //!
 //! All kernels take the support radius `h` (W(r) = 0 for r ≥ h), the convention of Müller et
 //! al. 2003 and of the paper. Density uses Poly6 and the pressure gradient uses Spiky (the
-//! paper's choice, SPEC §5); the cubic spline is available for both.
+//! default pair, docs/solver.md#kernels; Poly6 is the paper's, §3.2); the cubic spline is
+//! available for both.
 //!
 //! Gradients are ∇_i W(x_i − x_j), i.e. they point from i towards j scaled by a negative
 //! factor, so that Σ_j (p_i + p_j) ∇W_ij pushes i away from a compressed neighbourhood.

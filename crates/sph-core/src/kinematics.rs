@@ -1,5 +1,5 @@
-//! Kinematic solids: rigid motion by keyframes (SPEC §3), so that an egg shell can crack open
-//! or a nozzle can swing.
+//! Kinematic solids: rigid motion by keyframes (docs/scene-format.md#moving-solids), so that an
+//! egg shell can crack open or a nozzle can swing.
 //!
 //! A solid with keyframes is sampled once in its rest pose. At time t every one of its
 //! boundary particles sits at

@@ -1,6 +1,6 @@
-//! Particle state as structure of arrays (SPEC §4).
+//! Particle state as structure of arrays (docs/design.md#particle-state).
 //!
-//! Fluid and boundary particles form one id space: fluid particles take ids 0..n_fluid and
+//! Fluid and boundary particles form one id space: fluid particles take ids 0..capacity and
 //! boundary particles the ids after them. The neighbour grid reorders each block for memory
 //! locality, so array position ≠ id; exports and user-facing arrays are put back in id order.
 
@@ -24,10 +24,10 @@ pub struct FluidParticles {
     /// The body the particle was created in: the index of its `[[fluid]]` entry, then of its
     /// `[[bubble]]` entry after all fluids. Surface detection can be restricted to one body.
     pub body: Vec<u32>,
-    /// Whether the last surface detection flagged the particle (SPEC §7).
+    /// Whether the last surface detection flagged the particle (§4.3; docs/surface.md).
     pub surface: Vec<bool>,
     /// Film fraction a: the volume fraction of `film_phase` in a two-phase surface particle
-    /// of a bubble (SPEC §8); 0 for every other particle.
+    /// of a bubble (§4.2; docs/surface.md#bubbles); 0 for every other particle.
     pub film: Vec<f32>,
     /// The film phase of a bubble particle; its own phase for every other particle.
     pub film_phase: Vec<u16>,

@@ -1,11 +1,12 @@
-//! The phase-pair coefficient table c_ab of the pairwise interaction force (SPEC §6): square
-//! over all phases (fluids and solids), symmetric, and complete: a pair no `[[interaction]]`
-//! entry names is 0 (no interaction; validation warns about such pairs).
+//! The phase-pair coefficient table c_ab of the pairwise interaction force
+//! (docs/design.md#the-phase-table): square over all phases (fluids and solids), symmetric, and
+//! complete: a pair no `[[interaction]]` entry names is 0 (no interaction; validation warns
+//! about such pairs).
 //!
 //! An entry gives c directly, or a surface tension γ for a fluid with itself (converted by the
-//! calibration of SPEC §6.3), or a contact angle for a fluid on a solid (converted by the
-//! scene's wetting relation, [`super::wetting`]). Self-pairs are resolved first, since a contact
-//! angle is relative to the fluid's own cohesion c_ββ.
+//! calibration of docs/interaction.md#calibration), or a contact angle for a fluid on a solid
+//! (converted by the scene's wetting relation, [`super::wetting`]). Self-pairs are resolved
+//! first, since a contact angle is relative to the fluid's own cohesion c_ββ.
 
 use super::PhaseTable;
 use super::contact_calibration;

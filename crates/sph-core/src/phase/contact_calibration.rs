@@ -1,6 +1,7 @@
 //! The measured wetting calibration: the contact angle this simulator produces against
-//! c_σβ/c_ββ, for [`super::wetting::WettingRelation::Measured`] (SPEC §6.2: where neither
-//! analytic relation holds within ±5°, `contact_angle_deg` uses the measured curve).
+//! c_σβ/c_ββ, for [`super::wetting::WettingRelation::Measured`]
+//! (docs/interaction.md#contact-angles: where neither analytic relation holds within ±5°,
+//! `contact_angle_deg` uses the measured curve).
 //!
 //! The data is the contact-angle sweep itself (`contact_calibration.csv` beside this file, the
 //! raw runs of `cargo run --release --example validate -- contact`, with the commands in its

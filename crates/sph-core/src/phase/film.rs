@@ -1,6 +1,6 @@
-//! Two-phase particles (§4.2, SPEC §8): the surface particles of a bubble hold a film fraction
-//! a of the film phase α and 1 − a of the gas phase β. The coefficient between two such
-//! particles mixes the phase-pair table bilinearly (Eq. 11):
+//! Two-phase particles (§4.2; docs/surface.md#bubbles): the surface particles of a bubble hold
+//! a film fraction a of the film phase α and 1 − a of the gas phase β. The coefficient between
+//! two such particles mixes the phase-pair table bilinearly (Eq. 11):
 //!
 //!   c̃ = a·b·c_αα + (a(1−b) + (1−a)b)·c_αβ + (1−a)(1−b)·c_ββ.
 //!

@@ -23,9 +23,10 @@ pub struct Phase {
     pub viscosity: f32,
     /// Preview colour.
     pub color: [f32; 3],
-    /// Particle mass m = ρ0 / n0 with n0 the prototype lattice number density, so a lattice
-    /// at rest reads ρ0 exactly (SPEC §10). For solids, the pseudo-mass of a boundary particle
-    /// of the fluid's rest volume (boundary particles use ρ0_fluid·ψ_b in the solver).
+    /// Particle mass m = ρ0 / n0 with n0 the prototype lattice number density, so a lattice at
+    /// rest reads ρ0 exactly (docs/design.md#the-phase-table). For solids, the pseudo-mass of a
+    /// boundary particle of the fluid's rest volume (boundary particles use ρ0_fluid·ψ_b in the
+    /// solver).
     pub mass: f32,
 }
 

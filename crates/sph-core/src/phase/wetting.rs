@@ -15,11 +15,11 @@
 //! # [`WettingRelation::Measured`]: the simulator's own curve (the default)
 //!
 //! The contact-angle sweep (docs/validation.md) shows the simulator following the vacuum
-//! relation below in slope but some 15° less wetting, outside the ±5° that SPEC §6.2 asks of
-//! the relation `contact_angle_deg` uses. So by default a contact angle is converted with the
-//! measured curve, [`super::contact_calibration`]: ask for θ, get θ. It is defined for a fluid
-//! alone on a solid ([`WettingError::NotCalibrated`] inside another fluid) and for the
-//! calibration's interaction set-up.
+//! relation below in slope but some 15° less wetting, outside the ±5° that
+//! docs/design.md#calibration asks of the relation `contact_angle_deg` uses. So by default a
+//! contact angle is converted with the measured curve, [`super::contact_calibration`]: ask for
+//! θ, get θ. It is defined for a fluid alone on a solid ([`WettingError::NotCalibrated`] inside
+//! another fluid) and for the calibration's interaction set-up.
 //!
 //! # [`WettingRelation::Vacuum`]: Young's law with pairwise-additive energies
 //!

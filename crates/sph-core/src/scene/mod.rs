@@ -1,4 +1,4 @@
-//! The scene model (SPEC §3): one serde model read from TOML or JSON.
+//! The scene model (docs/scene-format.md): one serde model read from TOML or JSON.
 //!
 //! [`load`] turns text into a [`Scene`] (with `--set` style overrides and errors that name the
 //! file, line and key); [`validate`] checks everything a run depends on before it starts.
@@ -34,10 +34,12 @@ pub struct Scene {
     /// Solids sampled into boundary particles.
     #[serde(default, rename = "solid")]
     pub solids: Vec<SolidSpec>,
-    /// Pairwise interaction coefficients between phases (SPEC §6); missing pairs are 0.
+    /// Pairwise interaction coefficients between phases (docs/design.md#the-phase-table);
+    /// missing pairs are 0.
     #[serde(default, rename = "interaction")]
     pub interactions: Vec<InteractionSpec>,
-    /// Bubbles in air, simulated as droplets of gas with a two-phase film (SPEC §8).
+    /// Bubbles in air, simulated as droplets of gas with a two-phase film (§4.2;
+    /// docs/surface.md).
     #[serde(default, rename = "bubble")]
     pub bubbles: Vec<BubbleSpec>,
     /// Scheduled bubble pops.
@@ -120,8 +122,8 @@ pub struct SimulationSettings {
     pub interaction_model: InteractionModel,
     /// The particle spacing (m) at which the scene's `c` entries were chosen. At any other
     /// spacing every given c is multiplied by (this/Δx)⁵, which keeps the surface energies they
-    /// mean (γ ∝ c·(kh)⁵, SPEC §6.3) and so the behaviour, when a scene is run coarser or
-    /// finer. Absent: c is used as given.
+    /// mean (γ ∝ c·(kh)⁵, docs/design.md#calibration) and so the behaviour, when a scene is run
+    /// coarser or finer. Absent: c is used as given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coefficient_spacing: Option<f32>,
     /// Which contact-angle relation `contact_angle_deg` entries are converted with.
@@ -130,7 +132,7 @@ pub struct SimulationSettings {
     /// Parameters of the `dpd` interaction model.
     #[serde(default)]
     pub dpd: DpdSettings,
-    /// The surface particle detector (SPEC §7).
+    /// The surface particle detector (§4.3; docs/surface.md).
     #[serde(default)]
     pub surface: SurfaceSettings,
     /// The most fluid particles the run may hold (the fixed capacity); default: the initial
@@ -156,7 +158,7 @@ pub struct Domain {
     pub max: [f32; 3],
 }
 
-/// `[simulation.solver]`: the PCISPH loop of SPEC §5.
+/// `[simulation.solver]`: the PCISPH loop of Algorithm 1 (docs/solver.md).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSettings {
@@ -202,7 +204,7 @@ impl KernelChoice {
     }
 }
 
-/// The pairwise interaction force model (SPEC §6.1), each in its own file under
+/// The pairwise interaction force model (§3.2; docs/interaction.md), each in its own file under
 /// `forces::interaction`.
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -262,7 +264,7 @@ pub struct InteractionSpec {
     /// For a fluid–solid pair: the contact angle in degrees, through the fluid.
     #[serde(default)]
     pub contact_angle_deg: Option<f32>,
-    /// For a fluid with itself: the surface tension γ in N/m (SPEC §6.3).
+    /// For a fluid with itself: the surface tension γ in N/m (docs/interaction.md#calibration).
     #[serde(default)]
     pub surface_tension: Option<f32>,
 }
@@ -327,8 +329,8 @@ fn default_cone_angle() -> f32 {
 }
 
 /// `[[bubble]]`: a soap bubble in air, a droplet of `gas_phase` particles whose surface
-/// particles carry a film of `film_phase` (SPEC §8). Give exactly one of `film_volume` and
-/// `film_thickness`.
+/// particles carry a film of `film_phase` (§4.2; docs/surface.md). Give exactly one of
+/// `film_volume` and `film_thickness`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct BubbleSpec {

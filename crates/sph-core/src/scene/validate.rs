@@ -59,7 +59,7 @@ pub struct TimeStepBounds {
     pub cfl_dt: f32,
 }
 
-/// The time step in use and the CFL bound (SPEC §4.2 of the validation notes: Δt ≤ λΔx/v).
+/// The time step in use and the CFL bound Δt ≤ λΔx/v (docs/solver.md, "Time stepping").
 pub fn time_step_bounds(scene: &Scene) -> TimeStepBounds {
     let sim = &scene.simulation;
     let dt = 1.0 / (sim.fps * sim.substeps as f32);
@@ -584,7 +584,7 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
 }
 
 /// The smallest bubble radius in particle spacings: below it a bubble has no interior
-/// particles, so nothing separates its film from its gas (SPEC §8).
+/// particles, so nothing separates its film from its gas (§4.2; docs/surface.md#bubbles).
 pub const MIN_BUBBLE_RADIUS_DX: f32 = 3.0;
 
 fn check_surface(surface: &super::SurfaceSettings, issues: &mut Vec<Issue>) {

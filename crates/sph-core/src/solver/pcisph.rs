@@ -1,4 +1,4 @@
-//! PCISPH (Solenthaler & Pajarola 2009) as in Algorithm 1 of the paper and SPEC §5, in the
+//! PCISPH (Solenthaler & Pajarola 2009) as in Algorithm 1 of the paper (docs/solver.md), in the
 //! number-density form of Solenthaler & Pajarola 2008 so that phases of different rest
 //! density meet without spurious pressure:
 //!

@@ -1,6 +1,6 @@
 //! Surface particle detection: which particles form the free surface of a particle set.
 //!
-//! The method is the paper's (Yang et al. 2016 §4.3, SPEC §7). For each particle i the
+//! The method is the paper's (Yang et al. 2016 §4.3; docs/surface.md). For each particle i the
 //! *cover vector* (Eq. 12)
 //!
 //! ```text

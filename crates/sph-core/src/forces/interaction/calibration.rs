@@ -1,4 +1,5 @@
-//! Physical calibration (SPEC §6.3): the surface tension γ (N/m) a pair coefficient c means.
+//! Physical calibration (docs/interaction.md#calibration): the surface tension γ (N/m) a pair
+//! coefficient c means.
 //!
 //! For a pair force c·m_i·m_j·S(r) along the pair at number density n = ρ0/m, the continuum
 //! estimate (Kirkwood–Buff with g(r) = 1) is
@@ -56,8 +57,8 @@ pub struct MeasuredRatio {
 /// 126 capillary times √(ρΔx³/γ)), each radius carved anew per seed, the scene's
 /// `surface_tension` converted with the ratio shipped before the point was measured: the
 /// point is that ratio times the γ the slope read over the γ asked. A point is shipped only
-/// where the fit has R² > 0.99 (SPEC §10). The protocol is exactly scale invariant, so
-/// Δx = 0.01 and 0.005 m give the same ratio.
+/// where the fit has R² > 0.99 (docs/validation.md). The protocol is exactly scale
+/// invariant, so Δx = 0.01 and 0.005 m give the same ratio.
 ///
 /// - Cosine at k = 1.4: 1.05 (`cargo run --release --example validate -- laplace --seeds 3`):
 ///   with the earlier 0.86 the slope read 1.224 × the γ asked, R² 0.9942, intercept −1.9 Pa.

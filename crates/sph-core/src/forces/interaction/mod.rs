@@ -1,5 +1,6 @@
-//! The paper's pairwise interaction forces (§3–4.1, SPEC §6.1): surface tension, adhesion and
-//! fluid–fluid interaction in one form. For particles i, j of phases a, b at distance r ≤ R:
+//! The paper's pairwise interaction forces (§3–4.1; docs/design.md#the-force-convention):
+//! surface tension, adhesion and fluid–fluid interaction in one form. For particles i, j of
+//! phases a, b at distance r ≤ R:
 //!
 //!   f_i←j = c_ab · m_i · m_j · S(r) · (x_j − x_i)/r,   f_j←i = −f_i←j exactly,
 //!

@@ -10,7 +10,7 @@
 //!   cargo run --release --example validate -- surface       # surface detectors compared
 //!   cargo run --release --example validate -- all
 //!
-//!   cargo run --release --example validate -- plot crates/sph-core/src/phase/contact_calibration.csv
+//!   cargo run --release --example validate -- plot crates/sph-core/src/calibration/contact_angle.csv
 //!
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
 //! `--kernel poly6_spiky`, `--xsph 0.2` and `--solver "max_density_error = 0.001"` change every
@@ -28,7 +28,7 @@
 //! --seed 0 --seeds 1 --fit-until 3 --trace --structure --csv FILE` (these are its defaults but for
 //! `--fit-until`, `--trace` and `--structure`, which prints the interior's g(r) at the kick; `--quick`: 6Δx for 4 s; see `validation::oscillation`). The full
 //! contact sweep (no `--angles`, `--csv` or `--quick`) rewrites the measured wetting calibration,
-//! crates/sph-core/src/phase/contact_calibration.csv, and docs/contact_angle.png; `plot`
+//! crates/sph-core/src/calibration/contact_angle.csv, and docs/contact_angle.png; `plot`
 //! redraws the PNG from such a CSV.
 
 #[path = "../tests/common/plot.rs"]
@@ -40,11 +40,11 @@ mod surface_shapes;
 #[path = "../tests/common/validation.rs"]
 mod validation;
 
-use sph_core::phase::contact_calibration;
+use sph_core::calibration::contact_angle;
 use std::path::Path;
 
 /// The full ratio sweep is the measured wetting calibration that sph-core ships.
-const SWEEP_CSV: &str = "crates/sph-core/src/phase/contact_calibration.csv";
+const SWEEP_CSV: &str = "crates/sph-core/src/calibration/contact_angle.csv";
 const SWEEP_PNG: &str = "docs/contact_angle.png";
 
 fn main() {
@@ -86,7 +86,7 @@ fn main() {
             std::fs::write(path, sweep_csv(&runs)).unwrap_or_else(|e| panic!("cannot write {path}: {e}"));
         } else if !quick && validation::text_argument("--angles").is_none() {
             let header = format!(
-                "# The measured wetting calibration (sph_core::phase::contact_calibration): every run of\n\
+                "# The measured wetting calibration (sph_core::calibration::contact_angle): every run of\n\
                  #   cargo run --release --example validate -- {}\n\
                  # (standard agitation below c_σβ/c_ββ = 0.85, strong from it: tests/common/validation.rs, Agitation)\n\
                  # conditions: kernel = cubic, interaction_model = cosine, interaction_ratio = 1.4, support_ratio = 2\n",
@@ -113,11 +113,11 @@ fn sweep_csv(runs: &[validation::ContactRun]) -> String {
 /// Per ratio of a sweep: the mean of its advancing and receding runs (each the mean of cap
 /// and sphere fit), their difference, and each relation's prediction with the error.
 fn print_sweep_summary(runs: &[validation::ContactRun]) {
-    use sph_core::phase::wetting::WettingRelation;
+    use sph_core::calibration::wetting::WettingRelation;
     let names = WettingRelation::ALL.map(|r| format!("{} θ | error", r.name()));
     println!("| c_σβ/c_ββ | advancing | receding | mean | hysteresis | {} |", names.join(" | "));
     println!("|---|---|---|---|---|{}", "---|---|".repeat(names.len()));
-    for (ratio, [advancing, receding]) in contact_calibration::angles_per_ratio(runs) {
+    for (ratio, [advancing, receding]) in contact_angle::angles_per_ratio(runs) {
         let (advancing, receding) = (advancing.unwrap_or(f64::NAN), receding.unwrap_or(f64::NAN));
         let mean = 0.5 * (advancing + receding);
         let cells: Vec<String> = WettingRelation::ALL
@@ -140,7 +140,7 @@ fn print_sweep_summary(runs: &[validation::ContactRun]) {
 /// its table.
 fn plot_sweep(csv: &Path) -> Result<(), String> {
     let text = std::fs::read_to_string(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
-    let runs = contact_calibration::parse_sweep(&text).map_err(|e| format!("{}: {e}", csv.display()))?;
+    let runs = contact_angle::parse_sweep(&text).map_err(|e| format!("{}: {e}", csv.display()))?;
     plot::contact_angle_plot(&runs, Path::new(SWEEP_PNG))?;
     println!("wrote {SWEEP_PNG} from {} runs in {}\n", runs.len(), csv.display());
     print_sweep_summary(&runs);

@@ -4,7 +4,7 @@
 //! fields only when they are read.
 
 use sph_core::backend::{Accelerations, Backend, BackendChoice, Clock, NewParticle, Removal, VectorField};
-use sph_core::bubble::Bubble;
+use sph_core::bubbles::Bubble;
 use sph_core::glam::Vec3;
 use sph_core::particles::{BoundaryParticles, FluidParticles};
 use sph_core::scene::{SceneSource, load::SourceFormat};

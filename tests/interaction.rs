@@ -3,8 +3,8 @@
 //! the coefficient table a scene resolves to.
 
 use sph_core::Simulation;
+use sph_core::calibration::surface_tension;
 use sph_core::glam::{DVec3, Vec3};
-use sph_core::interaction::calibration;
 use sph_core::scene::{InteractionModel, SceneSource, load::SourceFormat};
 
 /// Mass of fluid particle k.
@@ -218,7 +218,7 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
     // γ = 0.0728 N/m at R = 1.4·2Δx = 0.028 m: c = −99.87 by the continuum estimate
     // (docs/design.md#calibration), divided by the measured discrete ratio of the cosine model.
     println!("c_water,water = {water:.3} (γ = 0.0728 N/m), c_water,plate = {plate:.3} (θ = 90°, vacuum relation)");
-    let expected = -99.865 / calibration::COSINE_DISCRETE_RATIO;
+    let expected = -99.865 / surface_tension::COSINE_DISCRETE_RATIO;
     assert!((water / expected - 1.0).abs() < 1e-3, "{water} against {expected}");
     // The scene keeps the default Poly6/Spiky kernel, not the measured calibration's cubic
     // spline, so its contact angle falls back to the vacuum relation, with a warning:
@@ -233,7 +233,7 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
     let (scene, warnings) = SceneSource::from_text("t.toml", SourceFormat::Toml, &cubic).load(&[]).unwrap();
     assert!(warnings.iter().all(|w| !w.to_string().contains("vacuum relation instead")));
     let table = Simulation::new(scene).unwrap().coefficients().clone();
-    let ratio = sph_core::phase::contact_calibration::shipped().ratio(0.0);
+    let ratio = sph_core::calibration::contact_angle::shipped().ratio(0.0);
     println!("measured relation: θ = 90° at c_σβ/c_ββ = {ratio:.4} (vacuum 0.5)");
     assert!((table.get(0, 2) / table.get(0, 0) - ratio as f32).abs() < 1e-6 && ratio > 0.55);
     // An angle outside the range asked angles were measured to come out in is warned about,
@@ -265,13 +265,13 @@ shape = { type = "plane", point = [0.0, -0.05, 0.0], normal = [0.0, 1.0, 0.0], s
         "{poly6}"
     );
     let with_k = |k: f32| cubic.replace("kernel = \"cubic\"", &format!("kernel = \"cubic\"\ninteraction_ratio = {k}"));
-    let (low, high) = calibration::measured_range(InteractionModel::Cosine).expect("cosine is measured");
+    let (low, high) = surface_tension::measured_range(InteractionModel::Cosine).expect("cosine is measured");
     let middle = 0.5 * (low + high);
     assert!(!warnings_for(&with_k(middle)).contains(calibration_warning));
     // The coefficient is divided by the ratio at the scene's own k (c ∝ R⁻⁵ at fixed γ).
     let (scene, _) = SceneSource::from_text("t.toml", SourceFormat::Toml, with_k(middle)).load(&[]).unwrap();
     let water = Simulation::new(scene).unwrap().coefficients().get(0, 0) as f64;
-    let ratio = calibration::discrete_ratio(InteractionModel::Cosine, middle);
+    let ratio = surface_tension::discrete_ratio(InteractionModel::Cosine, middle);
     let expected = -99.865 * (1.4 / middle as f64).powi(5) / ratio;
     println!("k = {middle}: c_water,water = {water:.3}, discrete ratio {ratio:.4}");
     assert!((water / expected - 1.0).abs() < 1e-3, "{water} against {expected}");

@@ -2,9 +2,9 @@
 //! egg cracks and its white spreads wider than its yolk, the tap drips at a steady rate, and a
 //! closed OBJ container holds a poured fluid.
 
+use sph_core::geometry::sdf::Sdf;
 use sph_core::glam::Vec3;
 use sph_core::scene::Override;
-use sph_core::sdf::Sdf;
 use sph_core::{Simulation, analysis};
 use std::collections::HashSet;
 
@@ -223,7 +223,7 @@ layers = 2
 "#
     );
     let scene = scene_from_text("<jar>", &text);
-    let mesh = sph_core::sdf::LoadedMesh::of(&scene.solids[0].shape).expect("loads").expect("a mesh");
+    let mesh = sph_core::geometry::sdf::LoadedMesh::of(&scene.solids[0].shape).expect("loads").expect("a mesh");
     let mut sim = Simulation::new(scene).unwrap_or_else(|e| panic!("{e}"));
     let n = sim.fluid().len();
     // The wall's first particle layer lies within one spacing behind the surface (lattice

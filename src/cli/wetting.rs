@@ -2,8 +2,7 @@
 //! solid of a scene, alone and surrounded by each other fluid (Eqs. 6–10; docs/interaction.md).
 
 use super::SceneArgs;
-use sph_core::phase::coefficients::effective_relation;
-use sph_core::phase::wetting::{WettingError, WettingRelation};
+use sph_core::calibration::wetting::{WettingError, WettingRelation};
 
 #[derive(clap::Args, Debug)]
 pub struct WettingArgs {
@@ -19,7 +18,7 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
         println!("the scene has no fluid–solid pair: no contact angle to predict");
         return Ok(());
     }
-    let in_use = effective_relation(sim.scene());
+    let in_use = sim.scene().simulation.effective_wetting_relation();
     println!(
         "contact angle through the fluid; `{}` (*) is the relation contact_angle_deg entries use (simulation.wetting_relation)",
         in_use.name()
@@ -49,7 +48,9 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
     if any_three_phase {
         println!("(1) {}", WettingError::NotCalibrated);
     }
-    if let Err(why) = sph_core::phase::contact_calibration::CONDITIONS.check(sim.scene()) {
+    if let Err(why) =
+        sph_core::calibration::contact_angle::CONDITIONS.check(&sim.scene().simulation.interaction_setup())
+    {
         println!("(2) {why}");
     }
     Ok(())

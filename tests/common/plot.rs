@@ -8,7 +8,7 @@ use std::path::Path;
 
 use super::validation::ContactRun;
 use image::{Rgb, RgbImage};
-use sph_core::phase::wetting::{WettingRelation, contact_angle};
+use sph_core::calibration::wetting::{WettingRelation, contact_angle};
 
 // Each run of the sweep is one pair of markers: receding hollow, advancing filled; the cap
 // angle a circle, the sphere-fit angle a square; NaN angles are skipped.

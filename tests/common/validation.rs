@@ -704,7 +704,7 @@ pub fn young_laplace_of(quick: bool, case: Option<LaplaceCase>) -> Vec<LaplaceFi
     println!(
         "\n### Young–Laplace ({model}, k = {interaction_ratio}, `surface_tension = {gamma}` N/m, discrete ratio {})\n",
         serde_json::from_value(serde_json::Value::String(model.clone()))
-            .map_or(f64::NAN, |m| sph_core::interaction::calibration::discrete_ratio(m, interaction_ratio))
+            .map_or(f64::NAN, |m| sph_core::calibration::surface_tension::discrete_ratio(m, interaction_ratio))
     );
     println!(
         "Capillary time t_c = √(ρΔx³/γ); Δt = 0.063 t_c, frame = 1.26 t_c, ν = 1.26 Δx²/t_c; kicks of {kick}Δx per frame over the first {melt} of the run; {seeds} seed(s) per radius. \
@@ -1069,11 +1069,11 @@ pub struct ContactRow {
 }
 
 /// One run of the sweep: ratio, receding (else advancing), cap and sphere-fit angles.
-pub use sph_core::phase::contact_calibration::SweepRun as ContactRun;
+pub use sph_core::calibration::contact_angle::SweepRun as ContactRun;
 
 /// θ (degrees) that `relation` predicts at c̄_σβ/c̄_ββ = `ratio`; NaN where it has none.
-pub fn predicted_angle(relation: sph_core::phase::wetting::WettingRelation, ratio: f64) -> f64 {
-    sph_core::phase::wetting::contact_angle(relation, ratio, 1.0).map_or(f64::NAN, |a| a.degrees)
+pub fn predicted_angle(relation: sph_core::calibration::wetting::WettingRelation, ratio: f64) -> f64 {
+    sph_core::calibration::wetting::contact_angle(relation, ratio, 1.0).map_or(f64::NAN, |a| a.degrees)
 }
 
 /// How a contact-angle run vibrates its drop to free the contact line: random, momentum-free
@@ -1134,7 +1134,7 @@ pub fn contact_angles(quick: bool) -> (Vec<ContactRow>, Vec<ContactRun>) {
 /// [`contact_angles`] for the one angle `asked` (degrees) in place of `--angles`/`--ratios`.
 pub fn contact_angles_of(quick: bool, asked: Option<f64>) -> (Vec<ContactRow>, Vec<ContactRun>) {
     let mut runs = Vec::new();
-    use sph_core::phase::wetting::WettingRelation;
+    use sph_core::calibration::wetting::WettingRelation;
     let dx = 0.01f32;
     let c_fluid = -1400.0f32;
     let cells = scalar_argument("--cells").unwrap_or(15.0);

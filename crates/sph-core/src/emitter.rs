@@ -12,7 +12,6 @@
 //! particle arrays are reserved for it, and a stream that would exceed
 //! `simulation.max_fluid_particles` stops when the capacity is reached (`sphrs info` says when).
 
-use crate::scene::{EmitterSpec, SimulationSettings};
 use glam::Vec3;
 
 /// The in-plane offsets (in units of the plane's basis) of one layer: the square lattice
@@ -31,11 +30,30 @@ pub fn disc_offsets(radius: f32, dx: f32) -> Vec<[f32; 2]> {
     offsets
 }
 
-/// The most layers an emitter places from `start` to `end` (one at `start`, then one per Δx
-/// of travel; the nozzle closes at `end`, so a layer due exactly then is counted but not placed).
-pub fn layer_count(spec: &EmitterSpec, settings: &SimulationSettings) -> u64 {
-    let end = spec.end.unwrap_or(settings.duration);
-    ((spec.speed * (end - spec.start).max(0.0) / settings.particle_spacing).floor() as u64) + 1
+/// A nozzle: a disc of `radius` at `centre` emitting along `direction` at `speed`, open from
+/// `start` to `end` (s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nozzle {
+    /// Centre of the disc (m).
+    pub centre: Vec3,
+    /// Emission direction (normalised here).
+    pub direction: Vec3,
+    /// Disc radius (m).
+    pub radius: f32,
+    /// Emission speed (m/s).
+    pub speed: f32,
+    /// Opening time (s).
+    pub start: f32,
+    /// Closing time (s).
+    pub end: f32,
+}
+
+impl Nozzle {
+    /// The most layers it places at spacing `dx` (one at `start`, then one per Δx of travel;
+    /// the nozzle closes at `end`, so a layer due exactly then is counted but not placed).
+    pub fn layer_count(&self, dx: f32) -> u64 {
+        ((self.speed * (self.end - self.start).max(0.0) / dx).floor() as u64) + 1
+    }
 }
 
 /// An emitter of a running simulation.
@@ -64,21 +82,20 @@ pub struct Emitter {
 }
 
 impl Emitter {
-    /// The emitter of a validated `spec` for spacing `dx`.
-    pub fn new(spec: &EmitterSpec, settings: &SimulationSettings, phase: u16, body: u32) -> Self {
-        let dx = settings.particle_spacing;
-        let direction = Vec3::from(spec.direction).normalize();
+    /// The emitter of `nozzle` at spacing `dx`, for particles of `phase` and `body`.
+    pub fn new(nozzle: &Nozzle, dx: f32, phase: u16, body: u32) -> Self {
+        let direction = nozzle.direction.normalize();
         // Any two unit vectors normal to d and to each other span the nozzle plane.
         let (u, w) = direction.any_orthonormal_pair();
-        let layer = disc_offsets(spec.radius, dx).into_iter().map(|[a, b]| a * u + b * w).collect();
+        let layer = disc_offsets(nozzle.radius, dx).into_iter().map(|[a, b]| a * u + b * w).collect();
         Self {
             phase,
             body,
-            centre: Vec3::from(spec.centre),
+            centre: nozzle.centre,
             direction,
-            speed: spec.speed,
-            start: spec.start as f64,
-            end: spec.end.unwrap_or(settings.duration) as f64,
+            speed: nozzle.speed,
+            start: nozzle.start as f64,
+            end: nozzle.end as f64,
             layer,
             travelled: None,
             emitted: 0,

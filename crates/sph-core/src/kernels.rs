@@ -9,7 +9,29 @@
 //! factor, so that Σ_j (p_i + p_j) ∇W_ij pushes i away from a compressed neighbourhood.
 
 use glam::Vec3;
+use serde::{Deserialize, Serialize};
 use std::f32::consts::PI;
+
+/// Kernel pair used by the solver.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelChoice {
+    /// Poly6 density, Spiky gradient (the paper, Müller 2003).
+    #[default]
+    Poly6Spiky,
+    /// Cubic spline for both (SPlisHSPlasH's default).
+    Cubic,
+}
+
+impl KernelChoice {
+    /// The name used in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelChoice::Poly6Spiky => "poly6_spiky",
+            KernelChoice::Cubic => "cubic",
+        }
+    }
+}
 
 /// A radially symmetric smoothing kernel with compact support.
 pub trait Kernel: Copy + Send + Sync {
@@ -38,12 +60,10 @@ pub enum KernelPair {
 
 impl KernelPair {
     /// The pair `choice` names, with support `h`.
-    pub fn new(choice: crate::scene::KernelChoice, h: f32) -> Self {
+    pub fn new(choice: KernelChoice, h: f32) -> Self {
         match choice {
-            crate::scene::KernelChoice::Poly6Spiky => {
-                Self::Poly6Spiky { density: Poly6::new(h), gradient: Spiky::new(h) }
-            }
-            crate::scene::KernelChoice::Cubic => Self::Cubic(CubicSpline::new(h)),
+            KernelChoice::Poly6Spiky => Self::Poly6Spiky { density: Poly6::new(h), gradient: Spiky::new(h) },
+            KernelChoice::Cubic => Self::Cubic(CubicSpline::new(h)),
         }
     }
 

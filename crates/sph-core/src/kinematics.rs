@@ -13,8 +13,30 @@
 //! velocity over a step is (x(t + Δt) − x(t))/Δt, so the positions the fluid sees and the
 //! velocities its wall friction reads agree exactly over the step.
 
-use crate::scene::KeyframeSpec;
 use glam::{Quat, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// One pose of a kinematic solid: at `time`, translated by `translation` and turned by
+/// `angle_deg` about `axis` through the solid's pivot, both from the rest pose.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Keyframe {
+    /// Time (s).
+    pub time: f32,
+    /// Displacement from the rest pose (m).
+    #[serde(default)]
+    pub translation: [f32; 3],
+    /// Rotation axis (normalised by the simulator).
+    #[serde(default = "default_up")]
+    pub axis: [f32; 3],
+    /// Rotation angle in degrees (right-handed about `axis`).
+    #[serde(default)]
+    pub angle_deg: f32,
+}
+
+fn default_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
 
 /// One solid's motion.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,7 +55,7 @@ struct Key {
 impl Motion {
     /// The motion of validated keyframes (times strictly increasing, axes non-zero) about
     /// `pivot`.
-    pub fn new(keyframes: &[KeyframeSpec], pivot: Vec3) -> Self {
+    pub fn new(keyframes: &[Keyframe], pivot: Vec3) -> Self {
         let keys = keyframes
             .iter()
             .map(|k| Key { time: k.time as f64, translation: Vec3::from(k.translation), rotation: rotation_of(k) })
@@ -82,7 +104,7 @@ impl Motion {
     }
 }
 
-fn rotation_of(k: &KeyframeSpec) -> Quat {
+fn rotation_of(k: &Keyframe) -> Quat {
     let axis = Vec3::from(k.axis);
     if k.angle_deg == 0.0 || axis.length_squared() == 0.0 {
         Quat::IDENTITY
@@ -95,8 +117,8 @@ fn rotation_of(k: &KeyframeSpec) -> Quat {
 mod tests {
     use super::*;
 
-    fn key(time: f32, translation: [f32; 3], angle_deg: f32) -> KeyframeSpec {
-        KeyframeSpec { time, translation, axis: [0.0, 0.0, 1.0], angle_deg }
+    fn key(time: f32, translation: [f32; 3], angle_deg: f32) -> Keyframe {
+        Keyframe { time, translation, axis: [0.0, 0.0, 1.0], angle_deg }
     }
 
     #[test]

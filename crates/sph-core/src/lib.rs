@@ -7,33 +7,30 @@
 //! steps them ([`backend::cpu`]: rayon, with the PCISPH solver and the forces); the
 //! [`simulation`] host loop drives it. Modules follow the method: [`kernels`], [`neighbours`]
 //! (grid and neighbour lists), [`interaction`] (the paper's pair-force shapes and their
-//! calibration), [`boundary`] (solid sampling and
-//! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`sdf`] and
-//! [`mesh`] (curved and OBJ shapes), [`kinematics`] (keyframed solids), [`emitter`] (nozzles),
+//! calibration), [`geometry`] (shapes, signed distances, OBJ meshes, boundary sampling with
+//! Akinci 2012 volumes, fluid fill, the wall guard), [`kinematics`] (keyframed solids),
+//! [`emitter`] (nozzles),
 //! [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
 //! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), [`surface`] (surface particle
 //! detection, §4.3). docs/design.md describes the data flow of a step and the backend seam.
 
 pub mod analysis;
 pub mod backend;
-pub mod boundary;
-pub mod bubble;
-pub mod collide;
+pub mod bubbles;
+pub mod calibration;
 pub mod emitter;
 pub mod error;
-pub mod fill;
+pub mod geometry;
 pub mod interaction;
 pub mod io;
 pub mod kernels;
 pub mod kinematics;
-pub mod mesh;
 pub mod model;
 pub mod neighbours;
 pub mod particles;
 pub mod phase;
 pub mod rng;
 pub mod scene;
-pub mod sdf;
 pub mod simulation;
 pub mod surface;
 

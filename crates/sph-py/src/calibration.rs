@@ -1,4 +1,4 @@
-//! The engine's physical calibration (`sph_core::interaction::calibration`): the surface
+//! The engine's physical calibration (`sph_core::calibration::surface_tension`): the surface
 //! tension γ (N/m) a pair coefficient c means, for a pair-force shape S(r) of support R.
 //! `sphrs/calibration.py` gives the functions their Python signatures and documentation.
 
@@ -8,7 +8,8 @@ use crate::scene::PyScene;
 use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn};
 use pyo3::prelude::*;
 use serde_json::json;
-use sph_core::interaction::{InteractionShape, PairShape, calibration};
+use sph_core::calibration::surface_tension;
+use sph_core::interaction::{InteractionShape, PairShape};
 use sph_core::scene::{InteractionModel, SimulationSettings};
 
 /// Interaction model names, as in scene files (`simulation.interaction_model`).
@@ -84,7 +85,7 @@ impl PyShape {
         }))
         .map_err(|e| value_error(format!("dpd: {e}")))?;
         Ok(Self {
-            shape: InteractionShape::for_settings(&settings, support_radius as f32),
+            shape: settings.interaction_shape(support_radius as f32),
             model: parsed,
             interaction_ratio: interaction_ratio as f32,
         })
@@ -97,8 +98,7 @@ impl PyShape {
     fn from_scene(scene: PyRef<'_, PyScene>, solid: bool) -> Self {
         let sim = &scene.scene.simulation;
         let h = sim.support_ratio * sim.particle_spacing;
-        let shape =
-            if solid { InteractionShape::solid_for_settings(sim, h) } else { InteractionShape::for_settings(sim, h) };
+        let shape = if solid { sim.solid_interaction_shape(h) } else { sim.interaction_shape(h) };
         Self { shape, model: sim.interaction_model, interaction_ratio: sim.interaction_ratio }
     }
 
@@ -132,7 +132,7 @@ impl PyShape {
 
     /// I_S = ∫₀^R r⁴ S(r) dr (m⁵), the integral the calibration rests on.
     fn fourth_moment(&self) -> f64 {
-        calibration::fourth_moment(&self.shape)
+        surface_tension::fourth_moment(&self.shape)
     }
 
     fn __repr__(&self) -> String {
@@ -143,19 +143,19 @@ impl PyShape {
 /// Continuum γ (N/m) for coefficient c at rest density ρ0.
 #[pyfunction]
 fn _calibration_continuum_surface_tension(shape: PyRef<'_, PyShape>, c: f64, rest_density: f64) -> f64 {
-    calibration::continuum_surface_tension(&shape.shape, c, rest_density)
+    surface_tension::continuum_surface_tension(&shape.shape, c, rest_density)
 }
 
 /// The coefficient whose continuum γ is `gamma`.
 #[pyfunction]
 fn _calibration_continuum_coefficient(shape: PyRef<'_, PyShape>, gamma: f64, rest_density: f64) -> f64 {
-    calibration::continuum_coefficient(&shape.shape, gamma, rest_density)
+    surface_tension::continuum_coefficient(&shape.shape, gamma, rest_density)
 }
 
 /// The coefficient that gives γ = `gamma` in the simulation.
 #[pyfunction]
 fn _calibration_coefficient_for_surface_tension(shape: PyRef<'_, PyShape>, gamma: f64, rest_density: f64) -> f64 {
-    calibration::coefficient_for_surface_tension(
+    surface_tension::coefficient_for_surface_tension(
         &shape.shape,
         shape.model,
         shape.interaction_ratio,
@@ -167,20 +167,20 @@ fn _calibration_coefficient_for_surface_tension(shape: PyRef<'_, PyShape>, gamma
 /// The γ (N/m) coefficient `c` gives in the simulation.
 #[pyfunction]
 fn _calibration_surface_tension_for_coefficient(shape: PyRef<'_, PyShape>, c: f64, rest_density: f64) -> f64 {
-    calibration::surface_tension_for_coefficient(&shape.shape, shape.model, shape.interaction_ratio, c, rest_density)
+    surface_tension::surface_tension_for_coefficient(&shape.shape, shape.model, shape.interaction_ratio, c, rest_density)
 }
 
 /// Simulated γ over the continuum estimate for a model at R = k·h.
 #[pyfunction]
 fn _calibration_discrete_ratio(model_name: &str, interaction_ratio: f64) -> PyResult<f64> {
     check_positive("interaction_ratio", interaction_ratio)?;
-    Ok(calibration::discrete_ratio(model(model_name)?, interaction_ratio as f32))
+    Ok(surface_tension::discrete_ratio(model(model_name)?, interaction_ratio as f32))
 }
 
 /// The (k, ratio) points a model's discrete ratio was measured at.
 #[pyfunction]
 fn _calibration_measured_ratios(model_name: &str) -> PyResult<Vec<(f64, f64)>> {
-    Ok(calibration::measured_ratios(model(model_name)?)
+    Ok(surface_tension::measured_ratios(model(model_name)?)
         .iter()
         .map(|p| (as_written(p.interaction_ratio), p.ratio))
         .collect())
@@ -196,6 +196,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_calibration_discrete_ratio, m)?)?;
     m.add_function(wrap_pyfunction!(_calibration_measured_ratios, m)?)?;
     m.add("INTERACTION_MODELS", MODELS.to_vec())?;
-    m.add("COSINE_DISCRETE_RATIO", calibration::COSINE_DISCRETE_RATIO)?;
+    m.add("COSINE_DISCRETE_RATIO", surface_tension::COSINE_DISCRETE_RATIO)?;
     Ok(())
 }

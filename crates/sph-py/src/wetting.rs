@@ -1,10 +1,10 @@
-//! The engine's wetting algebra (`sph_core::phase::wetting`): contact angle ↔ weighted pair
+//! The engine's wetting algebra (`sph_core::calibration::wetting`): contact angle ↔ weighted pair
 //! coefficients c̄ = ρ_a ρ_b c_ab. `sphrs/wetting.py` gives these functions their Python
 //! signatures and documentation.
 
 use crate::errors::value_error;
 use pyo3::prelude::*;
-use sph_core::phase::wetting::{self, Clamp, ContactAngle, ThreePhase, WettingError, WettingRelation};
+use sph_core::calibration::wetting::{self, Clamp, ContactAngle, ThreePhase, WettingError, WettingRelation};
 
 /// A relation by its scene-file name.
 pub fn relation(name: &str) -> PyResult<WettingRelation> {

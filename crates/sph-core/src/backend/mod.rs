@@ -9,12 +9,14 @@
 //! docs/design.md describes the seam and what each side owns.
 
 pub mod cpu;
+pub mod stats;
 
-use crate::bubble::Bubble;
+pub use stats::{StageTimes, StepStats};
+
+use crate::bubbles::Bubble;
 use crate::error::SimulationError;
 use crate::model::{Model, ParticleState};
 use crate::particles::{BoundaryParticles, FluidParticles};
-use crate::simulation::StepStats;
 use glam::Vec3;
 use std::fmt;
 use std::str::FromStr;

@@ -5,6 +5,26 @@
 //! 1.0 and 0.8).
 
 use super::PairShape;
+use serde::{Deserialize, Serialize};
+
+/// `[simulation.dpd]`: the two Poly6 terms of Eq. 5.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DpdSettings {
+    /// Support of the A term over h (default: `interaction_ratio`, the paper's refinement; Liu
+    /// et al. used 1.0).
+    #[serde(default)]
+    pub k1: Option<f32>,
+    /// Support of the B term over h (default 1.0 when k > 1; Liu et al.'s 0.8 when k = 1).
+    #[serde(default)]
+    pub k2: Option<f32>,
+    /// Weight of the A term (default: with B, chosen so that S(0) = 1 and S(R/3) = 0).
+    #[serde(default)]
+    pub a: Option<f32>,
+    /// Weight of the B term (give both A and B or neither).
+    #[serde(default)]
+    pub b: Option<f32>,
+}
 
 /// A·(1 − r²/s1²)³ + B·(1 − r²/s2²)³, each term zero beyond its support.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -11,15 +11,15 @@
 //!
 //! This module holds what every backend shares: the shapes, sampled into a [`ShapeTable`] of
 //! S(r)/r in r² ([`table`]; the shapes cost a `cos` or a few powers per pair, and the square
-//! root and division a few more), and the calibration. The CPU backend's pair loop is
+//! root and division a few more), and the model registry. The CPU backend's pair loop is
 //! `backend::cpu::forces::pairwise`. Each shape is one file: [`cosine`]
 //! (Eq. 4, the default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel);
 //! [`akinci2013`] completes the last into the full Akinci 2013 baseline (its adhesion kernel
-//! here, its curvature term in the backend); [`calibration`] converts a surface tension in N/m into a coefficient.
+//! here, its curvature term in the backend); [`crate::calibration`] converts
+//! a surface tension in N/m into a coefficient.
 
 pub mod akinci;
 pub mod akinci2013;
-pub mod calibration;
 pub mod cosine;
 pub mod dpd;
 pub mod table;
@@ -30,7 +30,37 @@ pub use cosine::Cosine;
 pub use dpd::Dpd;
 pub use table::ShapeTable;
 
-use crate::scene::{InteractionModel, SimulationSettings};
+use dpd::DpdSettings;
+use serde::{Deserialize, Serialize};
+
+/// The pairwise interaction force model (the paper's §3–4.1, docs/interaction.md), each in its
+/// own file under `forces::interaction`.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum InteractionModel {
+    /// Refined Tartakovsky–Meakin, S(r) = cos(3πr/(2R)) (the paper's Eq. 4).
+    #[default]
+    Cosine,
+    /// Refined Liu et al., S(r) = A·W6(r, k1·h) + B·W6(r, k2·h) (Eq. 5).
+    Dpd,
+    /// Akinci 2013's cohesion kernel at radius R (Fig. 2f).
+    Akinci,
+    /// The full Akinci 2013 model: cohesion kernel, curvature term and adhesion kernel
+    /// (Fig. 2g), a baseline for comparison.
+    Akinci2013,
+}
+
+impl InteractionModel {
+    /// The name used in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            InteractionModel::Cosine => "cosine",
+            InteractionModel::Dpd => "dpd",
+            InteractionModel::Akinci => "akinci",
+            InteractionModel::Akinci2013 => "akinci2013",
+        }
+    }
+}
 
 /// The radial shape S(r) of a pair force, S = 0 from `radius()` on; normalised so that
 /// coefficients are comparable across models (S(0) = 1 for the cohesion shapes, peak −1 for
@@ -57,27 +87,27 @@ pub enum InteractionShape {
 }
 
 impl InteractionShape {
-    /// The shape of `settings.interaction_model` for support radius `h`.
-    pub fn for_settings(settings: &SimulationSettings, h: f32) -> Self {
-        let radius = settings.interaction_ratio * h;
-        match settings.interaction_model {
+    /// The shape of `model` at k = `ratio` for support radius `h` (`dpd` sets the two terms
+    /// of Eq. 5 where the model is `dpd`).
+    pub fn new(model: InteractionModel, ratio: f32, dpd: &DpdSettings, h: f32) -> Self {
+        let radius = ratio * h;
+        match model {
             InteractionModel::Cosine => Self::Cosine(Cosine::new(radius)),
             InteractionModel::Dpd => {
-                let d = &settings.dpd;
-                let k1 = d.k1.unwrap_or(settings.interaction_ratio);
-                let k2 = d.k2.unwrap_or(default_dpd_k2(settings.interaction_ratio));
-                Self::Dpd(Dpd::new(k1 * h, k2 * h, d.a.zip(d.b)))
+                let k1 = dpd.k1.unwrap_or(ratio);
+                let k2 = dpd.k2.unwrap_or(default_dpd_k2(ratio));
+                Self::Dpd(Dpd::new(k1 * h, k2 * h, dpd.a.zip(dpd.b)))
             }
             InteractionModel::Akinci | InteractionModel::Akinci2013 => Self::Akinci(AkinciCohesion::new(radius)),
         }
     }
 
-    /// The fluid–solid shape of `settings`: Akinci's adhesion kernel for `akinci2013`, the
-    /// fluid shape otherwise.
-    pub fn solid_for_settings(settings: &SimulationSettings, h: f32) -> Self {
-        match settings.interaction_model {
-            InteractionModel::Akinci2013 => Self::AkinciAdhesion(AkinciAdhesion::new(settings.interaction_ratio * h)),
-            _ => Self::for_settings(settings, h),
+    /// The fluid–solid shape of `model`: Akinci's adhesion kernel for `akinci2013`, the fluid
+    /// shape otherwise.
+    pub fn for_solids(model: InteractionModel, ratio: f32, dpd: &DpdSettings, h: f32) -> Self {
+        match model {
+            InteractionModel::Akinci2013 => Self::AkinciAdhesion(AkinciAdhesion::new(ratio * h)),
+            _ => Self::new(model, ratio, dpd, h),
         }
     }
 }

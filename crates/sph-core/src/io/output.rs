@@ -3,11 +3,20 @@
 
 use super::{Snapshot, ply, vtk};
 use crate::error::SimulationError;
-use crate::scene::FrameFormat;
-use crate::simulation::FrameStats;
+use serde::{Deserialize, Serialize};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+
+/// A frame file format.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FrameFormat {
+    /// Binary little-endian PLY (Blender, Houdini, MeshLab).
+    Ply,
+    /// VTK XML PolyData `.vtp` plus a `.pvd` series (ParaView).
+    Vtk,
+}
 
 /// Writes frames, the series index and the stats log of one run.
 pub struct FrameWriter {
@@ -59,7 +68,7 @@ impl FrameWriter {
     }
 
     /// Appends one line to `stats.jsonl` and flushes it, so the log survives a failed run.
-    pub fn write_stats(&mut self, stats: &FrameStats) -> Result<(), SimulationError> {
+    pub fn write_stats(&mut self, stats: &impl Serialize) -> Result<(), SimulationError> {
         let path = self.dir.join("stats.jsonl");
         let line = serde_json::to_string(stats).expect("stats serialize");
         writeln!(self.stats, "{line}").and_then(|_| self.stats.flush()).map_err(|e| io_error(&path, e))

@@ -3,18 +3,19 @@
 //! pops, and the id layout (fluid ids below the capacity, boundary ids from it).
 
 use super::Model;
-use crate::boundary::{akinci_volumes, sample_solid};
-use crate::bubble::Bubble;
-use crate::collide::Collider;
-use crate::emitter::{Emitter, layer_count};
+use crate::bubbles::Bubble;
+use crate::emitter::Emitter;
 use crate::error::SceneError;
-use crate::fill::fill_fluid;
+use crate::geometry::boundary::{akinci_volumes, sample_solid};
+use crate::geometry::collide::Collider;
+use crate::geometry::fill::fill_fluid;
+use crate::geometry::sdf::{LoadedMesh, Sdf};
+use crate::geometry::{Shape, shape_bounds};
 use crate::kernels::KernelPair;
 use crate::kinematics::Motion;
 use crate::neighbours::grid::{CellSort, UniformGrid};
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
-use crate::scene::{Scene, Shape};
-use crate::sdf::{LoadedMesh, Sdf};
+use crate::scene::Scene;
 use glam::Vec3;
 
 /// What a backend takes over: the particles and the solids that move or guard.
@@ -70,7 +71,7 @@ impl InitialState {
 
         let (mut boundary, boundary_cells, motions) =
             sample_boundary(scene, model, &grid, &solid_meshes, model.resolution.kernels());
-        let colliders: Vec<Collider> = scene.solids.iter().filter_map(Collider::of).collect();
+        let colliders: Vec<Collider> = scene.solids.iter().filter_map(|s| Collider::of(&s.surface())).collect();
         let solids = Solids { scene, meshes: &solid_meshes, colliders: &colliders, grid: &grid };
         let (mut fluid, removed_overlapping) =
             fill_volumes(scene, model, &fluid_meshes, &solids, &boundary, &boundary_cells);
@@ -154,12 +155,12 @@ fn sample_boundary(
     let mut boundary = BoundaryParticles::default();
     let mut motions = Vec::with_capacity(scene.solids.len());
     for (i, solid) in scene.solids.iter().enumerate() {
-        sample_solid(solid, dx, meshes[i].as_ref(), &mut boundary.position);
+        sample_solid(&solid.surface(), dx, meshes[i].as_ref(), &mut boundary.position);
         let phase = model.phases.index_of(&solid.phase).expect("validated phase") as u16;
         boundary.phase.resize(boundary.position.len(), phase);
         boundary.solid.resize(boundary.position.len(), i as u16);
         motions.push((!solid.keyframes.is_empty()).then(|| {
-            let (lo, hi) = crate::scene::validate::shape_bounds(&solid.shape);
+            let (lo, hi) = shape_bounds(&solid.shape);
             Motion::new(&solid.keyframes, solid.pivot.map_or(0.5 * (lo + hi), Vec3::from))
         }));
     }
@@ -215,7 +216,8 @@ fn fill_volumes(
     };
     for (f, spec) in scene.fluids.iter().enumerate() {
         let mut positions = Vec::new();
-        fill_fluid(spec, dx, scene.simulation.seed.wrapping_add(f as u64), meshes[f].as_ref(), &mut positions);
+        let seed = scene.simulation.seed.wrapping_add(f as u64);
+        fill_fluid(&spec.shape, spec.jitter, dx, seed, meshes[f].as_ref(), &mut positions);
         let phase = model.phases.index_of(&spec.phase).expect("validated phase");
         let rest_density = model.phases.get(phase).rest_density;
         // Where volumes overlap the later entry wins (a yolk inside the white).
@@ -252,7 +254,8 @@ fn fill_bubbles(scene: &Scene, model: &Model, fluid: &mut FluidParticles, body_n
         let body = (scene.fluids.len() + k) as u32;
         let mut positions = Vec::new();
         let seed = scene.simulation.seed.wrapping_add(body as u64);
-        fill_fluid(&spec.as_fluid(), model.resolution.dx, seed, None, &mut positions);
+        let volume = spec.as_fluid();
+        fill_fluid(&volume.shape, volume.jitter, model.resolution.dx, seed, None, &mut positions);
         let gas = phases.index_of(&spec.gas_phase).expect("validated phase");
         let film = phases.index_of(&spec.film_phase).expect("validated phase") as u16;
         let rest_density = phases.get(gas).rest_density;
@@ -293,7 +296,8 @@ fn build_emitters(
     for (k, spec) in scene.emitters.iter().enumerate() {
         let body = (scene.fluids.len() + scene.bubbles.len() + k) as u32;
         let phase = phases.index_of(&spec.phase).expect("validated phase") as u16;
-        let mut emitter = Emitter::new(spec, sim, phase, body);
+        let nozzle = spec.nozzle(sim.duration);
+        let mut emitter = Emitter::new(&nozzle, sim.particle_spacing, phase, body);
         if let (Some(film), Some(a)) = (&spec.film_phase, spec.film_fraction) {
             let film = phases.index_of(film).expect("validated phase") as u16;
             emitter.film_phase = Some(film);
@@ -312,7 +316,7 @@ fn build_emitters(
                 fixed_fraction: Some(a),
             });
         }
-        stream_particles += layer_count(spec, sim) * emitter.layer_size() as u64;
+        stream_particles += nozzle.layer_count(sim.particle_spacing) * emitter.layer_size() as u64;
         body_names.push(format!("emitter[{k}] ({})", spec.phase));
         emitters.push(emitter);
     }

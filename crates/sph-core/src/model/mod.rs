@@ -9,11 +9,13 @@ pub mod initial;
 
 pub use initial::{InitialState, ParticleState};
 
+use crate::calibration::contact_angle;
+use crate::calibration::surface_tension;
 use crate::error::SceneError;
-use crate::interaction::{InteractionShape, PairShape, calibration};
+use crate::interaction::{InteractionShape, PairShape};
 use crate::kernels::KernelPair;
-use crate::phase::PhaseTable;
-use crate::phase::coefficients::CoefficientTable;
+use crate::phase::coefficients::{CoefficientSetup, CoefficientTable, PairEntry, PairValue};
+use crate::phase::{Phase, PhaseTable};
 use crate::scene::validate::{TimeStepBounds, scene_bounds, time_step_bounds};
 use crate::scene::{InteractionModel, KernelChoice, PhaseKind, Scene, TimeStepMode};
 use crate::surface::{
@@ -211,15 +213,15 @@ impl Model {
         let sim = &scene.simulation;
         let resolution = resolution(sim.particle_spacing, sim.support_ratio * sim.particle_spacing, sim.kernel);
         let h = resolution.h;
-        let phases = PhaseTable::new(scene, resolution.n0);
-        let shape = InteractionShape::for_settings(sim, h);
-        let coefficients = CoefficientTable::new(scene, &phases, &shape);
+        let phases = phase_table(scene, resolution.n0);
+        let shape = sim.interaction_shape(h);
+        let coefficients = coefficient_table(scene, &phases, &shape);
         let films = !scene.bubbles.is_empty() || scene.emitters.iter().any(|e| e.film_phase.is_some());
         let interaction = coefficients.involves_fluid(&phases).then(|| InteractionParams {
             model: sim.interaction_model,
             ratio: sim.interaction_ratio,
             shape,
-            solid_shape: InteractionShape::solid_for_settings(sim, h),
+            solid_shape: sim.solid_interaction_shape(h),
             films,
         });
         // One grid serves both lists: its cell is the larger radius.
@@ -292,7 +294,7 @@ impl Model {
         let c = self.coefficients.get(phase, phase) as f64;
         let p = self.phases.get(phase);
         (p.kind == PhaseKind::Fluid && c != 0.0).then(|| {
-            calibration::surface_tension_for_coefficient(
+            surface_tension::surface_tension_for_coefficient(
                 &force.shape,
                 force.model,
                 force.ratio,
@@ -321,6 +323,57 @@ fn resolution(dx: f32, h: f32, kernel: KernelChoice) -> Resolution {
     let n0 = kernels.rest_number_density(dx);
     let (raw_delta_dt2, gradient_normalisation) = kernels.delta_dt2_and_normalisation(dx, n0);
     Resolution { dx, h, n0, kernel, delta_dt2: raw_delta_dt2 * gradient_normalisation, gradient_normalisation }
+}
+
+/// The phases of `scene`, each particle's mass m = ρ0/n0 so that the prototype lattice at
+/// rest reads ρ0 (`rest_number_density` is n0).
+fn phase_table(scene: &Scene, rest_number_density: f32) -> PhaseTable {
+    PhaseTable::new(
+        scene
+            .phases
+            .iter()
+            .map(|p| Phase {
+                name: p.name.clone(),
+                kind: p.kind,
+                rest_density: p.rest_density,
+                viscosity: p.viscosity,
+                color: p.color,
+                mass: p.rest_density / rest_number_density,
+            })
+            .collect(),
+    )
+}
+
+/// The coefficient table of `scene`'s `[[interaction]]` entries; `shape` is the fluid shape
+/// `surface_tension` entries are calibrated for.
+fn coefficient_table(scene: &Scene, phases: &PhaseTable, shape: &InteractionShape) -> CoefficientTable {
+    let sim = &scene.simulation;
+    let index = |name: &String| phases.index_of(name).expect("validated phase");
+    let entries: Vec<PairEntry> = scene
+        .interactions
+        .iter()
+        .map(|e| PairEntry {
+            a: index(&e.phases[0]),
+            b: index(&e.phases[1]),
+            value: match (e.c, e.surface_tension, e.contact_angle_deg) {
+                (Some(c), _, _) => PairValue::Coefficient(c),
+                (None, Some(gamma), _) => PairValue::SurfaceTension(gamma),
+                (None, None, Some(theta)) => PairValue::ContactAngle(theta),
+                (None, None, None) => unreachable!("validated: one value per entry"),
+            },
+        })
+        .collect();
+    let setup = CoefficientSetup {
+        shape,
+        model: sim.interaction_model,
+        ratio: sim.interaction_ratio,
+        given_scale: sim
+            .coefficient_spacing
+            .map_or(1.0, |reference| (reference as f64 / sim.particle_spacing as f64).powi(5)),
+        relation: sim.effective_wetting_relation(),
+        uncalibrated: contact_angle::CONDITIONS.check(&sim.interaction_setup()).err(),
+    };
+    CoefficientTable::new(&entries, phases, &setup)
 }
 
 /// The detector `[simulation.surface]` selects, for spacing `dx` and support `h`.

@@ -5,18 +5,18 @@
 //!
 //! An entry gives c directly, or a surface tension γ for a fluid with itself (converted by the
 //! calibration of docs/interaction.md#calibration), or a contact angle for a fluid on a solid
-//! (converted by the scene's wetting relation, [`super::wetting`]). Self-pairs are resolved
+//! (converted by the scene's wetting relation, [`crate::calibration::wetting`]). Self-pairs are resolved
 //! first, since a contact angle is relative to the fluid's own cohesion c_ββ.
 
+use super::PhaseKind;
 use super::PhaseTable;
-use super::contact_calibration;
-use super::wetting::{
+use crate::calibration::surface_tension;
+use crate::calibration::wetting::{
     ContactAngle, ThreePhase, WettingError, WettingRelation, contact_angle, contact_angle_three_phase,
     solid_fluid_coefficient_for_angle, weighted_coefficient,
 };
+use crate::interaction::InteractionModel;
 use crate::interaction::InteractionShape;
-use crate::interaction::calibration;
-use crate::scene::{PhaseKind, Scene};
 
 /// Where a coefficient came from, for `sphrs info` and `sphrs wetting`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,6 +45,45 @@ impl std::fmt::Display for CoefficientSource {
     }
 }
 
+/// How one pair's coefficient is given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PairValue {
+    /// c directly.
+    Coefficient(f32),
+    /// For a fluid with itself: a surface tension γ (N/m).
+    SurfaceTension(f32),
+    /// For a fluid–solid pair: a contact angle (degrees).
+    ContactAngle(f32),
+}
+
+/// One `[[interaction]]` entry with its phases as table indices.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairEntry {
+    /// First phase.
+    pub a: usize,
+    /// Second phase.
+    pub b: usize,
+    /// The value given.
+    pub value: PairValue,
+}
+
+/// What converting the entries takes.
+#[derive(Clone, Debug)]
+pub struct CoefficientSetup<'a> {
+    /// The fluid shape `surface_tension` entries are calibrated for.
+    pub shape: &'a InteractionShape,
+    /// Its model.
+    pub model: InteractionModel,
+    /// k = R/h.
+    pub ratio: f32,
+    /// The factor given `c` values are scaled by ((reference Δx/Δx)⁵ of `coefficient_spacing`).
+    pub given_scale: f64,
+    /// The relation contact angles are converted with.
+    pub relation: WettingRelation,
+    /// Why the measured wetting calibration does not apply, if it does not.
+    pub uncalibrated: Option<String>,
+}
+
 /// c_ab for every ordered pair of phases (symmetric).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CoefficientTable {
@@ -56,52 +95,44 @@ pub struct CoefficientTable {
 }
 
 impl CoefficientTable {
-    /// Builds the table of a validated scene; `shape` is the scene's interaction shape, which
-    /// `surface_tension` entries are calibrated for.
-    pub fn new(scene: &Scene, phases: &PhaseTable, shape: &InteractionShape) -> Self {
+    /// Builds the table from `entries` (a validated scene's `[[interaction]]` entries with
+    /// their phases resolved): given values first, surface tensions converted by the
+    /// calibration of `setup`, then contact angles, which need the fluid's self-coefficient.
+    pub fn new(entries: &[PairEntry], phases: &PhaseTable, setup: &CoefficientSetup<'_>) -> Self {
         let n = phases.len();
         let mut table = Self {
             phases: n,
             c: vec![0.0; n * n],
             source: vec![CoefficientSource::Unset; n * n],
-            uncalibrated: contact_calibration::CONDITIONS.check(scene).err(),
+            uncalibrated: setup.uncalibrated.clone(),
         };
-        let pair = |names: &[String]| {
-            let a = phases.index_of(&names[0]).expect("validated phase");
-            let b = phases.index_of(&names[1]).expect("validated phase");
-            (a, b)
-        };
-        let sim = &scene.simulation;
-        let given_scale =
-            sim.coefficient_spacing.map_or(1.0, |reference| (reference as f64 / sim.particle_spacing as f64).powi(5));
-        for entry in scene.interactions.iter().filter(|e| e.contact_angle_deg.is_none()) {
-            let (a, b) = pair(&entry.phases);
-            let (c, source) = match (entry.c, entry.surface_tension) {
-                (Some(c), _) => (c as f64 * given_scale, CoefficientSource::Given),
-                (None, Some(gamma)) => {
+        for entry in entries {
+            let (a, b) = (entry.a, entry.b);
+            let (c, source) = match entry.value {
+                PairValue::Coefficient(c) => (c as f64 * setup.given_scale, CoefficientSource::Given),
+                PairValue::SurfaceTension(gamma) => {
                     let rho0 = phases.get(a).rest_density as f64;
-                    let c = calibration::coefficient_for_surface_tension(
-                        shape,
-                        sim.interaction_model,
-                        sim.interaction_ratio,
+                    let c = surface_tension::coefficient_for_surface_tension(
+                        setup.shape,
+                        setup.model,
+                        setup.ratio,
                         gamma as f64,
                         rho0,
                     );
                     (c, CoefficientSource::SurfaceTension(gamma as f64))
                 }
-                (None, None) => unreachable!("validated: one value per entry"),
+                PairValue::ContactAngle(_) => continue,
             };
             table.set(a, b, c as f32, source);
         }
-        let relation = effective_relation(scene);
-        for entry in &scene.interactions {
-            let Some(theta) = entry.contact_angle_deg else { continue };
-            let (a, b) = pair(&entry.phases);
+        for entry in entries {
+            let PairValue::ContactAngle(theta) = entry.value else { continue };
+            let (a, b) = (entry.a, entry.b);
             let fluid = if phases.get(a).kind == PhaseKind::Fluid { a } else { b };
             let c_fluid = table.get(fluid, fluid) as f64;
-            let c = solid_fluid_coefficient_for_angle(relation, theta as f64, c_fluid)
+            let c = solid_fluid_coefficient_for_angle(setup.relation, theta as f64, c_fluid)
                 .expect("validated: angle in range and the fluid has cohesion");
-            table.set(a, b, c as f32, CoefficientSource::ContactAngle(theta as f64, relation));
+            table.set(a, b, c as f32, CoefficientSource::ContactAngle(theta as f64, setup.relation));
         }
         table
     }
@@ -194,14 +225,4 @@ pub struct ContactAnglePrediction {
     pub surrounding: Option<usize>,
     /// The prediction of each relation, in the order of [`WettingRelation::ALL`].
     pub angles: [Result<ContactAngle, WettingError>; 3],
-}
-
-/// The relation a scene's `contact_angle_deg` entries are converted with: its
-/// `wetting_relation`, except that the measured one gives way to the vacuum relation where the
-/// scene's interaction set-up is not the calibration's (validation warns about that).
-pub fn effective_relation(scene: &Scene) -> WettingRelation {
-    match scene.simulation.wetting_relation {
-        WettingRelation::Measured if contact_calibration::CONDITIONS.check(scene).is_err() => WettingRelation::Vacuum,
-        relation => relation,
-    }
 }

@@ -1,14 +1,21 @@
-//! The phase table: every material of a scene with its derived per-particle constants; the
-//! phase-pair [`coefficients`] of the interaction force and the [`wetting`] algebra that relates
-//! them to contact angles, with the [`contact_calibration`] measured for it; the two-phase
-//! [`film`] particles of bubbles mix the table by Eq. 11.
+//! The phase table: every material of a scene with its derived per-particle constants, and
+//! the phase-pair [`coefficients`] of the interaction force (contact angles are converted by
+//! [`crate::calibration::wetting`]; bubbles' two-phase particles mix the table by Eq. 11,
+//! [`crate::bubbles::film`]).
 
 pub mod coefficients;
-pub mod contact_calibration;
-pub mod film;
-pub mod wetting;
 
-use crate::scene::{PhaseKind, Scene};
+use serde::{Deserialize, Serialize};
+
+/// What a phase is.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseKind {
+    /// Moves and is solved for.
+    Fluid,
+    /// Sampled into static boundary particles.
+    Solid,
+}
 
 /// One material.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,20 +44,8 @@ pub struct PhaseTable {
 }
 
 impl PhaseTable {
-    /// Builds the table; `rest_number_density` is n0 = Σ_j W_ij of the prototype lattice.
-    pub fn new(scene: &Scene, rest_number_density: f32) -> Self {
-        let phases = scene
-            .phases
-            .iter()
-            .map(|p| Phase {
-                name: p.name.clone(),
-                kind: p.kind,
-                rest_density: p.rest_density,
-                viscosity: p.viscosity,
-                color: p.color,
-                mass: p.rest_density / rest_number_density,
-            })
-            .collect();
+    /// The table of `phases`, in scene order.
+    pub fn new(phases: Vec<Phase>) -> Self {
         Self { phases }
     }
 

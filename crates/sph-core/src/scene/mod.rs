@@ -13,6 +13,16 @@ use serde::{Deserialize, Serialize};
 pub use load::{Override, SceneSource};
 pub use validate::Warning;
 
+// The value types the engine defines, re-exported where scene files name them.
+use crate::calibration::wetting::WettingRelation;
+pub use crate::geometry::shape::{HalfSpace, Shape};
+pub use crate::interaction::InteractionModel;
+pub use crate::interaction::dpd::DpdSettings;
+pub use crate::io::output::FrameFormat;
+pub use crate::kernels::KernelChoice;
+pub use crate::kinematics::Keyframe as KeyframeSpec;
+pub use crate::phase::PhaseKind;
+
 /// The only format string this version reads.
 pub const FORMAT: &str = "sphrs-scene/1";
 
@@ -130,7 +140,7 @@ pub struct SimulationSettings {
     pub coefficient_spacing: Option<f32>,
     /// Which contact-angle relation `contact_angle_deg` entries are converted with.
     #[serde(default)]
-    pub wetting_relation: crate::phase::wetting::WettingRelation,
+    pub wetting_relation: WettingRelation,
     /// Parameters of the `dpd` interaction model.
     #[serde(default)]
     pub dpd: DpdSettings,
@@ -148,6 +158,43 @@ pub struct SimulationSettings {
     /// PCISPH settings.
     #[serde(default)]
     pub solver: SolverSettings,
+}
+
+impl SimulationSettings {
+    /// The fluid–fluid shape of the interaction force these settings select, for support `h`.
+    pub fn interaction_shape(&self, h: f32) -> crate::interaction::InteractionShape {
+        crate::interaction::InteractionShape::new(self.interaction_model, self.interaction_ratio, &self.dpd, h)
+    }
+
+    /// The settings the calibrations depend on.
+    pub fn interaction_setup(&self) -> crate::calibration::InteractionSetup {
+        crate::calibration::InteractionSetup {
+            kernel: self.kernel,
+            interaction_model: self.interaction_model,
+            interaction_ratio: self.interaction_ratio,
+            support_ratio: self.support_ratio,
+            dpd: self.dpd.clone(),
+        }
+    }
+
+    /// The relation `contact_angle_deg` entries are converted with: `wetting_relation`,
+    /// except that the measured one gives way to the vacuum relation where the interaction
+    /// set-up is not the calibration's (validation warns about that).
+    pub fn effective_wetting_relation(&self) -> WettingRelation {
+        match self.wetting_relation {
+            WettingRelation::Measured
+                if crate::calibration::contact_angle::CONDITIONS.check(&self.interaction_setup()).is_err() =>
+            {
+                WettingRelation::Vacuum
+            }
+            relation => relation,
+        }
+    }
+
+    /// The fluid–solid shape these settings select, for support `h`.
+    pub fn solid_interaction_shape(&self, h: f32) -> crate::interaction::InteractionShape {
+        crate::interaction::InteractionShape::for_solids(self.interaction_model, self.interaction_ratio, &self.dpd, h)
+    }
 }
 
 /// `simulation.domain`: an axis-aligned box.
@@ -183,75 +230,6 @@ impl Default for SolverSettings {
             max_iterations: default_max_iterations(),
         }
     }
-}
-
-/// Kernel pair used by the solver.
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum KernelChoice {
-    /// Poly6 density, Spiky gradient (the paper, Müller 2003).
-    #[default]
-    Poly6Spiky,
-    /// Cubic spline for both (SPlisHSPlasH's default).
-    Cubic,
-}
-
-impl KernelChoice {
-    /// The name used in scene files.
-    pub fn name(self) -> &'static str {
-        match self {
-            KernelChoice::Poly6Spiky => "poly6_spiky",
-            KernelChoice::Cubic => "cubic",
-        }
-    }
-}
-
-/// The pairwise interaction force model (the paper's §3–4.1, docs/interaction.md), each in its
-/// own file under `forces::interaction`.
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum InteractionModel {
-    /// Refined Tartakovsky–Meakin, S(r) = cos(3πr/(2R)) (the paper's Eq. 4).
-    #[default]
-    Cosine,
-    /// Refined Liu et al., S(r) = A·W6(r, k1·h) + B·W6(r, k2·h) (Eq. 5).
-    Dpd,
-    /// Akinci 2013's cohesion kernel at radius R (Fig. 2f).
-    Akinci,
-    /// The full Akinci 2013 model: cohesion kernel, curvature term and adhesion kernel
-    /// (Fig. 2g), a baseline for comparison.
-    Akinci2013,
-}
-
-impl InteractionModel {
-    /// The name used in scene files.
-    pub fn name(self) -> &'static str {
-        match self {
-            InteractionModel::Cosine => "cosine",
-            InteractionModel::Dpd => "dpd",
-            InteractionModel::Akinci => "akinci",
-            InteractionModel::Akinci2013 => "akinci2013",
-        }
-    }
-}
-
-/// `[simulation.dpd]`: the two Poly6 terms of Eq. 5.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct DpdSettings {
-    /// Support of the A term over h (default: `interaction_ratio`, the paper's refinement; Liu
-    /// et al. used 1.0).
-    #[serde(default)]
-    pub k1: Option<f32>,
-    /// Support of the B term over h (default 1.0 when k > 1; Liu et al.'s 0.8 when k = 1).
-    #[serde(default)]
-    pub k2: Option<f32>,
-    /// Weight of the A term (default: with B, chosen so that S(0) = 1 and S(R/3) = 0).
-    #[serde(default)]
-    pub a: Option<f32>,
-    /// Weight of the B term (give both A and B or neither).
-    #[serde(default)]
-    pub b: Option<f32>,
 }
 
 /// `[[interaction]]`: the coefficient of one pair of phases, given in exactly one way.
@@ -418,6 +396,20 @@ pub struct EmitterSpec {
     pub film_fraction: Option<f32>,
 }
 
+impl EmitterSpec {
+    /// Its nozzle, closing at `end` or at the scene's `duration`.
+    pub fn nozzle(&self, duration: f32) -> crate::emitter::Nozzle {
+        crate::emitter::Nozzle {
+            centre: self.centre.into(),
+            direction: self.direction.into(),
+            radius: self.radius,
+            speed: self.speed,
+            start: self.start,
+            end: self.end.unwrap_or(duration),
+        }
+    }
+}
+
 /// `[[pop]]`: removes a bubble's particles at a time, so that a cluster rearranges (Fig. 10).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -456,105 +448,6 @@ pub struct PhaseSpec {
     /// Preview colour, linear RGB in [0, 1].
     #[serde(default = "default_color")]
     pub color: [f32; 3],
-}
-
-/// What a phase is.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum PhaseKind {
-    /// Moves and is solved for.
-    Fluid,
-    /// Sampled into static boundary particles.
-    Solid,
-}
-
-/// A geometric shape; which shapes a fluid or a solid accepts is checked by validation.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum Shape {
-    /// Axis-aligned box.
-    Box {
-        /// Lower corner (m).
-        min: [f32; 3],
-        /// Upper corner (m).
-        max: [f32; 3],
-    },
-    /// Sphere.
-    Sphere {
-        /// Centre (m).
-        centre: [f32; 3],
-        /// Radius (m).
-        radius: f32,
-    },
-    /// Ellipsoid with semi-axes along x, y and z; as a solid with `inside = true`, a shell
-    /// (an egg).
-    Ellipsoid {
-        /// Centre (m).
-        centre: [f32; 3],
-        /// Semi-axes along x, y, z (m).
-        radii: [f32; 3],
-    },
-    /// Circular cylinder from `base` along `axis` (its length is the height); as a solid with
-    /// `capped = false`, an open tube (a tap's nozzle).
-    Cylinder {
-        /// Centre of the base disc (m).
-        base: [f32; 3],
-        /// From the base centre to the top centre (m).
-        axis: [f32; 3],
-        /// Radius (m).
-        radius: f32,
-        /// Closed by two flat discs (default); false = the side wall only, open at both ends.
-        #[serde(default = "default_true")]
-        capped: bool,
-    },
-    /// A closed triangle mesh read from a Wavefront OBJ file (crate::mesh), scaled about the
-    /// origin and then translated.
-    Mesh {
-        /// The OBJ file; relative paths are relative to the scene file.
-        path: String,
-        /// Uniform scale applied to the file's coordinates.
-        #[serde(default = "default_scale")]
-        scale: f32,
-        /// Translation applied after scaling (m).
-        #[serde(default)]
-        translation: [f32; 3],
-    },
-    /// A finite rectangular piece of a plane (solids only).
-    Plane {
-        /// A point on the plane, the centre of the sampled rectangle (m).
-        point: [f32; 3],
-        /// Normal, pointing to the fluid side.
-        normal: [f32; 3],
-        /// Side lengths of the sampled rectangle (m).
-        size: [f32; 2],
-    },
-}
-
-impl Shape {
-    /// True when `p` lies inside the shape; `mesh` is the loaded mesh of a mesh shape.
-    pub fn contains(&self, p: glam::Vec3, mesh: Option<&crate::sdf::LoadedMesh>) -> bool {
-        match self {
-            Shape::Box { min, max } => p.cmpge((*min).into()).all() && p.cmple((*max).into()).all(),
-            Shape::Sphere { centre, radius } => p.distance(glam::Vec3::from(*centre)) < *radius,
-            Shape::Ellipsoid { .. } | Shape::Cylinder { .. } => {
-                crate::sdf::Sdf::of(self).is_some_and(|sdf| sdf.distance(p) < 0.0)
-            }
-            Shape::Mesh { .. } => mesh.is_some_and(|m| m.query.contains(p)),
-            Shape::Plane { .. } => false,
-        }
-    }
-
-    /// The name used in scene files.
-    pub fn type_name(&self) -> &'static str {
-        match self {
-            Shape::Box { .. } => "box",
-            Shape::Sphere { .. } => "sphere",
-            Shape::Ellipsoid { .. } => "ellipsoid",
-            Shape::Cylinder { .. } => "cylinder",
-            Shape::Mesh { .. } => "mesh",
-            Shape::Plane { .. } => "plane",
-        }
-    }
 }
 
 /// `[[fluid]]`: a volume of one fluid phase.
@@ -608,36 +501,19 @@ impl SolidSpec {
 
     /// True when a point of the sampled solid survives the `keep` cuts.
     pub fn keeps(&self, p: glam::Vec3) -> bool {
-        self.keep.iter().all(|h| (p - glam::Vec3::from(h.point)).dot(glam::Vec3::from(h.normal)) >= 0.0)
+        self.surface().keeps(p)
     }
-}
 
-/// A half-space `(x − point)·normal ≥ 0`.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct HalfSpace {
-    /// A point on the cutting plane (m).
-    pub point: [f32; 3],
-    /// Points into the kept side.
-    pub normal: [f32; 3],
-}
-
-/// One pose of a kinematic solid: at `time`, translated by `translation` and turned by
-/// `angle_deg` about `axis` through the solid's pivot, both from the rest pose.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct KeyframeSpec {
-    /// Time (s).
-    pub time: f32,
-    /// Displacement from the rest pose (m).
-    #[serde(default)]
-    pub translation: [f32; 3],
-    /// Rotation axis (normalised by the simulator).
-    #[serde(default = "default_up")]
-    pub axis: [f32; 3],
-    /// Rotation angle in degrees (right-handed about `axis`).
-    #[serde(default)]
-    pub angle_deg: f32,
+    /// Its surface, as sampling and the wall guard take it.
+    pub fn surface(&self) -> crate::geometry::SolidSurface<'_> {
+        crate::geometry::SolidSurface {
+            shape: &self.shape,
+            inside: self.inside,
+            layers: self.layers,
+            keep: &self.keep,
+            moves: !self.keyframes.is_empty(),
+        }
+    }
 }
 
 /// `[output]`.
@@ -773,16 +649,6 @@ impl std::str::FromStr for ColourBy {
     }
 }
 
-/// A frame file format.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum FrameFormat {
-    /// Binary little-endian PLY (Blender, Houdini, MeshLab).
-    Ply,
-    /// VTK XML PolyData `.vtp` plus a `.pvd` series (ParaView).
-    Vtk,
-}
-
 fn default_support_ratio() -> f32 {
     2.0
 }
@@ -821,9 +687,6 @@ fn default_rest_density() -> f32 {
 }
 fn default_color() -> [f32; 3] {
     [0.3, 0.5, 0.9]
-}
-fn default_scale() -> f32 {
-    1.0
 }
 fn default_layers() -> u32 {
     2

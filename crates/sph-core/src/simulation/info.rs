@@ -2,7 +2,7 @@
 //! scales, solver constants, the coefficient table and what each entry means.
 
 use super::Simulation;
-use crate::interaction::calibration;
+use crate::calibration::surface_tension;
 use crate::kernels::lattice_neighbourhood;
 use crate::model::InteractionParams;
 use crate::scene::{KernelChoice, PhaseKind, TimeStepMode};
@@ -225,8 +225,9 @@ impl Simulation {
             ratio: force.ratio,
             radius: force.radius(),
             prototype_neighbours: lattice_neighbourhood(dx, force.radius()).len(),
-            discrete_ratio: calibration::discrete_ratio(force.model, force.ratio),
-            measured_k_range: calibration::measured_range(force.model).map_or([f32::NAN; 2], |(low, high)| [low, high]),
+            discrete_ratio: surface_tension::discrete_ratio(force.model, force.ratio),
+            measured_k_range: surface_tension::measured_range(force.model)
+                .map_or([f32::NAN; 2], |(low, high)| [low, high]),
             coefficients,
         }
     }

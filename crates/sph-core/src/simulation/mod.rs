@@ -11,7 +11,7 @@ pub use stats::{BodyStats, FrameStats, StageTimes, StepStats};
 use crate::backend::{
     Accelerations, Backend, BackendChoice, BackendError, BackendFactory, Clock, NewParticle, Removal, VectorField,
 };
-use crate::bubble::Bubble;
+use crate::bubbles::Bubble;
 use crate::emitter::Emitter;
 use crate::error::{SceneError, SimulationError};
 use crate::io::{KIND_BOUNDARY, KIND_FLUID, Snapshot};

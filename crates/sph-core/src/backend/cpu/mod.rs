@@ -7,10 +7,10 @@
 pub mod forces;
 pub mod solver;
 
-use super::{Accelerations, Backend, Clock, NewParticle, Removal, VectorField};
-use crate::bubble::{Bubble, FilmScratch, update_films};
-use crate::collide::Collider;
+use super::{Accelerations, Backend, Clock, NewParticle, Removal, StageTimes, StepStats, VectorField};
+use crate::bubbles::{Bubble, FilmScratch, update_films};
 use crate::error::SimulationError;
+use crate::geometry::collide::Collider;
 use crate::kernels::{Kernel, KernelPair};
 use crate::kinematics::Motion;
 use crate::model::{ClockParams, Model, ParticleState};
@@ -18,7 +18,6 @@ use crate::neighbours::NeighbourList;
 use crate::neighbours::grid::{CellSort, UniformGrid};
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
 use crate::phase::PhaseTable;
-use crate::simulation::{StageTimes, StepStats};
 use crate::surface::{Detector, SurfaceClassifier};
 use forces::curvature::AkinciCurvature;
 use forces::pairwise::PairwiseForce;
@@ -103,7 +102,7 @@ impl CpuBackend {
         };
         let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
         let interaction = model.interaction.and_then(|p| {
-            if p.model == crate::scene::InteractionModel::Akinci2013
+            if p.model == crate::interaction::InteractionModel::Akinci2013
                 && let Some(curvature) = AkinciCurvature::new(&model.coefficients, &model.phases, p.radius(), capacity)
             {
                 forces.push(Box::new(curvature));

@@ -2,6 +2,7 @@
 //! solids (over their motion) and the whole scene, and the CFL figures derived from them.
 //! The camera check and the CFL check need them here, and the run sizes its grid with them.
 
+pub use crate::geometry::shape_bounds;
 use crate::scene::{Scene, Shape, SolidSpec};
 
 /// The time-step figures a scene implies.
@@ -101,30 +102,4 @@ pub fn solid_bounds(solid: &SolidSpec) -> (glam::Vec3, glam::Vec3) {
         }
     }
     (a, b)
-}
-
-/// Axis-aligned bounds of one shape (a mesh's from its file; an unreadable one has none).
-pub fn shape_bounds(shape: &Shape) -> (glam::Vec3, glam::Vec3) {
-    match shape {
-        Shape::Ellipsoid { .. } | Shape::Cylinder { .. } => {
-            let (_, lo, hi) = crate::sdf::Sdf::of(shape).expect("an analytic shape").frame();
-            (lo, hi)
-        }
-        Shape::Mesh { path, scale, translation } => {
-            match crate::mesh::TriMesh::from_obj_file(std::path::Path::new(path)) {
-                Ok(mesh) => mesh.transformed(*scale, glam::Vec3::from(*translation)).bounds(),
-                Err(_) => (glam::Vec3::splat(f32::MAX), glam::Vec3::splat(f32::MIN)),
-            }
-        }
-        Shape::Box { min, max } => (glam::Vec3::from(*min), glam::Vec3::from(*max)),
-        Shape::Sphere { centre, radius } => {
-            let c = glam::Vec3::from(*centre);
-            (c - glam::Vec3::splat(*radius), c + glam::Vec3::splat(*radius))
-        }
-        Shape::Plane { point, size, .. } => {
-            let c = glam::Vec3::from(*point);
-            let r = glam::Vec3::splat(0.5 * size[0].hypot(size[1]));
-            (c - r, c + r)
-        }
-    }
 }

@@ -53,7 +53,7 @@ fn estimate_particles(scene: &Scene) -> f64 {
     for e in &scene.emitters {
         // An emitter with invalid figures has its own issue; its stream has no size to count.
         if positive(e.radius) && positive(e.speed) && positive(sim.particle_spacing) && e.start.is_finite() {
-            estimated += crate::emitter::layer_count(e, sim) as f64
+            estimated += e.nozzle(sim.duration).layer_count(sim.particle_spacing) as f64
                 * crate::emitter::disc_offsets(e.radius, sim.particle_spacing).len() as f64;
         }
     }

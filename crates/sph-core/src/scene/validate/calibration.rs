@@ -3,9 +3,9 @@
 //! for `contact_angle_deg` (docs/validation.md).
 
 use super::Warning;
-use crate::interaction::calibration::unmeasured_settings;
-use crate::phase::contact_calibration;
-use crate::phase::wetting::WettingRelation;
+use crate::calibration::contact_angle;
+use crate::calibration::surface_tension::unmeasured_settings;
+use crate::calibration::wetting::WettingRelation;
 use crate::scene::{PhaseKind, Scene};
 
 /// The first `surface_tension` entry, when the scene's kernel or support ratio differ from the
@@ -14,15 +14,15 @@ pub(super) fn warn_surface_tension(scene: &Scene, warnings: &mut Vec<Warning>) {
     let sim = &scene.simulation;
     if let Some(k) = scene.interactions.iter().position(|e| e.surface_tension.is_some()) {
         let pair = scene.interactions[k].phases.join("–");
-        let outside = unmeasured_settings(scene);
+        let outside = unmeasured_settings(&sim.interaction_setup());
         if !outside.is_empty() {
             warnings.push(Warning(format!(
                 "interaction[{k}] ({pair}): surface_tension's calibration for interaction_model = \"{}\" was \
                  measured with kernel = \"{}\" and support_ratio = {}, and this scene has {}: its γ may \
                  differ from the one asked (docs/validation.md)",
                 sim.interaction_model.name(),
-                contact_calibration::CONDITIONS.kernel.name(),
-                contact_calibration::CONDITIONS.support_ratio,
+                contact_angle::CONDITIONS.kernel.name(),
+                contact_angle::CONDITIONS.support_ratio,
                 outside.join(", ")
             )));
         }
@@ -36,7 +36,7 @@ pub(super) fn warn_wetting(scene: &Scene, warnings: &mut Vec<Warning>) {
     if scene.simulation.wetting_relation == WettingRelation::Measured
         && scene.interactions.iter().any(|e| e.contact_angle_deg.is_some())
     {
-        match contact_calibration::CONDITIONS.check(scene) {
+        match contact_angle::CONDITIONS.check(&scene.simulation.interaction_setup()) {
             Err(why) => warnings.push(Warning(format!(
                 "{why}: its contact_angle_deg entries are converted with the vacuum relation instead, which the \
                  simulator follows some 15° too wetting (set simulation.wetting_relation = \"vacuum\" to choose it)"
@@ -49,7 +49,7 @@ pub(super) fn warn_wetting(scene: &Scene, warnings: &mut Vec<Warning>) {
 /// Each `contact_angle_deg` outside the angles the measured relation was validated for, or
 /// below the angle whose validation needed wall friction, on a solid without it.
 fn warn_contact_angles(scene: &Scene, warnings: &mut Vec<Warning>) {
-    let (low, high) = contact_calibration::VALIDATED_DEG;
+    let (low, high) = contact_angle::VALIDATED_DEG;
     let frictionless =
         |name: &str| scene.phases.iter().any(|p| p.name == name && p.kind == PhaseKind::Solid && p.viscosity == 0.0);
     for (k, e) in scene.interactions.iter().enumerate() {
@@ -61,13 +61,13 @@ fn warn_contact_angles(scene: &Scene, warnings: &mut Vec<Warning>) {
                  asked angles were measured to come out within ±5° (docs/validation.md)"
             )));
         }
-        if theta < contact_calibration::WALL_FRICTION_BELOW_DEG && e.phases.iter().any(|p| frictionless(p)) {
+        if theta < contact_angle::WALL_FRICTION_BELOW_DEG && e.phases.iter().any(|p| frictionless(p)) {
             warnings.push(Warning(format!(
                 "interaction[{k}] ({pair}): contact_angle_deg = {theta} below {}° was measured on a solid \
                  with wall friction (viscosity = {} m²/s); on this frictionless solid a drop started \
                  flatter than {theta}° can run away along it (docs/validation.md)",
-                contact_calibration::WALL_FRICTION_BELOW_DEG,
-                contact_calibration::VALIDATION_WALL_VISCOSITY
+                contact_angle::WALL_FRICTION_BELOW_DEG,
+                contact_angle::VALIDATION_WALL_VISCOSITY
             )));
         }
     }

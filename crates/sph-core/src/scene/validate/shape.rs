@@ -28,7 +28,8 @@ pub(super) fn check_shape(shape: &Shape, solid: bool) -> Result<(), String> {
             }
             // Containers and fluid volumes need an inside, and a mesh solid's band is placed
             // by inside/outside queries too: every mesh must be closed.
-            let mesh = crate::mesh::TriMesh::from_obj_file(std::path::Path::new(path)).map_err(|e| e.to_string())?;
+            let mesh =
+                crate::geometry::mesh::TriMesh::from_obj_file(std::path::Path::new(path)).map_err(|e| e.to_string())?;
             mesh.check_closed(path).map_err(|e| e.to_string())?;
         }
         Shape::Box { min, max } => {

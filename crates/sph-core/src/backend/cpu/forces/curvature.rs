@@ -3,9 +3,9 @@
 
 use super::{FluidContext, NonPressureForce};
 use crate::interaction::AkinciCohesion;
+use crate::phase::PhaseKind;
 use crate::phase::PhaseTable;
 use crate::phase::coefficients::CoefficientTable;
-use crate::scene::PhaseKind;
 use glam::Vec3;
 use rayon::prelude::*;
 

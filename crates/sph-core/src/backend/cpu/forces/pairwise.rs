@@ -24,7 +24,7 @@ pub struct PairwiseForce {
     /// the bit.
     factor: Vec<f32>,
     /// c_ab alone, and the masses, for two-phase particles whose coefficient mixes the table
-    /// (Eq. 11, [`crate::phase::film`]).
+    /// (Eq. 11, [`crate::bubbles::film`]).
     coefficient: Vec<f32>,
     mass: Vec<f32>,
     rest_density: Vec<f32>,
@@ -55,15 +55,15 @@ impl PairwiseForce {
             for b in 0..n {
                 let (pa, pb) = (phases.get(a), phases.get(b));
                 let c = table.get(a, b);
-                if c == 0.0 || pa.kind != crate::scene::PhaseKind::Fluid {
+                if c == 0.0 || pa.kind != crate::phase::PhaseKind::Fluid {
                     continue;
                 }
                 factor[a * n + b] = match pb.kind {
-                    crate::scene::PhaseKind::Fluid => {
+                    crate::phase::PhaseKind::Fluid => {
                         fluid_pairs = true;
                         c * (pa.mass * pb.mass)
                     }
-                    crate::scene::PhaseKind::Solid => {
+                    crate::phase::PhaseKind::Solid => {
                         solid_pairs = true;
                         c * (pa.mass * pa.rest_density)
                     }
@@ -71,7 +71,7 @@ impl PairwiseForce {
             }
         }
         let coefficient = (0..n * n).map(|k| table.get(k / n, k % n)).collect();
-        let fluids: Vec<usize> = (0..n).filter(|&a| phases.get(a).kind == crate::scene::PhaseKind::Fluid).collect();
+        let fluids: Vec<usize> = (0..n).filter(|&a| phases.get(a).kind == crate::phase::PhaseKind::Fluid).collect();
         let uniform_fluid_factor = (fluids.len() == 1).then(|| factor[fluids[0] * n + fluids[0]]);
         (fluid_pairs || solid_pairs).then(|| Self {
             shape,
@@ -118,7 +118,7 @@ impl PairwiseForce {
         let n = self.phases;
         let c = |p: u16, q: u16| self.coefficient[p as usize * n + q as usize];
         let (pi, pj) = (fluid.phase[i], fluid.phase[j]);
-        crate::phase::film::pair_coefficient(c, composition(fluid, i), composition(fluid, j))
+        crate::bubbles::film::pair_coefficient(c, composition(fluid, i), composition(fluid, j))
             * (self.mass[pi as usize] * self.mass[pj as usize])
     }
 
@@ -128,13 +128,13 @@ impl PairwiseForce {
         let n = self.phases;
         let c = |p: u16, q: u16| self.coefficient[p as usize * n + q as usize];
         let pi = fluid.phase[i] as usize;
-        crate::phase::film::single_coefficient(c, composition(fluid, i), solid)
+        crate::bubbles::film::single_coefficient(c, composition(fluid, i), solid)
             * (self.mass[pi] * self.rest_density[pi])
     }
 }
 
-fn composition(fluid: &crate::particles::FluidParticles, i: usize) -> crate::phase::film::Composition {
-    crate::phase::film::Composition { phase: fluid.phase[i], film_phase: fluid.film_phase[i], film: fluid.film[i] }
+fn composition(fluid: &crate::particles::FluidParticles, i: usize) -> crate::bubbles::film::Composition {
+    crate::bubbles::film::Composition { phase: fluid.phase[i], film_phase: fluid.film_phase[i], film: fluid.film[i] }
 }
 
 impl PredictedForce for PairwiseForce {

@@ -3,7 +3,7 @@
 //! (docs/interaction.md#contact-angles: where neither analytic relation holds within ±5°,
 //! `contact_angle_deg` uses the measured curve).
 //!
-//! The data is the contact-angle sweep itself (`contact_calibration.csv` beside this file, the
+//! The data is the contact-angle sweep itself (`contact_angle.csv` beside this file, the
 //! raw runs of `cargo run --release --example validate -- contact`, with the commands in its
 //! header), not a fit to it: per ratio the angle is the mean of the advancing and receding
 //! runs' cap and sphere fits, the angles are made monotone in the ratio by pooling adjacent
@@ -21,7 +21,9 @@
 
 use std::sync::OnceLock;
 
-use crate::scene::{InteractionModel, KernelChoice, Scene};
+use super::InteractionSetup;
+use crate::interaction::InteractionModel;
+use crate::kernels::KernelChoice;
 
 /// The set-up the shipped calibration was measured with.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,7 +38,7 @@ pub struct CalibrationConditions {
     pub support_ratio: f32,
 }
 
-/// The conditions of `contact_calibration.csv`: the scene defaults, except the cubic-spline
+/// The conditions of `contact_angle.csv`: the scene defaults, except the cubic-spline
 /// kernel that surface-tension scenes use (docs/interaction.md).
 pub const CONDITIONS: CalibrationConditions = CalibrationConditions {
     kernel: KernelChoice::Cubic,
@@ -61,9 +63,9 @@ pub const WALL_FRICTION_BELOW_DEG: f32 = 60.0;
 pub const VALIDATION_WALL_VISCOSITY: f32 = 1e-3;
 
 impl CalibrationConditions {
-    /// Whether `scene` runs with these conditions; if not, what differs, as a sentence part.
-    pub fn check(&self, scene: &Scene) -> Result<(), String> {
-        let differences = self.differences(scene);
+    /// Whether `setup` is these conditions; if not, what differs, as a sentence part.
+    pub fn check(&self, setup: &InteractionSetup) -> Result<(), String> {
+        let differences = self.differences(setup);
         if differences.is_empty() {
             return Ok(());
         }
@@ -85,9 +87,9 @@ impl CalibrationConditions {
         )
     }
 
-    /// The settings of `scene` that differ from these, as a scene file spells them.
-    pub fn differences(&self, scene: &Scene) -> Vec<String> {
-        let sim = &scene.simulation;
+    /// The settings of `setup` that differ from these, as a scene file spells them.
+    pub fn differences(&self, setup: &InteractionSetup) -> Vec<String> {
+        let sim = setup;
         let mut differences = Vec::new();
         if sim.kernel != self.kernel {
             differences.push(format!("kernel = \"{}\"", sim.kernel.name()));
@@ -169,14 +171,14 @@ pub struct ContactCalibration {
     cosines: Vec<f64>,
 }
 
-const SHIPPED_CSV: &str = include_str!("contact_calibration.csv");
+const SHIPPED_CSV: &str = include_str!("contact_angle.csv");
 
 /// The calibration shipped with sphrs.
 pub fn shipped() -> &'static ContactCalibration {
     static CALIBRATION: OnceLock<ContactCalibration> = OnceLock::new();
     CALIBRATION.get_or_init(|| {
         // A unit test parses the same text, so this cannot fail in a released build.
-        ContactCalibration::from_sweep_csv(SHIPPED_CSV).expect("the shipped contact_calibration.csv is valid")
+        ContactCalibration::from_sweep_csv(SHIPPED_CSV).expect("the shipped contact_angle.csv is valid")
     })
 }
 

@@ -17,16 +17,16 @@
 //! is 2Δx = h away from the first fluid layer), while an oversampled surface
 //! (Σ > n0) keeps Akinci's correction.
 
+use super::sdf::{LoadedMesh, Sdf};
+use super::shape::{Shape, SolidSurface};
 use crate::kernels::Kernel;
 use crate::neighbours::grid::{CellSort, UniformGrid};
-use crate::scene::{Shape, SolidSpec};
-use crate::sdf::{LoadedMesh, Sdf};
 use glam::Vec3;
 use rayon::prelude::*;
 
 /// Samples one solid at spacing `dx`, appending positions to `out`; `mesh` is the loaded
 /// mesh of a mesh shape. Points cut away by the solid's `keep` half-spaces are dropped.
-pub fn sample_solid(solid: &SolidSpec, dx: f32, mesh: Option<&LoadedMesh>, out: &mut Vec<Vec3>) {
+pub fn sample_solid(solid: &SolidSurface<'_>, dx: f32, mesh: Option<&LoadedMesh>, out: &mut Vec<Vec3>) {
     let first = out.len();
     sample_shape(solid, dx, mesh, out);
     if !solid.keep.is_empty() {
@@ -41,10 +41,10 @@ pub fn sample_solid(solid: &SolidSpec, dx: f32, mesh: Option<&LoadedMesh>, out: 
     }
 }
 
-fn sample_shape(solid: &SolidSpec, dx: f32, mesh: Option<&LoadedMesh>, out: &mut Vec<Vec3>) {
+fn sample_shape(solid: &SolidSurface<'_>, dx: f32, mesh: Option<&LoadedMesh>, out: &mut Vec<Vec3>) {
     let layers = solid.layers as i32;
     let thickness = solid.layers as f32 * dx;
-    match &solid.shape {
+    match solid.shape {
         Shape::Plane { point, normal, size } => {
             let n = Vec3::from(*normal).normalize();
             let (t1, t2) = n.any_orthonormal_pair();
@@ -110,13 +110,13 @@ fn sample_shape(solid: &SolidSpec, dx: f32, mesh: Option<&LoadedMesh>, out: &mut
             }
         }
         Shape::Ellipsoid { .. } | Shape::Cylinder { .. } => {
-            let sdf = Sdf::of(&solid.shape).expect("an analytic shape");
+            let sdf = Sdf::of(solid.shape).expect("an analytic shape");
             let band = if solid.inside { (0.0, thickness) } else { (-thickness, 0.0) };
             sdf.sample(dx, band, thickness + dx, out);
         }
         Shape::Mesh { .. } => {
             let mesh = mesh.expect("the mesh of a mesh solid is loaded");
-            crate::mesh::sample_mesh_band(&mesh.query, mesh.bounds, dx, solid.layers, solid.inside, out);
+            super::mesh::sample_mesh_band(&mesh.query, mesh.bounds, dx, solid.layers, solid.inside, out);
         }
     }
 }
@@ -161,17 +161,16 @@ pub fn akinci_volumes<K: Kernel>(
 mod tests {
     use super::*;
     use crate::kernels::Poly6;
-    use crate::scene::SolidSpec;
 
-    fn solid(shape: Shape, inside: bool, layers: u32) -> SolidSpec {
-        SolidSpec::new("wall", shape, inside, layers)
+    fn solid(shape: &Shape, inside: bool, layers: u32) -> SolidSurface<'_> {
+        SolidSurface { shape, inside, layers, keep: &[], moves: false }
     }
 
     #[test]
     fn box_container_is_a_closed_shell_on_the_fluid_lattice() {
         let dx = 0.1;
         let mut pts = Vec::new();
-        sample_solid(&solid(Shape::Box { min: [0.0; 3], max: [1.0, 0.5, 0.3] }, true, 2), dx, None, &mut pts);
+        sample_solid(&solid(&Shape::Box { min: [0.0; 3], max: [1.0, 0.5, 0.3] }, true, 2), dx, None, &mut pts);
         // (10+4)(5+4)(3+4) − 10·5·3 lattice cells.
         assert_eq!(pts.len(), 14 * 9 * 7 - 150);
         // Nearest boundary particle to the fluid corner particle (0.05, 0.05, 0.05) is one spacing away.
@@ -186,7 +185,7 @@ mod tests {
         let dx = 0.05;
         let mut pts = Vec::new();
         let plane = Shape::Plane { point: [0.0, 1.0, 0.0], normal: [0.0, 2.0, 0.0], size: [1.0, 0.5] };
-        sample_solid(&solid(plane, false, 3), dx, None, &mut pts);
+        sample_solid(&solid(&plane, false, 3), dx, None, &mut pts);
         assert_eq!(pts.len(), 20 * 10 * 3);
         let ys: Vec<f32> = pts.iter().map(|p| p.y).collect();
         let top = ys.iter().cloned().fold(f32::MIN, f32::max);
@@ -201,7 +200,7 @@ mod tests {
         let dx = 0.1f32;
         let h = 2.0 * dx;
         let mut pts = Vec::new();
-        sample_solid(&solid(Shape::Box { min: [0.0; 3], max: [1.2; 3] }, false, 8), dx, None, &mut pts);
+        sample_solid(&solid(&Shape::Box { min: [0.0; 3], max: [1.2; 3] }, false, 8), dx, None, &mut pts);
         let lo = Vec3::splat(-0.5);
         let grid = UniformGrid::new(lo, Vec3::splat(2.0), h, 1);
         let mut cells = CellSort::default();

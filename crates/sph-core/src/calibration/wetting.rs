@@ -74,7 +74,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use super::contact_calibration;
+use super::contact_angle;
 
 /// Which coefficient ↔ angle relation to use (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -257,7 +257,7 @@ pub fn contact_angle(
     let sb = check_finite("c̄_σβ", c_bar_solid_fluid)?;
     let bb = check_fluid_cohesion(c_bar_fluid_fluid)?;
     let cosine = match relation {
-        WettingRelation::Measured => contact_calibration::shipped().cosine(sb / bb),
+        WettingRelation::Measured => contact_angle::shipped().cosine(sb / bb),
         WettingRelation::Vacuum => 2.0 * (sb / bb) - 1.0,
         WettingRelation::Paper => sb / bb,
     };
@@ -273,7 +273,7 @@ pub fn solid_fluid_coefficient_for_angle(
     let cosine = target_cosine(theta_deg)?;
     let bb = check_fluid_cohesion(c_bar_fluid_fluid)?;
     check_result(match relation {
-        WettingRelation::Measured => bb * contact_calibration::shipped().ratio(cosine),
+        WettingRelation::Measured => bb * contact_angle::shipped().ratio(cosine),
         WettingRelation::Vacuum => bb * (1.0 + cosine) / 2.0,
         WettingRelation::Paper => bb * cosine,
     })

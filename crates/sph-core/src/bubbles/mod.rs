@@ -7,8 +7,10 @@
 //!
 //! so the film volume Σ a·V_particle = V_film is conserved while the surface (and its particle
 //! count) changes: a larger surface holds a thinner film. Interior particles are pure gas
-//! (a = 0). The fraction enters the pairwise force through Eq. 11 ([`crate::phase::film`]).
+//! (a = 0). The fraction enters the pairwise force through Eq. 11 ([`film`]).
 //! Popping removes a bubble's particles (their ids are retired), so a cluster rearranges.
+
+pub mod film;
 
 use crate::particles::FluidParticles;
 

@@ -9,8 +9,8 @@
 //! no gap a lattice particle could pass through (tested); one layer of an ellipsoid can have
 //! single-point gaps where the distance estimate runs ahead of the true distance.
 
-use crate::mesh::{MeshError, MeshQuery, TriMesh};
-use crate::scene::Shape;
+use super::mesh::{MeshError, MeshQuery, TriMesh};
+use super::shape::Shape;
 use glam::{IVec3, Vec3};
 
 /// A mesh shape read, transformed, checked closed and indexed for queries.

@@ -1,16 +1,16 @@
 //! Filling fluid volumes with particles: a simple-cubic lattice at spacing Δx, optionally
 //! jittered.
 
+use super::sdf::{LoadedMesh, Sdf};
+use super::shape::Shape;
 use crate::rng;
-use crate::scene::{FluidSpec, Shape};
-use crate::sdf::{LoadedMesh, Sdf};
 use glam::Vec3;
 
-/// Appends the particle positions of one fluid volume to `out`; `mesh` is the loaded mesh of
-/// a mesh shape.
-pub fn fill_fluid(fluid: &FluidSpec, dx: f32, seed: u64, mesh: Option<&LoadedMesh>, out: &mut Vec<Vec3>) {
+/// Appends the particle positions of one fluid volume of `shape` to `out`, each displaced at
+/// random by up to `jitter`·Δx; `mesh` is the loaded mesh of a mesh shape.
+pub fn fill_fluid(shape: &Shape, jitter: f32, dx: f32, seed: u64, mesh: Option<&LoadedMesh>, out: &mut Vec<Vec3>) {
     let first = out.len();
-    match &fluid.shape {
+    match shape {
         Shape::Box { min, max } => {
             let (lo, hi) = (Vec3::from(*min), Vec3::from(*max));
             // Never denser than the rest spacing: a box 12.5Δx wide gets 12 particles, not 13
@@ -43,19 +43,19 @@ pub fn fill_fluid(fluid: &FluidSpec, dx: f32, seed: u64, mesh: Option<&LoadedMes
             }
         }
         Shape::Ellipsoid { .. } | Shape::Cylinder { .. } => {
-            Sdf::of(&fluid.shape).expect("an analytic shape").sample(dx, (f32::NEG_INFINITY, 0.0), 0.0, out);
+            Sdf::of(shape).expect("an analytic shape").sample(dx, (f32::NEG_INFINITY, 0.0), 0.0, out);
         }
         Shape::Mesh { .. } => {
             let mesh = mesh.expect("the mesh of a mesh fluid is loaded");
-            crate::mesh::fill_mesh(&mesh.query, mesh.bounds, dx, out);
+            super::mesh::fill_mesh(&mesh.query, mesh.bounds, dx, out);
         }
         Shape::Plane { .. } => unreachable!("validation rejects plane fluids"),
     }
-    if fluid.jitter > 0.0 {
+    if jitter > 0.0 {
         let mut state = seed;
         for p in &mut out[first..] {
             let r = Vec3::new(rng::unit(&mut state), rng::unit(&mut state), rng::unit(&mut state));
-            *p += (r - 0.5) * (2.0 * fluid.jitter * dx);
+            *p += (r - 0.5) * (2.0 * jitter * dx);
         }
     }
 }
@@ -67,17 +67,16 @@ mod tests {
     #[test]
     fn box_and_sphere_counts() {
         let mut pts = Vec::new();
-        let fluid = |shape| FluidSpec { phase: "w".into(), shape, jitter: 0.0, velocity: [0.0; 3] };
-        fill_fluid(&fluid(Shape::Box { min: [0.0; 3], max: [1.45, 2.9, 1.45] }), 0.05, 1, None, &mut pts);
+        fill_fluid(&Shape::Box { min: [0.0; 3], max: [1.45, 2.9, 1.45] }, 0.0, 0.05, 1, None, &mut pts);
         assert_eq!(pts.len(), 29 * 58 * 29);
         // Not a multiple of Δx: 12.5 and 12.9 spacings hold 12, never more than fit.
         pts.clear();
-        fill_fluid(&fluid(Shape::Box { min: [0.0; 3], max: [0.5, 0.516, 0.5] }), 0.04, 1, None, &mut pts);
+        fill_fluid(&Shape::Box { min: [0.0; 3], max: [0.5, 0.516, 0.5] }, 0.0, 0.04, 1, None, &mut pts);
         assert_eq!(pts.len(), 12 * 12 * 12);
         let gap = pts.iter().map(|p| p.x.min(0.5 - p.x)).fold(f32::MAX, f32::min);
         assert!(gap >= 0.5 * 0.04 - 1e-6, "a particle sits {gap} m from a face");
         pts.clear();
-        fill_fluid(&fluid(Shape::Sphere { centre: [0.0; 3], radius: 10.0 }), 1.0, 1, None, &mut pts);
+        fill_fluid(&Shape::Sphere { centre: [0.0; 3], radius: 10.0 }, 0.0, 1.0, 1, None, &mut pts);
         let ideal = 4.0 / 3.0 * std::f32::consts::PI * 1000.0;
         println!("lattice sphere R = 10Δx: {} particles, volume/Δx³ = {ideal:.0}", pts.len());
         assert!((pts.len() as f32 / ideal - 1.0).abs() < 0.02);

@@ -9,7 +9,7 @@
 //! bounds that case; each step counts its interventions so a scene that leans on it shows up
 //! in the stats (`wall_corrections`).
 
-use crate::scene::{Shape, SolidSpec};
+use super::shape::{Shape, SolidSurface};
 use glam::Vec3;
 
 /// The fluid-side surface of one solid, as an analytic shape.
@@ -31,11 +31,11 @@ pub enum Collider {
 impl Collider {
     /// The collider of a static, uncut plane, box or sphere; None for the other shapes and for
     /// solids that move or have parts cut away (their particle layers alone hold the fluid).
-    pub fn of(solid: &SolidSpec) -> Option<Self> {
-        if !solid.keep.is_empty() || !solid.keyframes.is_empty() {
+    pub fn of(solid: &SolidSurface<'_>) -> Option<Self> {
+        if !solid.keep.is_empty() || solid.moves {
             return None;
         }
-        Some(match &solid.shape {
+        Some(match solid.shape {
             Shape::Plane { point, normal, size } => {
                 let n = Vec3::from(*normal).normalize();
                 let (t1, t2) = n.any_orthonormal_pair();
@@ -140,8 +140,9 @@ impl Collider {
 mod tests {
     use super::*;
 
-    fn solid(shape: Shape, inside: bool) -> SolidSpec {
-        SolidSpec::new("s", shape, inside, 2)
+    /// A static solid of `shape`, leaked so that its surface can borrow it for the test.
+    fn solid(shape: Shape, inside: bool) -> SolidSurface<'static> {
+        SolidSurface { shape: Box::leak(Box::new(shape)), inside, layers: 2, keep: &[], moves: false }
     }
 
     #[test]

@@ -10,9 +10,10 @@
 //! negative c, the paper's sign. For the cosine shape I_S = −0.107862·R⁵, i.e.
 //! γ = 0.04236·|c|·ρ0²·R⁵: at fixed γ, c scales as R⁻⁵.
 
-use super::PairShape;
-use crate::phase::contact_calibration::{self, CalibrationConditions};
-use crate::scene::{DpdSettings, InteractionModel, Scene};
+use super::InteractionSetup;
+use super::contact_angle::{self, CalibrationConditions};
+use crate::interaction::dpd::DpdSettings;
+use crate::interaction::{InteractionModel, PairShape};
 
 /// Intervals of the Simpson rule: S is continuous and piecewise smooth, so this is exact to
 /// about 1e-12 relative.
@@ -121,19 +122,19 @@ pub fn discrete_ratio(model: InteractionModel, interaction_ratio: f32) -> f64 {
     })
 }
 
-/// The settings of `scene` that lie outside the set-up its model's [`measured_ratios`] were
+/// The settings of `setup` that lie outside the set-up its model's [`measured_ratios`] were
 /// measured with, as a scene file spells them: another kernel or h/Δx than the wetting
 /// sweep's, a k outside the measured range, or `[simulation.dpd]` weights or supports of its
 /// own. Empty when `surface_tension` means what it says to the accuracy of the measurement.
-pub fn unmeasured_settings(scene: &Scene) -> Vec<String> {
-    let sim = &scene.simulation;
+pub fn unmeasured_settings(setup: &InteractionSetup) -> Vec<String> {
+    let sim = setup;
     // The model and k are the scene's own here: k is checked against the measured range below.
     let conditions = CalibrationConditions {
         model: sim.interaction_model,
         interaction_ratio: sim.interaction_ratio,
-        ..contact_calibration::CONDITIONS
+        ..contact_angle::CONDITIONS
     };
-    let mut outside = conditions.differences(scene);
+    let mut outside = conditions.differences(setup);
     let Some((low, high)) = measured_range(sim.interaction_model) else {
         return vec![format!(
             "interaction_model = \"{}\", whose ratio was never measured",
@@ -182,8 +183,8 @@ pub fn surface_tension_for_coefficient(
 
 #[cfg(test)]
 mod tests {
-    use super::super::{AkinciCohesion, Cosine};
     use super::*;
+    use crate::interaction::{AkinciCohesion, Cosine};
 
     #[test]
     fn cosine_and_akinci_moments_match_the_closed_forms() {

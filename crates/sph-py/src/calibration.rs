@@ -167,7 +167,13 @@ fn _calibration_coefficient_for_surface_tension(shape: PyRef<'_, PyShape>, gamma
 /// The γ (N/m) coefficient `c` gives in the simulation.
 #[pyfunction]
 fn _calibration_surface_tension_for_coefficient(shape: PyRef<'_, PyShape>, c: f64, rest_density: f64) -> f64 {
-    surface_tension::surface_tension_for_coefficient(&shape.shape, shape.model, shape.interaction_ratio, c, rest_density)
+    surface_tension::surface_tension_for_coefficient(
+        &shape.shape,
+        shape.model,
+        shape.interaction_ratio,
+        c,
+        rest_density,
+    )
 }
 
 /// Simulated γ over the continuum estimate for a model at R = k·h.

@@ -13,7 +13,7 @@
 use super::InteractionSetup;
 use super::contact_angle::{self, CalibrationConditions};
 use crate::interaction::dpd::DpdSettings;
-use crate::interaction::{InteractionModel, PairShape};
+use crate::interaction::{InteractionModel, MeasuredRatio, PairShape};
 
 /// Intervals of the Simpson rule: S is continuous and piecewise smooth, so this is exact to
 /// about 1e-12 relative.
@@ -39,14 +39,6 @@ pub fn continuum_surface_tension(shape: &impl PairShape, c: f64, rho0: f64) -> f
 /// The coefficient c whose continuum γ is `gamma`.
 pub fn continuum_coefficient(shape: &impl PairShape, gamma: f64, rho0: f64) -> f64 {
     8.0 * gamma / (std::f64::consts::PI * rho0 * rho0 * fourth_moment(shape))
-}
-
-/// One Young–Laplace measurement of a model's discrete ratio: γ of the simulated drops over
-/// the continuum estimate, at R = `interaction_ratio`·h.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MeasuredRatio {
-    pub interaction_ratio: f32,
-    pub ratio: f64,
 }
 
 /// The measured discrete ratios of `model`, in increasing k, all with the cubic spline at
@@ -79,23 +71,8 @@ pub struct MeasuredRatio {
 ///   at k = 1.7 read with R² 0.976 and are not shipped. The cosine point at k = 1.3 checked the interpolation
 ///   between 1.2 and 1.4, which was 7 % high there.
 pub fn measured_ratios(model: InteractionModel) -> &'static [MeasuredRatio] {
-    match model {
-        InteractionModel::Cosine => COSINE_RATIOS,
-        InteractionModel::Dpd => DPD_RATIOS,
-        InteractionModel::Akinci => AKINCI_RATIOS,
-        InteractionModel::Akinci2013 => AKINCI2013_RATIOS,
-    }
+    model.entry().measured_ratios
 }
-
-const fn at(interaction_ratio: f32, ratio: f64) -> MeasuredRatio {
-    MeasuredRatio { interaction_ratio, ratio }
-}
-
-const COSINE_RATIOS: &[MeasuredRatio] =
-    &[at(1.2, 0.819), at(1.3, 0.885), at(1.4, COSINE_DISCRETE_RATIO), at(1.7, 1.047), at(2.0, 0.989)];
-const DPD_RATIOS: &[MeasuredRatio] = &[at(1.4, 1.07)];
-const AKINCI_RATIOS: &[MeasuredRatio] = &[at(1.4, 0.948), at(1.7, 0.983)];
-const AKINCI2013_RATIOS: &[MeasuredRatio] = &[at(1.4, AKINCI2013_DISCRETE_RATIO), at(1.7, 1.791), at(2.0, 1.614)];
 
 /// The smallest and largest k `model`'s ratio was measured at; None if never measured.
 pub fn measured_range(model: InteractionModel) -> Option<(f32, f32)> {
@@ -152,10 +129,10 @@ pub fn unmeasured_settings(setup: &InteractionSetup) -> Vec<String> {
 }
 
 /// The cosine model's ratio at the default k = 1.4.
-pub const COSINE_DISCRETE_RATIO: f64 = 1.05;
+pub const COSINE_DISCRETE_RATIO: f64 = crate::interaction::cosine::RATIO_AT_DEFAULT_K;
 
 /// The Akinci 2013 model's ratio at the default k = 1.4.
-pub const AKINCI2013_DISCRETE_RATIO: f64 = 2.57;
+pub const AKINCI2013_DISCRETE_RATIO: f64 = crate::interaction::akinci2013::RATIO_AT_DEFAULT_K;
 
 /// The coefficient that gives γ = `gamma` in the simulation: the continuum coefficient
 /// divided by the [`discrete_ratio`] of `model` at `interaction_ratio`.

@@ -5,6 +5,7 @@
 //! version is not; see the validation notes §0.2).
 
 use super::PairShape;
+use super::{InteractionModel, InteractionShape, MeasuredRatio, ModelEntry, dpd::DpdSettings};
 
 /// −C(r; R)/|C(0; R)|.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,6 +46,21 @@ impl PairShape for AkinciCohesion {
     fn radius(&self) -> f32 {
         self.radius
     }
+}
+
+/// Akinci 2013's cohesion kernel alone, at R = k·h.
+pub const MODEL: ModelEntry = ModelEntry {
+    model: InteractionModel::Akinci,
+    name: "akinci",
+    fluid_shape: shape,
+    solid_shape: shape,
+    curvature_term: false,
+    measured_ratios: &[MeasuredRatio::at(1.4, 0.948), MeasuredRatio::at(1.7, 0.983)],
+};
+
+/// The cohesion kernel at R = k·h (also the cohesion of `akinci2013`).
+pub(super) fn shape(ratio: f32, _: &DpdSettings, h: f32) -> InteractionShape {
+    InteractionShape::Akinci(AkinciCohesion::new(ratio * h))
 }
 
 #[cfg(test)]

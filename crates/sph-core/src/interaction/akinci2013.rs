@@ -18,6 +18,7 @@
 //! densities of the step are not final.
 
 use super::PairShape;
+use super::{InteractionModel, InteractionShape, MeasuredRatio, ModelEntry, dpd::DpdSettings};
 
 /// Akinci's adhesion kernel A(r; R)/A(3R/4; R): 0 below R/2, peak 1 at 3R/4, 0 at R.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,6 +49,28 @@ impl PairShape for AkinciAdhesion {
     fn radius(&self) -> f32 {
         self.radius
     }
+}
+
+/// The discrete ratio at the default k = 1.4.
+pub const RATIO_AT_DEFAULT_K: f64 = 2.57;
+
+/// The full Akinci 2013 baseline: cohesion kernel, adhesion kernel for solids, curvature term.
+/// Its ratio at k = 1.4 counts the curvature term's 1.57 × the cohesion's continuum γ.
+pub const MODEL: ModelEntry = ModelEntry {
+    model: InteractionModel::Akinci2013,
+    name: "akinci2013",
+    fluid_shape: super::akinci::shape,
+    solid_shape,
+    curvature_term: true,
+    measured_ratios: &[
+        MeasuredRatio::at(1.4, RATIO_AT_DEFAULT_K),
+        MeasuredRatio::at(1.7, 1.791),
+        MeasuredRatio::at(2.0, 1.614),
+    ],
+};
+
+fn solid_shape(ratio: f32, _: &DpdSettings, h: f32) -> InteractionShape {
+    InteractionShape::AkinciAdhesion(AkinciAdhesion::new(ratio * h))
 }
 
 #[cfg(test)]

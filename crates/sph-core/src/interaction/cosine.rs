@@ -2,6 +2,7 @@
 //! Repulsive below R/3 and attractive from R/3 to R for a negative coefficient; S(0) = 1.
 
 use super::PairShape;
+use super::{InteractionModel, InteractionShape, MeasuredRatio, ModelEntry, dpd::DpdSettings};
 
 /// cos(3πr/(2R)).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,6 +27,30 @@ impl PairShape for Cosine {
     fn radius(&self) -> f32 {
         self.radius
     }
+}
+
+/// The discrete ratio at the default k = 1.4.
+pub const RATIO_AT_DEFAULT_K: f64 = 1.05;
+
+/// The cosine model (the default), with its measured discrete ratios (Young–Laplace,
+/// docs/validation.md).
+pub const MODEL: ModelEntry = ModelEntry {
+    model: InteractionModel::Cosine,
+    name: "cosine",
+    fluid_shape: shape,
+    solid_shape: shape,
+    curvature_term: false,
+    measured_ratios: &[
+        MeasuredRatio::at(1.2, 0.819),
+        MeasuredRatio::at(1.3, 0.885),
+        MeasuredRatio::at(1.4, RATIO_AT_DEFAULT_K),
+        MeasuredRatio::at(1.7, 1.047),
+        MeasuredRatio::at(2.0, 0.989),
+    ],
+};
+
+fn shape(ratio: f32, _: &DpdSettings, h: f32) -> InteractionShape {
+    InteractionShape::Cosine(Cosine::new(ratio * h))
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 //! 1.0 and 0.8).
 
 use super::PairShape;
+use super::{InteractionModel, InteractionShape, MeasuredRatio, ModelEntry};
 use serde::{Deserialize, Serialize};
 
 /// `[simulation.dpd]`: the two Poly6 terms of Eq. 5.
@@ -68,6 +69,24 @@ impl PairShape for Dpd {
     fn radius(&self) -> f32 {
         self.radius
     }
+}
+
+/// The refined DPD model (measured with the default `[simulation.dpd]` only).
+pub const MODEL: ModelEntry = ModelEntry {
+    model: InteractionModel::Dpd,
+    name: "dpd",
+    fluid_shape: shape,
+    solid_shape: shape,
+    curvature_term: false,
+    measured_ratios: &[MeasuredRatio::at(1.4, 1.07)],
+};
+
+/// The two terms of `dpd` at k = `ratio`: the A term's support defaults to k·h, the B term's
+/// to [`super::default_dpd_k2`]·h.
+fn shape(ratio: f32, dpd: &DpdSettings, h: f32) -> InteractionShape {
+    let k1 = dpd.k1.unwrap_or(ratio);
+    let k2 = dpd.k2.unwrap_or(super::default_dpd_k2(ratio));
+    InteractionShape::Dpd(Dpd::new(k1 * h, k2 * h, dpd.a.zip(dpd.b)))
 }
 
 #[cfg(test)]

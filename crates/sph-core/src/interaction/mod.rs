@@ -11,7 +11,7 @@
 //!
 //! This module holds what every backend shares: the shapes, sampled into a [`ShapeTable`] of
 //! S(r)/r in r² ([`table`]; the shapes cost a `cos` or a few powers per pair, and the square
-//! root and division a few more), and the model registry. The CPU backend's pair loop is
+//! root and division a few more), and the model [`registry`]. The CPU backend's pair loop is
 //! `backend::cpu::forces::pairwise`. Each shape is one file: [`cosine`]
 //! (Eq. 4, the default), [`dpd`] (Eq. 5) and [`akinci`] (Akinci 2013's cohesion kernel);
 //! [`akinci2013`] completes the last into the full Akinci 2013 baseline (its adhesion kernel
@@ -22,12 +22,14 @@ pub mod akinci;
 pub mod akinci2013;
 pub mod cosine;
 pub mod dpd;
+pub mod registry;
 pub mod table;
 
 pub use akinci::AkinciCohesion;
 pub use akinci2013::AkinciAdhesion;
 pub use cosine::Cosine;
 pub use dpd::Dpd;
+pub use registry::{MODELS, MeasuredRatio, ModelEntry};
 pub use table::ShapeTable;
 
 use dpd::DpdSettings;
@@ -53,12 +55,7 @@ pub enum InteractionModel {
 impl InteractionModel {
     /// The name used in scene files.
     pub fn name(self) -> &'static str {
-        match self {
-            InteractionModel::Cosine => "cosine",
-            InteractionModel::Dpd => "dpd",
-            InteractionModel::Akinci => "akinci",
-            InteractionModel::Akinci2013 => "akinci2013",
-        }
+        self.entry().name
     }
 }
 
@@ -90,25 +87,13 @@ impl InteractionShape {
     /// The shape of `model` at k = `ratio` for support radius `h` (`dpd` sets the two terms
     /// of Eq. 5 where the model is `dpd`).
     pub fn new(model: InteractionModel, ratio: f32, dpd: &DpdSettings, h: f32) -> Self {
-        let radius = ratio * h;
-        match model {
-            InteractionModel::Cosine => Self::Cosine(Cosine::new(radius)),
-            InteractionModel::Dpd => {
-                let k1 = dpd.k1.unwrap_or(ratio);
-                let k2 = dpd.k2.unwrap_or(default_dpd_k2(ratio));
-                Self::Dpd(Dpd::new(k1 * h, k2 * h, dpd.a.zip(dpd.b)))
-            }
-            InteractionModel::Akinci | InteractionModel::Akinci2013 => Self::Akinci(AkinciCohesion::new(radius)),
-        }
+        (model.entry().fluid_shape)(ratio, dpd, h)
     }
 
-    /// The fluid–solid shape of `model`: Akinci's adhesion kernel for `akinci2013`, the fluid
-    /// shape otherwise.
+    /// The fluid–solid shape of `model` (Akinci's adhesion kernel for `akinci2013`, the fluid
+    /// shape for the others).
     pub fn for_solids(model: InteractionModel, ratio: f32, dpd: &DpdSettings, h: f32) -> Self {
-        match model {
-            InteractionModel::Akinci2013 => Self::AkinciAdhesion(AkinciAdhesion::new(ratio * h)),
-            _ => Self::new(model, ratio, dpd, h),
-        }
+        (model.entry().solid_shape)(ratio, dpd, h)
     }
 }
 

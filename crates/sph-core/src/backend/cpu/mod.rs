@@ -102,7 +102,7 @@ impl CpuBackend {
         };
         let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
         let interaction = model.interaction.and_then(|p| {
-            if p.model == crate::interaction::InteractionModel::Akinci2013
+            if p.model.entry().curvature_term
                 && let Some(curvature) = AkinciCurvature::new(&model.coefficients, &model.phases, p.radius(), capacity)
             {
                 forces.push(Box::new(curvature));

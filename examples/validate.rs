@@ -1,6 +1,6 @@
 //! The interaction-force validations (docs/validation.md, "Interaction forces"), printed as the
-//! Markdown tables of docs/validation.md (the drivers live in tests/common/validation.rs,
-//! shared with the CI tests):
+//! Markdown tables of docs/validation.md (the drivers are the sph-validate crate, shared with
+//! the CI tests):
 //!
 //!   cargo run --release --example validate -- cube          # cube → sphere, k × model
 //!   cargo run --release --example validate -- laplace       # Young–Laplace, two resolutions
@@ -13,6 +13,7 @@
 //!   cargo run --release --example validate -- plot crates/sph-core/src/phase/contact_calibration.csv
 //!
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
+//! `--backend NAME` steps every run on that backend (default `cpu`; `--help` lists them);
 //! `--kernel poly6_spiky`, `--xsph 0.2` and `--solver "max_density_error = 0.001"` change every
 //! run's kernel pair, XSPH and `[simulation.solver]`;
 //! `--radii 8,12`, `--spacings 0.01`, `--jitter 0.2`, `--nu 1e-3` and `--model akinci2013` pick the
@@ -26,21 +27,15 @@
 //! models; the oscillation takes `--cells 10 --amplitude 0.03 --nu 3e-4 --dt 0.002 --k 1.4
 //! --model cosine --jitter 0 --melt-time 1 --kick 0.3 --settle 1 --stir 0 --duration 5
 //! --seed 0 --seeds 1 --fit-until 3 --trace --structure --csv FILE` (these are its defaults but for
-//! `--fit-until`, `--trace` and `--structure`, which prints the interior's g(r) at the kick; `--quick`: 6Δx for 4 s; see `validation::oscillation`). The full
+//! `--fit-until`, `--trace` and `--structure`, which prints the interior's g(r) at the kick; `--quick`: 6Δx for 4 s; see `sph_validate::oscillation`). The full
 //! contact sweep (no `--angles`, `--csv` or `--quick`) rewrites the measured wetting calibration,
 //! crates/sph-core/src/phase/contact_calibration.csv, and docs/contact_angle.png; `plot`
 //! redraws the PNG from such a CSV.
 
-#[path = "../tests/common/plot.rs"]
-mod plot;
-// The test file uses the shapes' other helpers; this example only prints the table.
-#[allow(dead_code)]
-#[path = "../tests/common/surface_shapes.rs"]
-mod surface_shapes;
-#[path = "../tests/common/validation.rs"]
-mod validation;
-
+use sph_core::BackendChoice;
 use sph_core::phase::contact_calibration;
+use sph_validate::args::text_argument;
+use sph_validate::{Options, contact, cube, laplace, oscillation, plot, surface_shapes};
 use std::path::Path;
 
 /// The full ratio sweep is the measured wetting calibration that sph-core ships.
@@ -49,7 +44,20 @@ const SWEEP_PNG: &str = "docs/contact_angle.png";
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        print!("{}", usage());
+        return;
+    }
     let quick = args.iter().any(|a| a == "--quick");
+    let backend = match text_argument("--backend").map(|name| name.parse::<BackendChoice>()) {
+        None => BackendChoice::default(),
+        Some(Ok(backend)) => backend,
+        Some(Err(e)) => {
+            eprintln!("--backend: {e}");
+            std::process::exit(2);
+        }
+    };
+    let options = Options { quick, backend };
     let what = args.first().filter(|a| !a.starts_with("--")).map(String::as_str).unwrap_or("all");
     let known = ["cube", "laplace", "oscillation", "contact", "surface", "all", "plot"];
     if what == "plot" {
@@ -62,33 +70,33 @@ fn main() {
     }
     if !known.contains(&what) {
         eprintln!(
-            "unknown validation `{what}`; choose one of {known:?} (and optionally --quick, --kernel K, --xsph E, --solver \"KEY = VALUE, …\")"
+            "unknown validation `{what}`; choose one of {known:?} (and optionally --quick, --backend NAME, --kernel K, --xsph E, --solver \"KEY = VALUE, …\"; --help for more)"
         );
         std::process::exit(2);
     }
     if what == "cube" || what == "all" {
-        validation::cube_to_sphere(quick);
+        cube::cube_to_sphere(options);
     }
     if what == "laplace" || what == "all" {
-        validation::young_laplace(quick);
+        laplace::young_laplace(options);
     }
     if what == "oscillation" || what == "all" {
-        validation::oscillation(quick);
+        oscillation::oscillation(options);
     }
     if what == "surface" || what == "all" {
         println!("{}", surface_shapes::detection_table(quick));
     }
     if what == "contact" || what == "all" {
-        let (_, runs) = validation::contact_angles(quick);
+        let (_, runs) = contact::contact_angles(options);
         // `--csv FILE`: the runs go to FILE instead, and the PNG is not redrawn (a partial
         // sweep must not replace the documented one).
-        if let Some(path) = &validation::text_argument("--csv") {
+        if let Some(path) = &text_argument("--csv") {
             std::fs::write(path, sweep_csv(&runs)).unwrap_or_else(|e| panic!("cannot write {path}: {e}"));
-        } else if !quick && validation::text_argument("--angles").is_none() {
+        } else if !quick && text_argument("--angles").is_none() {
             let header = format!(
                 "# The measured wetting calibration (sph_core::phase::contact_calibration): every run of\n\
                  #   cargo run --release --example validate -- {}\n\
-                 # (standard agitation below c_σβ/c_ββ = 0.85, strong from it: tests/common/validation.rs, Agitation)\n\
+                 # (standard agitation below c_σβ/c_ββ = 0.85, strong from it: sph_validate::contact::Agitation)\n\
                  # conditions: kernel = cubic, interaction_model = cosine, interaction_ratio = 1.4, support_ratio = 2\n",
                 std::env::args().skip(1).collect::<Vec<_>>().join(" ")
             );
@@ -100,7 +108,7 @@ fn main() {
 }
 
 /// The sweep's runs as CSV (ratio,start,cap_deg,sphere_deg).
-fn sweep_csv(runs: &[validation::ContactRun]) -> String {
+fn sweep_csv(runs: &[contact::ContactRun]) -> String {
     let mut csv = String::from("ratio,start,cap_deg,sphere_deg\n");
     for r in runs {
         let start = if r.receding { "receding" } else { "advancing" };
@@ -112,7 +120,7 @@ fn sweep_csv(runs: &[validation::ContactRun]) -> String {
 
 /// Per ratio of a sweep: the mean of its advancing and receding runs (each the mean of cap
 /// and sphere fit), their difference, and each relation's prediction with the error.
-fn print_sweep_summary(runs: &[validation::ContactRun]) {
+fn print_sweep_summary(runs: &[contact::ContactRun]) {
     use sph_core::phase::wetting::WettingRelation;
     let names = WettingRelation::ALL.map(|r| format!("{} θ | error", r.name()));
     println!("| c_σβ/c_ββ | advancing | receding | mean | hysteresis | {} |", names.join(" | "));
@@ -123,7 +131,7 @@ fn print_sweep_summary(runs: &[validation::ContactRun]) {
         let cells: Vec<String> = WettingRelation::ALL
             .iter()
             .map(|&r| {
-                let p = validation::predicted_angle(r, ratio);
+                let p = contact::predicted_angle(r, ratio);
                 format!("{p:.1}° | {:+.1}°", mean - p)
             })
             .collect();
@@ -145,4 +153,31 @@ fn plot_sweep(csv: &Path) -> Result<(), String> {
     println!("wrote {SWEEP_PNG} from {} runs in {}\n", runs.len(), csv.display());
     print_sweep_summary(&runs);
     Ok(())
+}
+
+/// What `--help` prints: the validations, the options every run takes, and the backends.
+fn usage() -> String {
+    let backends: Vec<&str> = BackendChoice::ALL.iter().map(|b| b.name()).collect();
+    let backend = format!(
+        "  --backend NAME     the backend of every run: {} (default {})",
+        backends.join(", "),
+        BackendChoice::default()
+    );
+    [
+        "usage: cargo run --release --example validate -- [cube|laplace|oscillation|contact|surface|all] [OPTIONS]",
+        "       cargo run --release --example validate -- plot [SWEEP.csv]",
+        "",
+        "Prints the interaction-force validation tables of docs/validation.md (default: all).",
+        "",
+        "  --quick            the shorter, smaller runs that tests/surface_tension.rs checks",
+        backend.as_str(),
+        "  --kernel K         the kernel pair of every run (default cubic)",
+        "  --xsph E           XSPH of every run",
+        "  --solver \"K = V\"   extra [simulation.solver] keys of every run",
+        "",
+        "Each validation's own options (radii, seeds, ratios, angles, …) are listed at the top of",
+        "examples/validate.rs and beside the sph-validate driver they tune.",
+    ]
+    .map(|line| format!("{line}\n"))
+    .concat()
 }

@@ -61,7 +61,7 @@ fn the_stream_grows_at_the_nozzle_flux_and_stops_at_its_end() {
         // In flight (the front reaches the floor at about 0.28 s) the stream keeps at least
         // its rest spacing: gravity only stretches it.
         if (0.1..0.2).contains(&t) {
-            let nearest = sph_core::analysis::nearest_neighbour_distances(&sim.fluid().position);
+            let nearest = sph_validate::analysis::nearest_neighbour_distances(&sim.fluid().position);
             closest_in_flight = closest_in_flight.min(nearest.iter().copied().fold(f64::MAX, f64::min));
         }
     }

@@ -3,7 +3,8 @@
 //! wrong sign, blows particles off and shows here). The wetting scene's most adhesive drop
 //! also runs at the scene's Δt with and without its wall friction.
 
-use sph_core::{Simulation, analysis};
+use sph_core::Simulation;
+use sph_validate::analysis;
 
 #[test]
 fn interaction_scenes_start_cleanly() {

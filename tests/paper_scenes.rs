@@ -2,10 +2,11 @@
 //! egg cracks and its white spreads wider than its yolk, the tap drips at a steady rate, and a
 //! closed OBJ container holds a poured fluid.
 
+use sph_core::Simulation;
 use sph_core::glam::Vec3;
 use sph_core::scene::Override;
 use sph_core::sdf::Sdf;
-use sph_core::{Simulation, analysis};
+use sph_validate::analysis;
 use std::collections::HashSet;
 
 fn scene_path(name: &str) -> String {

@@ -4,13 +4,10 @@
 //! of Fig. 6. `cargo test --release --test surface_detection -- --nocapture` prints the
 //! comparison table.
 
-#[path = "common/surface_shapes.rs"]
-mod surface_shapes;
-
 use sph_core::surface::{
     CoverVectorDetector, CoverVectorParams, DetectorChoice, NOT_PEELED, SurfaceClassifier, peel_layers,
 };
-use surface_shapes::{
+use sph_validate::surface_shapes::{
     DX, JITTER, block, detection_rows, detection_table, format_table, precision_recall, touching_blocks,
 };
 

@@ -1,16 +1,14 @@
 //! Surface-tension validations (docs/validation.md, "Interaction forces") at the reduced sizes
 //! CI can afford; the full tables come from `cargo run --release --example validate` (same
-//! drivers, tests/common/validation.rs).
+//! drivers, the sph-validate crate).
 
-mod common;
-
-use common::validation;
+use sph_validate::{Options, contact, cube, laplace, oscillation};
 
 /// Cube → sphere (Fig. 2), 12³ particles for 3 s, the same c and Δt at k = 1.0 and 1.4: the
 /// refined radius reaches the roundness bound without clustering; the original does not.
 #[test]
 fn the_enlarged_radius_pulls_a_cube_into_a_sphere() {
-    let rows = validation::cube_to_sphere(true);
+    let rows = cube::cube_to_sphere(Options::quick());
     let at = |k: f32| rows.iter().find(|r| r.model == "cosine" && r.k == k).expect("row");
     let (original, refined) = (at(1.0), at(1.4));
     assert!(refined.ratio <= refined.bound, "k = 1.4: r_max/r_min {:.4} > {:.4}", refined.ratio, refined.bound);
@@ -44,15 +42,15 @@ fn a_drop_asked_for_90_degrees_settles_at_90_degrees() {
 #[test]
 fn a_drop_asked_for_50_degrees_settles_at_50_degrees_under_strong_vibration() {
     let row = contact_runs_for(50.0);
-    assert!(row.ratio >= validation::STRONG_ADHESION_RATIO, "50° resolved to {}, below the strong protocol", row.ratio);
+    assert!(row.ratio >= contact::STRONG_ADHESION_RATIO, "50° resolved to {}, below the strong protocol", row.ratio);
     assert!((row.measured - 50.0).abs() < 5.0, "asked for 50°, got {:.1}°", row.measured);
     assert!(row.hysteresis < 20.0, "the agitated starts end {:.1}° apart: the contact line pinned", row.hysteresis);
 }
 
 /// The reduced contact-angle run asking for `asked` degrees: both starts must end with an
 /// angle (neither broke up nor left the plate), nearer the vacuum relation than the paper's.
-fn contact_runs_for(asked: f64) -> validation::ContactRow {
-    let (rows, runs) = validation::contact_angles_of(true, Some(asked));
+fn contact_runs_for(asked: f64) -> contact::ContactRow {
+    let (rows, runs) = contact::contact_angles_of(Options::quick(), Some(asked));
     let row = *rows.first().expect("one angle");
     let [asked, vacuum, paper] = row.predicted;
     println!(
@@ -77,7 +75,7 @@ fn contact_runs_for(asked: f64) -> validation::ContactRow {
 /// (the full table's radii scatter by ±6 % about its fit; two seeds of one radius by ±4 %).
 #[test]
 fn droplet_pressure_follows_young_laplace_with_the_calibrated_surface_tension() {
-    let fits = validation::young_laplace(true);
+    let fits = laplace::young_laplace(Options::quick());
     let fit = fits.first().expect("one resolution");
     println!(
         "Δx = {}: slope γ ÷ γ asked {:.3} (intercept {:.2} Pa); PCISPH p: {:.3}; per radius P·R/(2γ): {:?}",
@@ -94,8 +92,8 @@ fn droplet_pressure_follows_young_laplace_with_the_calibrated_surface_tension() 
 /// be within 15 % of the γ asked for.
 #[test]
 fn an_akinci2013_drop_at_k_2_keeps_the_surface_tension_asked_for() {
-    let case = validation::LaplaceCase { model: "akinci2013", k: 2.0, radii: vec![8.0, 10.0] };
-    let fits = validation::young_laplace_of(true, Some(case));
+    let case = laplace::LaplaceCase { model: "akinci2013", k: 2.0, radii: vec![8.0, 10.0] };
+    let fits = laplace::young_laplace_of(Options::quick(), Some(case));
     let fit = fits.first().expect("one resolution");
     println!("akinci2013, k = 2: slope γ ÷ γ asked {:.3}; per radius P·R/(2γ): {:?}", fit.ratio, fit.per_radius);
     assert_eq!(fit.drops, 4, "every drop ran");
@@ -110,8 +108,8 @@ fn an_akinci2013_drop_at_k_2_keeps_the_surface_tension_asked_for() {
 /// and 1, docs/validation.md).
 #[test]
 fn an_akinci2013_drop_of_10_spacings_rings_at_the_capillary_frequency() {
-    let case = validation::OscillationCase { model: "akinci2013", cells: 10.0, duration: 5.0, seeds: 1 };
-    let ratio = validation::oscillation_of(true, Some(case)).expect("an l = 2 oscillation is fitted");
+    let case = oscillation::OscillationCase { model: "akinci2013", cells: 10.0, duration: 5.0, seeds: 1 };
+    let ratio = oscillation::oscillation_of(Options::quick(), Some(case)).expect("an l = 2 oscillation is fitted");
     println!("akinci2013, 10Δx drop: ω / √(8γ/ρR³) = {ratio:.3}");
     assert!((ratio - 1.0).abs() < 0.1, "ω is {ratio:.3} × the capillary frequency");
 }
@@ -125,7 +123,7 @@ fn an_akinci2013_drop_of_10_spacings_rings_at_the_capillary_frequency() {
 /// is not met.
 #[test]
 fn a_small_drop_rings_at_the_capillary_frequency() {
-    let ratio = validation::oscillation(true).expect("an l = 2 oscillation is fitted");
+    let ratio = oscillation::oscillation(Options::quick()).expect("an l = 2 oscillation is fitted");
     println!("6Δx drop: ω / √(8γ/ρR³) = {ratio:.3}");
     assert!((ratio - 1.0).abs() < 0.1, "ω is {ratio:.3} × the capillary frequency");
 }

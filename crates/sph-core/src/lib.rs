@@ -10,11 +10,11 @@
 //! calibration), [`boundary`] (solid sampling and
 //! Akinci 2012 volumes), [`collide`] (the wall guard), [`fill`] (fluid volumes), [`sdf`] and
 //! [`mesh`] (curved and OBJ shapes), [`kinematics`] (keyframed solids), [`emitter`] (nozzles),
-//! [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
-//! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), [`surface`] (surface particle
-//! detection, §4.3). docs/design.md describes the data flow of a step and the backend seam.
+//! [`scene`] (the serde model and its validation), [`phase`] (the phase table), [`io`]
+//! (PLY/VTK), [`surface`] (surface particle detection, §4.3). docs/design.md describes the data
+//! flow of a step and the backend seam; the measurements and validation drivers are the
+//! sph-validate crate.
 
-pub mod analysis;
 pub mod backend;
 pub mod boundary;
 pub mod bubble;

@@ -2,11 +2,10 @@
 //! c̄_σβ/c̄_ββ, with the three relations (the measured calibration, vacuum, paper) as curves. Everything is drawn by
 //! hand (Bresenham lines, discs, a 5×7 bitmap font scaled 2×) so the output is byte-for-byte
 //! deterministic and needs no system fonts; only `image` is used, to encode the PNG.
-#![allow(dead_code)]
 
 use std::path::Path;
 
-use super::validation::ContactRun;
+use crate::contact::ContactRun;
 use image::{Rgb, RgbImage};
 use sph_core::phase::wetting::{WettingRelation, contact_angle};
 

@@ -936,7 +936,7 @@ fn symmetric_eigenvalues(m: [[f64; 3]; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng;
+    use sph_core::rng;
 
     #[test]
     fn radial_distribution_counts_the_shells_of_a_cubic_lattice() {

@@ -338,7 +338,7 @@ pub fn format_table(rows: &[Row]) -> String {
 pub fn detection_table(quick: bool) -> String {
     let mut out = format!(
         "Surface detectors at their defaults, Δx = 1/64, h = 2Δx, jitter ±{JITTER}Δx per axis; truth = \
-         points less than {TRUTH_DEPTH}Δx inside the body's boundary (tests/common/surface_shapes.rs).\n\n"
+         points less than {TRUTH_DEPTH}Δx inside the body's boundary (crates/sph-validate/src/surface_shapes.rs).\n\n"
     );
     out.push_str(&format_table(&detection_rows(quick)));
     out

@@ -6,15 +6,16 @@
 //! A scene is resolved into a backend-neutral [`model`]; a [`backend`] owns the particles and
 //! steps them ([`backend::cpu`]: rayon, with the PCISPH solver and the forces); the
 //! [`simulation`] host loop drives it. Modules follow the method: [`kernels`], [`neighbours`]
-//! (grid and neighbour lists), [`interaction`] (the paper's pair-force shapes and their
-//! calibration), [`geometry`] (shapes, signed distances, OBJ meshes, boundary sampling with
-//! Akinci 2012 volumes, fluid fill, the wall guard), [`kinematics`] (keyframed solids),
-//! [`emitter`] (nozzles),
-//! [`analysis`] (measurements on particle sets), [`scene`] (the serde model and its
-//! validation), [`phase`] (the phase table), [`io`] (PLY/VTK), [`surface`] (surface particle
-//! detection, §4.3). docs/design.md describes the data flow of a step and the backend seam.
+//! (grid and neighbour lists), [`interaction`] (the paper's pair-force shapes and the
+//! model registry), [`calibration`] (what coefficients mean: surface tension,
+//! contact angles, the wetting algebra), [`geometry`] (shapes, signed distances, OBJ meshes,
+//! boundary sampling with Akinci 2012 volumes, fluid fill, the wall guard), [`bubbles`]
+//! (bubbles and their films), [`kinematics`] (keyframed solids), [`emitter`] (nozzles),
+//! [`scene`] (the serde model and its validation), [`phase`] (the phase table and its
+//! coefficients), [`io`] (PLY/VTK), [`surface`] (surface particle detection, §4.3).
+//! docs/design.md describes the data flow of a step and the backend seam; the measurements
+//! and validation drivers are the sph-validate crate.
 
-pub mod analysis;
 pub mod backend;
 pub mod bubbles;
 pub mod calibration;

@@ -36,7 +36,7 @@ use dpd::DpdSettings;
 use serde::{Deserialize, Serialize};
 
 /// The pairwise interaction force model (the paper's §3–4.1, docs/interaction.md), each in its
-/// own file under `forces::interaction`.
+/// own file under `interaction/` with its entry in the registry.
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum InteractionModel {

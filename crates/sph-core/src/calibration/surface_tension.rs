@@ -169,7 +169,7 @@ mod tests {
         let cosine = fourth_moment(&Cosine::new(big_r)) / (big_r as f64).powi(5);
         println!("I_S / R⁵: cosine {cosine:.6} (closed form −0.107862)");
         assert!((cosine + 0.107862).abs() < 1e-5);
-        // Akinci: ∫ r⁴ C dr = 0.0075960 R² (validation notes §0.2), S = −C/|C(0)| with |C(0)| = 1/(2πR³).
+        // Akinci: ∫ r⁴ C dr = 0.0075960 R² (docs/interaction.md#calibration), S = −C/|C(0)| with |C(0)| = 1/(2πR³).
         let akinci = fourth_moment(&AkinciCohesion::new(big_r));
         let expected = -0.0075960 * (big_r as f64).powi(2) * 2.0 * std::f64::consts::PI * (big_r as f64).powi(3);
         println!("I_S akinci {akinci:.6e} (expected {expected:.6e})");

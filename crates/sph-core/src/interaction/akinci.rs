@@ -2,7 +2,7 @@
 //! paper's Fig. 2f): S(r) = −C(r; R)/|C(0; R)| with
 //! C(r; R) = 32/(πR⁹)·{(R−r)³r³ for R/2 < r ≤ R; 2(R−r)³r³ − R⁶/64 for 0 < r ≤ R/2}.
 //! The R⁶/64 term carries the 32/(πR⁹) factor, so C is continuous at R/2 (SPlisHSPlasH's
-//! version is not; see the validation notes §0.2).
+//! version is not; docs/interaction.md#calibration).
 
 use super::PairShape;
 use super::{InteractionModel, InteractionShape, MeasuredRatio, ModelEntry, dpd::DpdSettings};

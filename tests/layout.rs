@@ -155,7 +155,7 @@ fn function_lengths(path: &Path) -> Vec<(usize, String, String)> {
 #[test]
 fn no_function_is_longer_than_150_lines() {
     let mut lengths: Vec<_> = workspace_sources().iter().flat_map(|p| function_lengths(p)).collect();
-    lengths.sort_by(|a, b| b.0.cmp(&a.0));
+    lengths.sort_by_key(|l| std::cmp::Reverse(l.0));
     assert!(lengths.len() > 500, "the scan found only {} functions", lengths.len());
     println!("longest functions:");
     for (n, name, at) in lengths.iter().take(5) {

@@ -45,7 +45,7 @@ impl VirialProbe {
             h,
             kh,
             kernel: info.kernel,
-            shape: sim.model().interaction.expect("a drop with surface tension").shape,
+            shape: sim.model().interaction.as_ref().expect("a drop with surface tension").shape,
         }
     }
 

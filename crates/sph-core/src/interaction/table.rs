@@ -52,6 +52,22 @@ impl ShapeTable {
         Self { shape: *shape, near2: NEAR_INTERVALS as f32 / steps_per_r2, steps_per_r2, samples }
     }
 
+    /// The samples of S(r)/r in r² (index k at r² = k/[`ShapeTable::steps_per_r2`], one past
+    /// the end): the plain array a device buffer takes.
+    pub fn samples(&self) -> &[f32] {
+        &self.samples[..]
+    }
+
+    /// Samples per unit of r² (1/m²).
+    pub fn steps_per_r2(&self) -> f32 {
+        self.steps_per_r2
+    }
+
+    /// Below this r² (m²) the shape is evaluated directly instead of read from the samples.
+    pub fn near_r2(&self) -> f32 {
+        self.near2
+    }
+
     /// S(r) at squared distance `r2`: 0 from R² on.
     #[inline]
     pub fn value(&self, r2: f32) -> f32 {

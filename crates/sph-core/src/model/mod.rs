@@ -12,7 +12,7 @@ pub use initial::{InitialState, ParticleState};
 use crate::calibration::contact_angle;
 use crate::calibration::surface_tension;
 use crate::error::SceneError;
-use crate::interaction::{InteractionShape, PairShape};
+use crate::interaction::{InteractionShape, PairShape, ShapeTable};
 use crate::kernels::KernelPair;
 use crate::phase::coefficients::{CoefficientSetup, CoefficientTable, PairEntry, PairValue};
 use crate::phase::{Phase, PhaseTable};
@@ -74,7 +74,7 @@ impl Resolution {
 
 /// The pairwise interaction force a scene uses (present when a coefficient involving a fluid
 /// is non-zero).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct InteractionParams {
     /// The model.
     pub model: InteractionModel,
@@ -84,6 +84,10 @@ pub struct InteractionParams {
     pub shape: InteractionShape,
     /// The fluid–solid shape (Akinci's adhesion kernel for `akinci2013`, else `shape`).
     pub solid_shape: InteractionShape,
+    /// `shape` sampled as S(r)/r in r², the form the force loops read.
+    pub table: ShapeTable,
+    /// `solid_shape` sampled alike.
+    pub solid_table: ShapeTable,
     /// Whether particles carry films (bubbles): pairs then mix the table by Eq. 11.
     pub films: bool,
 }
@@ -217,12 +221,17 @@ impl Model {
         let shape = sim.interaction_shape(h);
         let coefficients = coefficient_table(scene, &phases, &shape);
         let films = !scene.bubbles.is_empty() || scene.emitters.iter().any(|e| e.film_phase.is_some());
-        let interaction = coefficients.involves_fluid(&phases).then(|| InteractionParams {
-            model: sim.interaction_model,
-            ratio: sim.interaction_ratio,
-            shape,
-            solid_shape: sim.solid_interaction_shape(h),
-            films,
+        let interaction = coefficients.involves_fluid(&phases).then(|| {
+            let solid_shape = sim.solid_interaction_shape(h);
+            InteractionParams {
+                model: sim.interaction_model,
+                ratio: sim.interaction_ratio,
+                shape,
+                solid_shape,
+                table: ShapeTable::new(&shape),
+                solid_table: ShapeTable::new(&solid_shape),
+                films,
+            }
         });
         // One grid serves both lists: its cell is the larger radius.
         let reach = interaction.as_ref().map_or(h, |f| f.radius().max(h));

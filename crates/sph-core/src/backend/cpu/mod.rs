@@ -101,13 +101,13 @@ impl CpuBackend {
             KernelPair::Cubic(k) => Box::new(Pcisph::new(settings, k, capacity)),
         };
         let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
-        let interaction = model.interaction.and_then(|p| {
+        let interaction = model.interaction.as_ref().and_then(|p| {
             if p.model.entry().curvature_term
                 && let Some(curvature) = AkinciCurvature::new(&model.coefficients, &model.phases, p.radius(), capacity)
             {
                 forces.push(Box::new(curvature));
             }
-            let force = PairwiseForce::new(p.shape, p.solid_shape, &model.coefficients, &model.phases)?;
+            let force = PairwiseForce::new(p, &model.coefficients, &model.phases)?;
             Some(if p.films { force.with_films() } else { force }.with_capacity(capacity))
         });
         Self {

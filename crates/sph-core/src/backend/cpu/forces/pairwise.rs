@@ -6,7 +6,8 @@
 
 use super::{FluidContext, PredictedForce};
 use crate::interaction::{InteractionShape, PairShape, ShapeTable};
-use crate::phase::PhaseTable;
+use crate::model::InteractionParams;
+use crate::phase::{PhaseKind, PhaseTable};
 use crate::phase::coefficients::CoefficientTable;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -40,14 +41,9 @@ pub struct PairwiseForce {
 }
 
 impl PairwiseForce {
-    /// The force of `table` with `shape` (and `solid_shape` for fluid–solid pairs); None when
-    /// every coefficient involving a fluid is 0.
-    pub fn new(
-        shape: InteractionShape,
-        solid_shape: InteractionShape,
-        table: &CoefficientTable,
-        phases: &PhaseTable,
-    ) -> Option<Self> {
+    /// The force of `table` with the shapes of `params`; None when every coefficient involving
+    /// a fluid is 0.
+    pub fn new(params: &InteractionParams, table: &CoefficientTable, phases: &PhaseTable) -> Option<Self> {
         let n = phases.len();
         let mut factor = vec![0.0f32; n * n];
         let (mut fluid_pairs, mut solid_pairs) = (false, false);
@@ -55,15 +51,15 @@ impl PairwiseForce {
             for b in 0..n {
                 let (pa, pb) = (phases.get(a), phases.get(b));
                 let c = table.get(a, b);
-                if c == 0.0 || pa.kind != crate::phase::PhaseKind::Fluid {
+                if c == 0.0 || pa.kind != PhaseKind::Fluid {
                     continue;
                 }
                 factor[a * n + b] = match pb.kind {
-                    crate::phase::PhaseKind::Fluid => {
+                    PhaseKind::Fluid => {
                         fluid_pairs = true;
                         c * (pa.mass * pb.mass)
                     }
-                    crate::phase::PhaseKind::Solid => {
+                    PhaseKind::Solid => {
                         solid_pairs = true;
                         c * (pa.mass * pa.rest_density)
                     }
@@ -71,12 +67,12 @@ impl PairwiseForce {
             }
         }
         let coefficient = (0..n * n).map(|k| table.get(k / n, k % n)).collect();
-        let fluids: Vec<usize> = (0..n).filter(|&a| phases.get(a).kind == crate::phase::PhaseKind::Fluid).collect();
+        let fluids: Vec<usize> = (0..n).filter(|&a| phases.get(a).kind == PhaseKind::Fluid).collect();
         let uniform_fluid_factor = (fluids.len() == 1).then(|| factor[fluids[0] * n + fluids[0]]);
         (fluid_pairs || solid_pairs).then(|| Self {
-            shape,
-            table: ShapeTable::new(&shape),
-            solid_table: ShapeTable::new(&solid_shape),
+            shape: params.shape,
+            table: params.table.clone(),
+            solid_table: params.solid_table.clone(),
             phases: n,
             factor,
             coefficient,

@@ -171,3 +171,17 @@ fn surface_peels_layers_into_ply_files() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--time must be a time ≥ 0"));
 }
+
+#[test]
+fn backend_is_chosen_by_name_and_an_unknown_one_lists_the_available() {
+    let coarse = ["--set", "simulation.particle_spacing=0.12"];
+    let o = sphrs(&[&["info", &scene(), "--backend", "cpu"][..], &coarse].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("backend          cpu"));
+    for command in ["run", "info", "bench"] {
+        let o = sphrs(&[&[command, &scene(), "--backend", "vulkan"][..], &coarse].concat());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{command}: {err}");
+        assert!(err.contains("unknown backend \"vulkan\"; available: cpu"), "{command}: {err}");
+    }
+}

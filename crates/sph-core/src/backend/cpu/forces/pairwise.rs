@@ -7,8 +7,8 @@
 use super::{FluidContext, PredictedForce};
 use crate::interaction::{InteractionShape, PairShape, ShapeTable};
 use crate::model::InteractionParams;
-use crate::phase::{PhaseKind, PhaseTable};
 use crate::phase::coefficients::CoefficientTable;
+use crate::phase::{PhaseKind, PhaseTable};
 use glam::Vec3;
 use rayon::prelude::*;
 

@@ -16,7 +16,15 @@ if ! command -v cargo >/dev/null 2>&1; then
   fi
 fi
 
-# --nocapture shows the figures each physics test measures.
+# Mesa prints an error on every device it opens when XDG_RUNTIME_DIR is unset (containers, CI).
+if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
+  export XDG_RUNTIME_DIR="$PWD/target/xdg-runtime"
+  mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
+fi
+
+# --nocapture shows the figures each physics test measures. The GPU tests (crates/sph-gpu) use
+# any adapter there is and say "skipped" without one (on Linux without a GPU: apt-get install
+# mesa-vulkan-drivers); SPHRS_REQUIRE_GPU=1 makes that a failure.
 cargo test --release --workspace -- --nocapture
 
 if [ "${SPHRS_SKIP_PYTHON:-0}" = "1" ]; then

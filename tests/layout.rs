@@ -265,14 +265,14 @@ fn the_engine_modules_import_each_other_without_a_cycle() {
 fn no_source_cites_a_document_outside_the_repository() {
     let root = Path::new(ROOT);
     let mut files = workspace_sources();
-    for dir in ["scenes", "scripts", "docs", "crates/sph-py/python", "crates/sph-py/tests"] {
+    for dir in ["scenes", "scripts", "docs", "shaders", "crates/sph-py/python", "crates/sph-py/tests"] {
         let mut stack = vec![root.join(dir)];
         while let Some(d) = stack.pop() {
             for entry in std::fs::read_dir(&d).into_iter().flatten() {
                 let p = entry.unwrap().path();
                 if p.is_dir() {
                     stack.push(p);
-                } else if p.extension().is_some_and(|e| ["toml", "sh", "md", "py", "pyi"].iter().any(|x| e == *x)) {
+                } else if p.extension().is_some_and(|e| ["toml", "sh", "md", "py", "pyi", "wgsl"].iter().any(|x| e == *x)) {
                     files.push(p);
                 }
             }

@@ -53,6 +53,16 @@ impl UniformGrid {
         self.reach
     }
 
+    /// The lower corner (m).
+    pub fn origin(&self) -> Vec3 {
+        self.origin
+    }
+
+    /// 1 / the cell size (1/m).
+    pub fn inv_cell(&self) -> f32 {
+        self.inv_cell
+    }
+
     /// Cells along x, y, z.
     pub fn dims(&self) -> IVec3 {
         self.dims

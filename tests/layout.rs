@@ -272,7 +272,10 @@ fn no_source_cites_a_document_outside_the_repository() {
                 let p = entry.unwrap().path();
                 if p.is_dir() {
                     stack.push(p);
-                } else if p.extension().is_some_and(|e| ["toml", "sh", "md", "py", "pyi", "wgsl"].iter().any(|x| e == *x)) {
+                } else if p
+                    .extension()
+                    .is_some_and(|e| ["toml", "sh", "md", "py", "pyi", "wgsl"].iter().any(|x| e == *x))
+                {
                     files.push(p);
                 }
             }

@@ -97,6 +97,11 @@ pub struct Poly6 {
 }
 
 impl Poly6 {
+    /// The factor of W = norm·(h² − r²)³ (what a GPU shader evaluates the same W with).
+    pub fn norm(&self) -> f32 {
+        self.norm
+    }
+
     /// Poly6 with support radius `h`.
     pub fn new(h: f32) -> Self {
         Self { h, h2: h * h, norm: 315.0 / (64.0 * PI * h.powi(9)), grad_norm: -945.0 / (32.0 * PI * h.powi(9)) }
@@ -182,6 +187,11 @@ pub struct CubicSpline {
 }
 
 impl CubicSpline {
+    /// The factor of W = norm·f(r/h) (what a GPU shader evaluates the same W with).
+    pub fn norm(&self) -> f32 {
+        self.norm
+    }
+
     /// Cubic spline with support radius `h`.
     pub fn new(h: f32) -> Self {
         Self { h, inv_h: 1.0 / h, norm: 8.0 / (PI * h.powi(3)), grad_norm: 48.0 / (PI * h.powi(3)) }

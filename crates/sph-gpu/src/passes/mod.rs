@@ -2,6 +2,7 @@
 //! against the CPU engine's function in `crates/sph-gpu/tests/`.
 
 pub mod cell_sort;
+pub mod density;
 pub mod prefix_sum;
 
 /// Invocations per workgroup of every pass (WebGPU's default limit).

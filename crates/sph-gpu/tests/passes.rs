@@ -236,3 +236,68 @@ fn the_density_is_the_cpu_solvers_number_density() {
         assert!(mean > 500.0 && mean < 1100.0, "{name}: mean density {mean} kg/m³");
     }
 }
+
+#[test]
+fn sort_reorder_and_density_from_unsorted_particles_give_the_cpu_densities() {
+    use sph_core::kernels::{CubicSpline, KernelPair};
+    use sph_gpu::passes::density::{DensityInputs, DensityPass};
+    use sph_gpu::passes::reorder::ReorderPass;
+    let Some(ctx) = context() else { return };
+    let (dx, h) = (0.01f32, 0.02f32);
+    let kernels = KernelPair::Cubic(CubicSpline::new(h));
+    let case = density_case(kernels, dx, h);
+    let n = case.fluid.len();
+    // The particles as a run would hold them: in no particular order.
+    let shuffled: Vec<usize> = (0..n).map(|k| (k * 7919) % n).collect();
+    let unsorted: Vec<[f32; 4]> = shuffled.iter().map(|&k| case.fluid[k]).collect();
+    let unsorted_buffer = storage_from(ctx, "unsorted", &unsorted);
+    let sort = CellSortPass::new(ctx, &case.grid, &unsorted_buffer, n as u32);
+    let sorted = sph_gpu::buffers::storage::<[f32; 4]>(ctx, "sorted", n);
+    let reorder = ReorderPass::new(ctx, &sort.order, &unsorted_buffer, &sorted, n as u32);
+    let (boundary, boundary_start) =
+        (storage_from(ctx, "boundary", &case.boundary), storage_from(ctx, "start", &case.boundary_cells.cell_start));
+    let inputs = DensityInputs {
+        fluid: &sorted,
+        fluid_start: &sort.cell_start,
+        boundary: &boundary,
+        boundary_start: &boundary_start,
+    };
+    let density = DensityPass::new(ctx, &case.grid, &kernels, kernels.rest_number_density(dx), inputs, n as u32);
+    run(ctx, |e| {
+        sort.record(e);
+        reorder.record(e);
+        density.record(e);
+    });
+    let order: Vec<u32> = read_back(ctx, &sort.order, n).unwrap();
+    let gpu: Vec<f32> = read_back(ctx, &density.density, n).unwrap();
+    let positions: Vec<[f32; 4]> = read_back(ctx, &sorted, n).unwrap();
+    let mut worst = 0.0f32;
+    for k in 0..n {
+        let original = shuffled[order[k] as usize];
+        assert_eq!(positions[k], case.fluid[original], "sorted particle {k} is not the one the order names");
+        worst = worst.max(((gpu[k] - case.cpu[original]) / case.cpu[original]).abs());
+    }
+    println!("sort → reorder → density of {n} shuffled particles: worst |GPU − CPU|/CPU {worst:.2e}");
+    assert!(worst < 1e-6, "the GPU densities are {worst:.2e} off the CPU's");
+}
+
+#[test]
+fn the_reduction_gives_the_largest_value_and_the_sum() {
+    use sph_gpu::passes::reduce::ReducePass;
+    let Some(ctx) = context() else { return };
+    // One value, a partial block, many blocks, and more blocks than one dispatch dimension.
+    for n in [1usize, 300, 70_000, 256 * 65_536 + 5] {
+        let mut state = n as u64;
+        let values: Vec<f32> = (0..n).map(|_| sph_core::rng::unit(&mut state)).collect();
+        let buffer = storage_from(ctx, "values", &values);
+        let pass = ReducePass::new(ctx, &buffer, n as u32);
+        run(ctx, |e| pass.record(e));
+        let [max, sum]: [f32; 2] = read_back::<[f32; 2]>(ctx, &pass.result, 1).unwrap()[0];
+        let cpu_max = values.iter().copied().fold(0.0f32, f32::max);
+        let cpu_sum: f64 = values.iter().map(|&v| v as f64).sum();
+        let error = (sum as f64 - cpu_sum).abs() / cpu_sum;
+        println!("reduction of {n}: max {max} (CPU {cpu_max}), sum {sum} (CPU f64 {cpu_sum:.3}, {error:.1e} off)");
+        assert_eq!(max, cpu_max);
+        assert!(error < 1e-5, "the f32 tree sum is {error:.1e} off the f64 sum");
+    }
+}

@@ -4,6 +4,8 @@
 pub mod cell_sort;
 pub mod density;
 pub mod prefix_sum;
+pub mod reduce;
+pub mod reorder;
 
 /// Invocations per workgroup of every pass (WebGPU's default limit).
 pub const WORKGROUP_SIZE: u32 = 256;

@@ -1,14 +1,11 @@
 // The grid's counting sort (crates/sph-gpu/src/passes/cell_sort.rs), the same function as the
-// CPU's `neighbours::grid::CellSort::sort`: `count` finds each particle's cell (x fastest,
-// clamped into the grid as on the CPU) and counts the cells; an exclusive prefix sum turns the
+// CPU's `neighbours::grid::CellSort::sort`, after the grid header (grid.wgsl): `count` finds
+// each particle's cell and counts the cells; an exclusive prefix sum turns the
 // counts into `cell_start`; `scatter` places each particle in its cell's range; `order_cells`
 // sorts each range by particle index, which makes the order stable (atomics place particles of
 // one cell in any order) and so equal to the CPU's.
 
-struct Grid {
-    origin: vec3<f32>,
-    inv_cell: f32,
-    dims: vec3<u32>,
+struct Params {
     // Particles.
     n: u32,
     // Workgroups along x of a particle dispatch (2D beyond 65,535 groups).
@@ -16,12 +13,11 @@ struct Grid {
     n_cells: u32,
     // Workgroups along x of a cell dispatch.
     cell_groups_x: u32,
-    _pad: u32,
 }
 
 const SIZE: u32 = 256u;
 
-@group(0) @binding(0) var<uniform> grid: Grid;
+@group(0) @binding(7) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> positions: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> cell_of: array<u32>;
 @group(0) @binding(3) var<storage, read_write> counts: array<atomic<u32>>;
@@ -29,29 +25,21 @@ const SIZE: u32 = 256u;
 @group(0) @binding(5) var<storage, read_write> order: array<u32>;
 @group(0) @binding(6) var<storage, read> cell_start: array<u32>;
 
-// The linear cell of `p`: floor((p − origin)/cell) clamped into the grid, NaN to 0.
-fn cell_index(p: vec3<f32>) -> u32 {
-    let c = floor((p - grid.origin) * grid.inv_cell);
-    let finite = select(c, vec3<f32>(0.0), c != c);
-    let k = vec3<u32>(clamp(finite, vec3<f32>(0.0), vec3<f32>(grid.dims) - vec3<f32>(1.0)));
-    return k.x + grid.dims.x * (k.y + grid.dims.y * k.z);
-}
-
 @compute @workgroup_size(256)
 fn count(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let i = (group.x + group.y * grid.groups_x) * SIZE + local;
-    if (i >= grid.n) {
+    let i = (group.x + group.y * params.groups_x) * SIZE + local;
+    if (i >= params.n) {
         return;
     }
-    let c = cell_index(positions[i].xyz);
+    let c = grid_linear(grid_cell(positions[i].xyz));
     cell_of[i] = c;
     atomicAdd(&counts[c], 1u);
 }
 
 @compute @workgroup_size(256)
 fn scatter(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let i = (group.x + group.y * grid.groups_x) * SIZE + local;
-    if (i >= grid.n) {
+    let i = (group.x + group.y * params.groups_x) * SIZE + local;
+    if (i >= params.n) {
         return;
     }
     order[atomicAdd(&cursor[cell_of[i]], 1u)] = i;
@@ -59,8 +47,8 @@ fn scatter(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_in
 
 @compute @workgroup_size(256)
 fn order_cells(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let c = (group.x + group.y * grid.cell_groups_x) * SIZE + local;
-    if (c >= grid.n_cells) {
+    let c = (group.x + group.y * params.cell_groups_x) * SIZE + local;
+    if (c >= params.n_cells) {
         return;
     }
     let start = cell_start[c];

@@ -2,28 +2,23 @@
 // (crates/sph-gpu/src/passes/density.rs), the CPU's function in
 // crates/sph-core/src/backend/cpu/solver/pcisph.rs:
 //   ρ_i = m_i (W(0) + Σ_{j≠i} W(|x_i − x_j|) + Σ_b n0 V_b W(|x_i − x_b|)),
-// gathered over the grid cells within h of each particle, fluid and boundary sorted by cell.
+// gathered over the grid cells within h of each particle (the grid header, grid.wgsl, comes
+// first), fluid and boundary sorted by cell.
 
 struct Params {
-    origin: vec3<f32>,
-    inv_cell: f32,
-    dims: vec3<u32>,
     // Fluid particles.
     n: u32,
     groups_x: u32,
-    // Cells per support radius along each axis.
-    reach: u32,
     // 0: Poly6, W = norm (h² − r²)³; 1: cubic spline, W = norm f(r/h).
     kernel: u32,
     h: f32,
     norm: f32,
     n0: f32,
-    _pad: vec2<u32>,
 }
 
 const SIZE: u32 = 256u;
 
-@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(6) var<uniform> params: Params;
 // xyz: position (sorted by cell); w: the particle's mass.
 @group(0) @binding(1) var<storage, read> fluid: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> fluid_start: array<u32>;
@@ -51,12 +46,6 @@ fn kernel_value(r: f32) -> f32 {
     return params.norm * 2.0 * d * d * d;
 }
 
-fn cell_of(p: vec3<f32>) -> vec3<i32> {
-    let c = floor((p - params.origin) * params.inv_cell);
-    let finite = select(c, vec3<f32>(0.0), c != c);
-    return vec3<i32>(clamp(finite, vec3<f32>(0.0), vec3<f32>(params.dims) - vec3<f32>(1.0)));
-}
-
 @compute @workgroup_size(256)
 fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
     let i = (group.x + group.y * params.groups_x) * SIZE + local;
@@ -65,9 +54,9 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
     }
     let xi = fluid[i].xyz;
     let h2 = params.h * params.h;
-    let c = cell_of(xi);
-    let reach = i32(params.reach);
-    let dims = vec3<i32>(params.dims);
+    let c = grid_cell(xi);
+    let reach = i32(grid.reach);
+    let dims = vec3<i32>(grid.dims);
     var number = kernel_value(0.0);
     var walls = 0.0;
     for (var z = max(c.z - reach, 0); z <= min(c.z + reach, dims.z - 1); z = z + 1) {

@@ -8,22 +8,28 @@ use std::path::{Path, PathBuf};
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 const LONGEST_FUNCTION: usize = 150;
 
-/// Every `.rs` file under `dir`, sorted.
-fn rust_files(dir: &Path) -> Vec<PathBuf> {
+/// Every file under `dir` whose extension is one of `extensions`, sorted (none if `dir` is
+/// missing).
+fn files_under(dir: &Path, extensions: &[&str]) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
+        for entry in std::fs::read_dir(&d).into_iter().flatten() {
             let path = entry.unwrap().path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "rs") {
+            } else if path.extension().is_some_and(|e| extensions.iter().any(|x| e == *x)) {
                 out.push(path);
             }
         }
     }
     out.sort();
     out
+}
+
+/// Every `.rs` file under `dir`, sorted.
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    files_under(dir, &["rs"])
 }
 
 /// The workspace's source folders: every crate's src/, the facade's src/, tests/, examples/
@@ -266,20 +272,7 @@ fn no_source_cites_a_document_outside_the_repository() {
     let root = Path::new(ROOT);
     let mut files = workspace_sources();
     for dir in ["scenes", "scripts", "docs", "shaders", "crates/sph-py/python", "crates/sph-py/tests"] {
-        let mut stack = vec![root.join(dir)];
-        while let Some(d) = stack.pop() {
-            for entry in std::fs::read_dir(&d).into_iter().flatten() {
-                let p = entry.unwrap().path();
-                if p.is_dir() {
-                    stack.push(p);
-                } else if p
-                    .extension()
-                    .is_some_and(|e| ["toml", "sh", "md", "py", "pyi", "wgsl"].iter().any(|x| e == *x))
-                {
-                    files.push(p);
-                }
-            }
-        }
+        files.extend(files_under(&root.join(dir), &["toml", "sh", "md", "py", "pyi", "wgsl"]));
     }
     files.push(root.join("README.md"));
     // This file names the patterns it looks for.

@@ -31,7 +31,7 @@ pub const PHASE_SOLID: u32 = 1;
 /// One phase as plain data, in the layout a device buffer takes (names stay on the host, in
 /// [`PhaseTable`]).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct PhaseData {
     /// Particle mass m = ρ0/n0 (kg).
     pub mass: f32,
@@ -42,11 +42,6 @@ pub struct PhaseData {
     /// [`PHASE_FLUID`] or [`PHASE_SOLID`].
     pub kind: u32,
 }
-
-// SAFETY: `repr(C)`, four 4-byte fields, no padding; every bit pattern is a valid value.
-unsafe impl bytemuck::Zeroable for PhaseData {}
-// SAFETY: as above; the type is `Copy` and `'static`.
-unsafe impl bytemuck::Pod for PhaseData {}
 
 /// Spacing, supports and the constants derived from them.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,6 +4,7 @@
 //! `sph_core::neighbours::grid::CellSort` gives for the same grid: `cell_start` and the stable
 //! `order`, so a GPU step visits neighbours in the CPU's order.
 
+use super::grid::{grid_buffer, with_grid};
 use super::prefix_sum::PrefixSum;
 use super::{WORKGROUP_SIZE, dispatch};
 use crate::buffers::{storage, uniform};
@@ -12,18 +13,14 @@ use sph_core::neighbours::grid::UniformGrid;
 
 const SOURCE: &str = include_str!("../../../../shaders/cell_sort.wgsl");
 
-/// The shader's `Grid` uniform.
+/// The shader's `Params` uniform.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct GridUniform {
-    origin: [f32; 3],
-    inv_cell: f32,
-    dims: [u32; 3],
+struct Params {
     n: u32,
     groups_x: u32,
     n_cells: u32,
     cell_groups_x: u32,
-    _pad: u32,
 }
 
 /// The sort of up to `capacity` particles into the cells of one grid.
@@ -54,28 +51,21 @@ impl CellSortPass {
         let n_cells = grid.cell_count() as u32;
         let groups = workgroups(n, WORKGROUP_SIZE);
         let cell_groups = workgroups(n_cells, WORKGROUP_SIZE);
-        let dims = grid.dims();
-        let params = GridUniform {
-            origin: grid.origin().into(),
-            inv_cell: grid.inv_cell(),
-            dims: [dims.x as u32, dims.y as u32, dims.z as u32],
-            n,
-            groups_x: groups.0,
-            n_cells,
-            cell_groups_x: cell_groups.0,
-            _pad: 0,
-        };
-        let params = uniform(ctx, "cell_sort.grid", &params);
+        let params = Params { n, groups_x: groups.0, n_cells, cell_groups_x: cell_groups.0 };
+        let params = uniform(ctx, "cell_sort.params", &params);
+        let grid_uniform = grid_buffer(ctx, grid);
+        let source = with_grid(SOURCE);
         let cell_of = storage::<u32>(ctx, "cell_sort.cell_of", n as usize);
         let cell_start = storage::<u32>(ctx, "cell_sort.cell_start", n_cells as usize + 1);
         let cursor = storage::<u32>(ctx, "cell_sort.cursor", n_cells as usize + 1);
         let order = storage::<u32>(ctx, "cell_sort.order", n as usize);
-        let count = ctx.pipeline("cell_sort.count", SOURCE, "count");
-        let scatter = ctx.pipeline("cell_sort.scatter", SOURCE, "scatter");
-        let order_cells = ctx.pipeline("cell_sort.order_cells", SOURCE, "order_cells");
-        let bind_count = ctx.bind(&count, &[(0, &params), (1, positions), (2, &cell_of), (3, &cell_start)]);
-        let bind_scatter = ctx.bind(&scatter, &[(0, &params), (2, &cell_of), (4, &cursor), (5, &order)]);
-        let bind_order = ctx.bind(&order_cells, &[(0, &params), (5, &order), (6, &cell_start)]);
+        let count = ctx.pipeline("cell_sort.count", &source, "count");
+        let scatter = ctx.pipeline("cell_sort.scatter", &source, "scatter");
+        let order_cells = ctx.pipeline("cell_sort.order_cells", &source, "order_cells");
+        let (g, p) = ((0, &grid_uniform), (7, &params));
+        let bind_count = ctx.bind(&count, &[g, p, (1, positions), (2, &cell_of), (3, &cell_start)]);
+        let bind_scatter = ctx.bind(&scatter, &[p, (2, &cell_of), (4, &cursor), (5, &order)]);
+        let bind_order = ctx.bind(&order_cells, &[p, (5, &order), (6, &cell_start)]);
         let scan = PrefixSum::new(ctx, &cell_start, n_cells + 1);
         Self {
             count,

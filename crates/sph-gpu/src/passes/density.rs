@@ -5,6 +5,7 @@
 //! (`sph_core::backend::cpu::solver::pcisph`); the order of the additions differs, so the two
 //! agree to rounding (the test asks 1e-6 relative).
 
+use super::grid::{grid_buffer, with_grid};
 use super::{WORKGROUP_SIZE, dispatch};
 use crate::buffers::{storage, uniform};
 use crate::context::{GpuContext, workgroups};
@@ -17,17 +18,12 @@ const SOURCE: &str = include_str!("../../../../shaders/density.wgsl");
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 struct Params {
-    origin: [f32; 3],
-    inv_cell: f32,
-    dims: [u32; 3],
     n: u32,
     groups_x: u32,
-    reach: u32,
     kernel: u32,
     h: f32,
     norm: f32,
     n0: f32,
-    _pad: [u32; 2],
 }
 
 /// What the density pass reads: each set sorted by the grid's cells, with its cell ranges.
@@ -67,27 +63,14 @@ impl DensityPass {
             KernelPair::Cubic(k) => (1, k.support(), k.norm()),
         };
         let groups = workgroups(n, WORKGROUP_SIZE);
-        let dims = grid.dims();
-        let params = Params {
-            origin: grid.origin().into(),
-            inv_cell: grid.inv_cell(),
-            dims: [dims.x as u32, dims.y as u32, dims.z as u32],
-            n,
-            groups_x: groups.0,
-            reach: grid.reach() as u32,
-            kernel,
-            h,
-            norm,
-            n0,
-            _pad: [0; 2],
-        };
-        let params = uniform(ctx, "density.params", &params);
+        let params = uniform(ctx, "density.params", &Params { n, groups_x: groups.0, kernel, h, norm, n0 });
         let density = storage::<f32>(ctx, "density", n as usize);
-        let pipeline = ctx.pipeline("density", SOURCE, "main");
+        let pipeline = ctx.pipeline("density", &with_grid(SOURCE), "main");
         let bind = ctx.bind(
             &pipeline,
             &[
-                (0, &params),
+                (0, &grid_buffer(ctx, grid)),
+                (6, &params),
                 (1, inputs.fluid),
                 (2, inputs.fluid_start),
                 (3, inputs.boundary),

@@ -3,6 +3,7 @@
 
 pub mod cell_sort;
 pub mod density;
+pub mod grid;
 pub mod prefix_sum;
 pub mod reduce;
 pub mod reorder;

@@ -143,16 +143,6 @@ impl CpuBackend {
         }
     }
 
-    /// The fluid particles in the backend's (grid) order.
-    pub fn fluid(&self) -> &FluidParticles {
-        &self.fluid
-    }
-
-    /// The pairwise interaction force, if the scene has one.
-    pub fn interaction(&self) -> Option<&PairwiseForce> {
-        self.interaction.as_ref()
-    }
-
     /// Surface detection on the fluid (per body when asked) and the films of the bubbles.
     /// Inside a step (`lists_current`) the cover-vector detector reads the interaction
     /// force's R-list when it reaches R2, instead of sorting the particles into a grid of its
@@ -330,11 +320,6 @@ impl CpuBackend {
             cause: instability_cause(dt, &self.clock),
         })
     }
-
-    /// For each fluid particle (array order) its rank in ascending id order.
-    fn id_ranks(&self) -> Vec<usize> {
-        id_ranks(&self.fluid.id)
-    }
 }
 
 /// The likely cause of a blow-up at a step of `dt`.
@@ -349,7 +334,7 @@ fn instability_cause(dt: f32, clock: &ClockParams) -> String {
 }
 
 /// For each index of `ids` its rank in ascending id order.
-pub(crate) fn id_ranks(ids: &[u32]) -> Vec<usize> {
+fn id_ranks(ids: &[u32]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..ids.len()).collect();
     order.sort_unstable_by_key(|&k| ids[k]);
     let mut rank = vec![0; ids.len()];
@@ -476,7 +461,7 @@ impl Backend for CpuBackend {
     }
 
     fn read_fluid(&self, out: &mut FluidParticles) {
-        let (f, ranks) = (&self.fluid, self.id_ranks());
+        let (f, ranks) = (&self.fluid, id_ranks(&self.fluid.id));
         by_rank(&f.position, &ranks, &mut out.position);
         by_rank(&f.velocity, &ranks, &mut out.velocity);
         by_rank(&f.id, &ranks, &mut out.id);
@@ -507,7 +492,7 @@ impl Backend for CpuBackend {
     }
 
     fn read_accelerations(&self, out: &mut Accelerations) {
-        let ranks = self.id_ranks();
+        let ranks = id_ranks(&self.fluid.id);
         let (pressure, interaction) = (self.solver.pressure_acceleration(), self.solver.predicted_acceleration());
         // Before the first step the solver has no figures yet.
         let n = self.fluid.len();
@@ -522,7 +507,7 @@ impl Backend for CpuBackend {
     }
 
     fn write_fluid(&mut self, field: VectorField, values: &[Vec3]) {
-        let ranks = self.id_ranks();
+        let ranks = id_ranks(&self.fluid.id);
         let target = match field {
             VectorField::Position => &mut self.fluid.position,
             VectorField::Velocity => &mut self.fluid.velocity,

@@ -64,3 +64,49 @@ fn finish(@builtin(local_invocation_index) local: u32) {
         result[0] = tile[0];
     }
 }
+
+// The sum of a vec4<f32> buffer alike (the wall force the fluid feels, summed over particles).
+@group(0) @binding(4) var<storage, read> values4: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read_write> partial4: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> result4: array<vec4<f32>>;
+
+var<workgroup> tile4: array<vec4<f32>, SIZE>;
+
+fn sum_tile4(local: u32) {
+    for (var stride = SIZE / 2u; stride > 0u; stride = stride / 2u) {
+        if (local < stride) {
+            tile4[local] = tile4[local] + tile4[local + stride];
+        }
+        workgroupBarrier();
+    }
+}
+
+@compute @workgroup_size(256)
+fn sum4_blocks(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
+    let block = group.x + group.y * params.groups_x;
+    let i = block * SIZE + local;
+    var v = vec4<f32>(0.0);
+    if (i < params.n) {
+        v = values4[i];
+    }
+    tile4[local] = v;
+    workgroupBarrier();
+    sum_tile4(local);
+    if (local == 0u && block < params.blocks) {
+        partial4[block] = tile4[0];
+    }
+}
+
+@compute @workgroup_size(256)
+fn sum4_finish(@builtin(local_invocation_index) local: u32) {
+    var v = vec4<f32>(0.0);
+    for (var k = local; k < params.blocks; k = k + SIZE) {
+        v = v + partial4[k];
+    }
+    tile4[local] = v;
+    workgroupBarrier();
+    sum_tile4(local);
+    if (local == 0u) {
+        result4[0] = tile4[0];
+    }
+}

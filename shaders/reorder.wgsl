@@ -20,3 +20,15 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
         sorted[k] = unsorted[order[k]];
     }
 }
+
+// The same for a u32 field (the particle ids).
+@group(0) @binding(4) var<storage, read> unsorted_u32: array<u32>;
+@group(0) @binding(5) var<storage, read_write> sorted_u32: array<u32>;
+
+@compute @workgroup_size(256)
+fn main_u32(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
+    let k = (group.x + group.y * params.groups_x) * SIZE + local;
+    if (k < params.n) {
+        sorted_u32[k] = unsorted_u32[order[k]];
+    }
+}

@@ -84,6 +84,16 @@ pub enum SimulationError {
         /// What is wrong and what would be valid.
         message: String,
     },
+    /// The device a backend runs on failed (a GPU lost or out of memory).
+    #[error("step {step}: the {backend} backend's device failed: {message}")]
+    Device {
+        /// Index of the step.
+        step: u64,
+        /// Which backend.
+        backend: &'static str,
+        /// The driver's reason.
+        message: String,
+    },
     /// An output file could not be written.
     #[error("cannot write {path}: {message}")]
     Io {

@@ -151,6 +151,11 @@ impl Spiky {
     pub fn new(h: f32) -> Self {
         Self { h, norm: 15.0 / (PI * h.powi(6)), grad_norm: -45.0 / (PI * h.powi(6)) }
     }
+
+    /// The factor of ∇W = grad_norm·(h − r)²·r̂ (what a GPU shader evaluates the same ∇W with).
+    pub fn grad_norm(&self) -> f32 {
+        self.grad_norm
+    }
 }
 
 impl Kernel for Spiky {
@@ -195,6 +200,12 @@ impl CubicSpline {
     /// Cubic spline with support radius `h`.
     pub fn new(h: f32) -> Self {
         Self { h, inv_h: 1.0 / h, norm: 8.0 / (PI * h.powi(3)), grad_norm: 48.0 / (PI * h.powi(3)) }
+    }
+
+    /// The factor of the gradient's polynomial in q = r/h (what a GPU shader evaluates the
+    /// same ∇W with).
+    pub fn grad_norm(&self) -> f32 {
+        self.grad_norm
     }
 }
 

@@ -69,3 +69,48 @@ pub fn read_back<T: bytemuck::Pod>(ctx: &GpuContext, buffer: &wgpu::Buffer, len:
     staging.unmap();
     Ok(out)
 }
+
+/// A staging buffer reused for one small record read back after each submission (a step's
+/// control figures), so that a step allocates nothing.
+pub struct Readback {
+    staging: wgpu::Buffer,
+    size: u64,
+}
+
+impl Readback {
+    /// Room for one `T`.
+    pub fn new<T: bytemuck::Pod>(ctx: &GpuContext, label: &str) -> Self {
+        let size = std::mem::size_of::<T>() as u64;
+        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self { staging, size }
+    }
+
+    /// Records the copy of `source`'s first bytes into the staging buffer.
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, source: &wgpu::Buffer) {
+        encoder.copy_buffer_to_buffer(source, 0, &self.staging, 0, self.size);
+    }
+
+    /// The value copied by the last submitted [`Readback::record`], once the device is done.
+    pub fn read<T: bytemuck::Pod>(&self, ctx: &GpuContext) -> Result<T, GpuError> {
+        let slice = self.staging.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = sender.send(r);
+        });
+        ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Readback(e.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|e| GpuError::Readback(e.to_string()))?
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        let view = slice.get_mapped_range().map_err(|e| GpuError::Readback(e.to_string()))?;
+        let value = bytemuck::pod_read_unaligned(&view[..std::mem::size_of::<T>()]);
+        drop(view);
+        self.staging.unmap();
+        Ok(value)
+    }
+}

@@ -9,6 +9,7 @@
 //! docs/design.md describes the seam and what each side owns.
 
 pub mod cpu;
+pub mod stability;
 pub mod stats;
 
 pub use stats::{StageTimes, StepStats};
@@ -135,29 +136,44 @@ pub trait Backend: Send {
 /// [`crate::Simulation::with_backend_from`] takes).
 pub type BackendFactory<'a> = dyn FnMut(&Model, ParticleState) -> Result<Box<dyn Backend>, BackendError> + 'a;
 
-/// The backends this build has, by name.
+/// The backends by name. sph-core builds the CPU backend itself; the GPU backend is the
+/// `sph-gpu` crate's (which depends on this one), and `sph_gpu::BackendSelector` builds every
+/// choice. Here alone, `Gpu` is unavailable and `Auto` is the CPU.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum BackendChoice {
     /// The rayon CPU backend.
     #[default]
     Cpu,
+    /// The wgpu backend (crate `sph-gpu`).
+    Gpu,
+    /// The GPU when an adapter exists, else the CPU.
+    Auto,
 }
 
 impl BackendChoice {
     /// Every choice, in the order messages list them.
-    pub const ALL: [BackendChoice; 1] = [BackendChoice::Cpu];
+    pub const ALL: [BackendChoice; 3] = [BackendChoice::Cpu, BackendChoice::Gpu, BackendChoice::Auto];
 
     /// Its name as the CLI and Python spell it.
     pub fn name(self) -> &'static str {
         match self {
             Self::Cpu => "cpu",
+            Self::Gpu => "gpu",
+            Self::Auto => "auto",
         }
     }
 
-    /// The backend for `model`, taking over `particles`.
+    /// The backend for `model`, taking over `particles`, from what sph-core has: the CPU for
+    /// `Cpu` and `Auto`, an error naming the crate for `Gpu`.
     pub fn build(self, model: &Model, particles: ParticleState) -> Result<Box<dyn Backend>, BackendError> {
         match self {
-            Self::Cpu => Ok(Box::new(cpu::CpuBackend::new(model, particles))),
+            Self::Cpu | Self::Auto => Ok(Box::new(cpu::CpuBackend::new(model, particles))),
+            Self::Gpu => Err(BackendError::Unavailable {
+                backend: "gpu",
+                message: "this program uses sph-core alone; the GPU backend is the sph-gpu crate \
+                          (build with sph_gpu::BackendSelector)"
+                    .to_owned(),
+            }),
         }
     }
 }
@@ -174,9 +190,7 @@ impl FromStr for BackendChoice {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Self::ALL.into_iter().find(|c| c.name() == s).ok_or_else(|| {
             let names: Vec<&str> = Self::ALL.iter().map(|c| c.name()).collect();
-            let planned =
-                if matches!(s, "gpu" | "auto") { " (the GPU backend is planned and not in this build)" } else { "" };
-            BackendError::Unknown { name: s.to_owned(), available: names.join(", "), planned }
+            BackendError::Unknown { name: s.to_owned(), available: names.join(", ") }
         })
     }
 }
@@ -185,14 +199,12 @@ impl FromStr for BackendChoice {
 #[derive(Debug, thiserror::Error, Clone, PartialEq, Eq)]
 pub enum BackendError {
     /// A name that is no backend.
-    #[error("unknown backend \"{name}\"{planned}; available: {available}")]
+    #[error("unknown backend \"{name}\"; available: {available}")]
     Unknown {
         /// The name given.
         name: String,
-        /// The names this build has.
+        /// The names there are.
         available: String,
-        /// A note for names that are planned.
-        planned: &'static str,
     },
     /// A backend that could not start.
     #[error("the {backend} backend cannot run: {message}")]

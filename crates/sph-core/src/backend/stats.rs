@@ -15,6 +15,8 @@ pub struct StageTimes {
     pub pressure_ms: f64,
     /// Integration, XSPH and the stability check.
     pub integrate_ms: f64,
+    /// The whole step on a device backend, which does not time its stages (0 on the CPU).
+    pub device_ms: f64,
 }
 
 /// Figures of one step.

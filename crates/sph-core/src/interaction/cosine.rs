@@ -16,6 +16,11 @@ impl Cosine {
     pub fn new(radius: f32) -> Self {
         Self { radius, wavenumber: 1.5 * std::f32::consts::PI / radius }
     }
+
+    /// 3π/(2R), the factor of r in the cosine.
+    pub fn wavenumber(&self) -> f32 {
+        self.wavenumber
+    }
 }
 
 impl PairShape for Cosine {

@@ -56,6 +56,11 @@ impl Dpd {
     pub fn weights(&self) -> (f32, f32) {
         (self.a, self.b)
     }
+
+    /// The squared supports (s1², s2²).
+    pub fn supports_squared(&self) -> (f32, f32) {
+        (self.support_a2, self.support_b2)
+    }
 }
 
 impl PairShape for Dpd {

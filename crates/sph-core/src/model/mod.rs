@@ -167,6 +167,18 @@ pub struct SurfaceParams {
     pub per_body: bool,
 }
 
+/// How many of the scene's parts the host loop drives through a backend's append and remove
+/// calls: a backend that does not have one of them refuses the scene before it runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct HostDriven {
+    /// `[[emitter]]` entries (fluid appended during the run).
+    pub emitters: usize,
+    /// `[[bubble]]` entries (films shared out in every step).
+    pub bubbles: usize,
+    /// Scheduled pops (fluid removed by body).
+    pub pops: usize,
+}
+
 /// Everything a backend needs to run a scene.
 #[derive(Clone, Debug)]
 pub struct Model {
@@ -200,6 +212,8 @@ pub struct Model {
     pub surface: SurfaceParams,
     /// The most fluid particles the run holds; fluid ids are below it, boundary ids from it.
     pub capacity: usize,
+    /// The parts of the scene the host loop drives.
+    pub host_driven: HostDriven,
 }
 
 impl Model {
@@ -285,6 +299,11 @@ impl Model {
                 per_body: sim.surface.per_body,
             },
             capacity: 0,
+            host_driven: HostDriven {
+                emitters: scene.emitters.len(),
+                bubbles: scene.bubbles.len(),
+                pops: scene.pops.len(),
+            },
         };
         model.clock.capillary_dt = model.capillary_time_step();
         let initial = InitialState::build(scene, &mut model)?;

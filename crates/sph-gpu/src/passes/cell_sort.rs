@@ -48,6 +48,19 @@ impl CellSortPass {
     /// The pass for `n` particles whose positions (xyz of `vec4<f32>`, 16 bytes each) are in
     /// `positions`, over `grid`.
     pub fn new(ctx: &GpuContext, grid: &UniformGrid, positions: &wgpu::Buffer, n: u32) -> Self {
+        let cell_start = storage::<u32>(ctx, "cell_sort.cell_start", grid.cell_count() + 1);
+        Self::with_ranges(ctx, grid, positions, n, cell_start)
+    }
+
+    /// The same, writing the cell ranges into `cell_start` (cells + 1 elements), a buffer the
+    /// caller shares with the passes that read them.
+    pub fn with_ranges(
+        ctx: &GpuContext,
+        grid: &UniformGrid,
+        positions: &wgpu::Buffer,
+        n: u32,
+        cell_start: wgpu::Buffer,
+    ) -> Self {
         let n_cells = grid.cell_count() as u32;
         let groups = workgroups(n, WORKGROUP_SIZE);
         let cell_groups = workgroups(n_cells, WORKGROUP_SIZE);
@@ -56,7 +69,6 @@ impl CellSortPass {
         let grid_uniform = grid_buffer(ctx, grid);
         let source = with_grid(SOURCE);
         let cell_of = storage::<u32>(ctx, "cell_sort.cell_of", n as usize);
-        let cell_start = storage::<u32>(ctx, "cell_sort.cell_start", n_cells as usize + 1);
         let cursor = storage::<u32>(ctx, "cell_sort.cursor", n_cells as usize + 1);
         let order = storage::<u32>(ctx, "cell_sort.order", n as usize);
         let count = ctx.pipeline("cell_sort.count", &source, "count");

@@ -1,15 +1,65 @@
-//! The compute passes, one type per file beside its shader in `shaders/`, each with a test
-//! against the CPU engine's function in `crates/sph-gpu/tests/`.
+//! The compute passes, one type per file beside its shader in `shaders/`. The passes of a step
+//! read the shared header `shaders/sph.wgsl` (constants, phase and pair tables, kernels, the
+//! walk over cells) after the grid's; [`crate::state::DeviceState`] owns the buffers they bind
+//! and [`crate::step::StepPasses`] records them. `crates/sph-gpu/tests/` checks them against
+//! the CPU engine.
 
 pub mod cell_sort;
+pub mod convergence;
+pub mod curvature;
 pub mod density;
 pub mod grid;
+pub mod guard;
+pub mod integrate;
+pub mod interaction;
+pub mod predict;
 pub mod prefix_sum;
+pub mod pressure;
 pub mod reduce;
 pub mod reorder;
+pub mod viscosity;
+pub mod xsph;
+
+use crate::context::GpuContext;
+
+const SPH_HEADER: &str = include_str!("../../../../shaders/sph.wgsl");
+
+/// A particle pass's `body` after the grid header and the shared `shaders/sph.wgsl`.
+pub(crate) fn particle_source(body: &str) -> String {
+    grid::with_grid(&format!("{SPH_HEADER}\n{body}"))
+}
 
 /// Invocations per workgroup of every pass (WebGPU's default limit).
 pub const WORKGROUP_SIZE: u32 = 256;
+
+/// One compute pipeline with its bind group and dispatch size: what most passes are.
+pub struct Pass {
+    label: &'static str,
+    pipeline: wgpu::ComputePipeline,
+    bind: wgpu::BindGroup,
+    groups: (u32, u32),
+}
+
+impl Pass {
+    /// `entry` of `source` bound to `bindings`, dispatched over `groups`.
+    pub fn new(
+        ctx: &GpuContext,
+        label: &'static str,
+        source: &str,
+        entry: &str,
+        bindings: &[(u32, &wgpu::Buffer)],
+        groups: (u32, u32),
+    ) -> Self {
+        let pipeline = ctx.pipeline(label, source, entry);
+        let bind = ctx.bind(&pipeline, bindings);
+        Self { label, pipeline, bind, groups }
+    }
+
+    /// Records the dispatch.
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+        dispatch(encoder, self.label, &self.pipeline, &self.bind, self.groups);
+    }
+}
 
 /// Records one dispatch of `pipeline` with `bind_group` over `groups` (x, y).
 pub(crate) fn dispatch(

@@ -1,8 +1,9 @@
-//! The largest value and the sum of a non-negative f32 buffer (`shaders/reduce.wgsl`): a tree
-//! per block of 256, then one workgroup over the blocks. A step reads back these two numbers
-//! (the density error's maximum and mean), never the particles.
+//! Reductions of a buffer (`shaders/reduce.wgsl`): the largest value and the sum of a
+//! non-negative f32 buffer, or the sum of a `vec4<f32>` one; a tree per block of 256, then one
+//! workgroup over the blocks. A step reads back these figures (the largest speed, the wall
+//! force), never the particles.
 
-use super::{WORKGROUP_SIZE, dispatch};
+use super::{Pass, WORKGROUP_SIZE};
 use crate::buffers::{storage, uniform};
 use crate::context::{GpuContext, workgroups};
 
@@ -19,34 +20,51 @@ struct Params {
 
 /// The reduction of the first `n` values of a buffer.
 pub struct ReducePass {
-    blocks: wgpu::ComputePipeline,
-    finish: wgpu::ComputePipeline,
-    bind_blocks: wgpu::BindGroup,
-    bind_finish: wgpu::BindGroup,
-    groups: (u32, u32),
+    blocks: Pass,
+    finish: Pass,
+    _params: wgpu::Buffer,
     _partial: wgpu::Buffer,
-    /// (max, sum) as two f32.
+    /// (max, sum) as two f32, or the vec4 sum.
     pub result: wgpu::Buffer,
 }
 
 impl ReducePass {
-    /// The pass over `values[..n]`, all ≥ 0.
+    /// (max, sum) of `values[..n]`, all ≥ 0.
     pub fn new(ctx: &GpuContext, values: &wgpu::Buffer, n: u32) -> Self {
+        Self::build::<[f32; 2]>(ctx, values, n, ("blocks", "finish"), [1, 2, 3])
+    }
+
+    /// The sum of the `vec4<f32>` values `values[..n]`.
+    pub fn vector_sum(ctx: &GpuContext, values: &wgpu::Buffer, n: u32) -> Self {
+        Self::build::<[f32; 4]>(ctx, values, n, ("sum4_blocks", "sum4_finish"), [4, 5, 6])
+    }
+
+    fn build<T: bytemuck::Pod>(
+        ctx: &GpuContext,
+        values: &wgpu::Buffer,
+        n: u32,
+        (blocks_entry, finish_entry): (&str, &str),
+        [b_values, b_partial, b_result]: [u32; 3],
+    ) -> Self {
         let groups = workgroups(n, WORKGROUP_SIZE);
         let block_count = n.div_ceil(WORKGROUP_SIZE).max(1);
         let params = uniform(ctx, "reduce.params", &Params { n, groups_x: groups.0, blocks: block_count, _pad: 0 });
-        let partial = storage::<[f32; 2]>(ctx, "reduce.partial", block_count as usize);
-        let result = storage::<[f32; 2]>(ctx, "reduce.result", 1);
-        let blocks = ctx.pipeline("reduce.blocks", SOURCE, "blocks");
-        let finish = ctx.pipeline("reduce.finish", SOURCE, "finish");
-        let bind_blocks = ctx.bind(&blocks, &[(0, &params), (1, values), (2, &partial)]);
-        let bind_finish = ctx.bind(&finish, &[(0, &params), (2, &partial), (3, &result)]);
-        Self { blocks, finish, bind_blocks, bind_finish, groups, _partial: partial, result }
+        let partial = storage::<T>(ctx, "reduce.partial", block_count as usize);
+        let result = storage::<T>(ctx, "reduce.result", 1);
+        let blocks = [(0, &params), (b_values, values), (b_partial, &partial)];
+        let finish = [(0, &params), (b_partial, &partial), (b_result, &result)];
+        Self {
+            blocks: Pass::new(ctx, "reduce.blocks", SOURCE, blocks_entry, &blocks, groups),
+            finish: Pass::new(ctx, "reduce.finish", SOURCE, finish_entry, &finish, (1, 1)),
+            _params: params,
+            _partial: partial,
+            result,
+        }
     }
 
     /// Records the reduction.
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
-        dispatch(encoder, "reduce.blocks", &self.blocks, &self.bind_blocks, self.groups);
-        dispatch(encoder, "reduce.finish", &self.finish, &self.bind_finish, (1, 1));
+        self.blocks.record(encoder);
+        self.finish.record(encoder);
     }
 }

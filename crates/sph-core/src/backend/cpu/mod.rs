@@ -7,6 +7,7 @@
 pub mod forces;
 pub mod solver;
 
+use super::stability::unstable_error;
 use super::{Accelerations, Backend, Clock, NewParticle, Removal, StageTimes, StepStats, VectorField};
 use crate::bubbles::{Bubble, FilmScratch, update_films};
 use crate::error::SimulationError;
@@ -300,37 +301,9 @@ impl CpuBackend {
         if max_speed2 <= bound * bound {
             return Ok(max_speed2.sqrt());
         }
-        let offender = (0..fluid.len())
-            .filter(|&i| bad_value(i) || fluid.velocity[i].length() > bound)
-            .min_by_key(|&i| fluid.id[i])
-            .expect("a particle exceeded the bound");
-        let (field, what) = if !fluid.position[offender].is_finite() {
-            ("position", "a non-finite value".to_owned())
-        } else if !fluid.velocity[offender].is_finite() {
-            ("velocity", "a non-finite value".to_owned())
-        } else {
-            ("velocity", format!("speed {:.3} m/s above the bound {bound:.3} m/s", fluid.velocity[offender].length()))
-        };
-        Err(SimulationError::Unstable {
-            step: clock.step,
-            time: clock.time,
-            particle_id: fluid.id[offender],
-            field,
-            what,
-            cause: instability_cause(dt, &self.clock),
-        })
+        Err(unstable_error(&fluid.position, &fluid.velocity, &fluid.id, bound, dt, clock, &self.clock)
+            .expect("a particle exceeded the bound"))
     }
-}
-
-/// The likely cause of a blow-up at a step of `dt`.
-fn instability_cause(dt: f32, clock: &ClockParams) -> String {
-    let capillary = clock.capillary_dt.map_or(String::new(), |t| format!(", capillary step √(ρ0Δx³/(2πγ)) {t:.3e} s"));
-    format!(
-        "the time step is too large for the forces (Δt = {dt:.3e} s, CFL bound {:.3e} s{capillary}): raise \
-         simulation.substeps, use time_step = \"adaptive\", or check for fluid placed inside a solid; \
-         simulation.max_speed sets the bound",
-        clock.bounds.cfl_dt
-    )
 }
 
 /// For each index of `ids` its rank in ascending id order.

@@ -1,0 +1,38 @@
+//! The wall guard and each particle's |v|² for the stability check (`shaders/guard.wgsl`),
+//! the CPU's `geometry::collide::Collider::resolve` after integration (and XSPH); it writes the
+//! step's final positions and velocities.
+
+use super::{Pass, particle_source};
+use crate::context::GpuContext;
+use crate::state::DeviceState;
+
+const SOURCE: &str = include_str!("../../../../shaders/guard.wgsl");
+
+/// Writes `x`, `v` and `speed2`; counts corrections in `Control`.
+pub struct GuardPass(Pass);
+
+impl GuardPass {
+    pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
+        let mut bindings = vec![
+            (1, &s.constants),
+            (5, &s.control),
+            (8, &s.predicted),
+            (9, &s.x),
+            (10, &s.v),
+            (12, &s.speed2),
+            (16, &s.colliders),
+        ];
+        let entry = match &s.smoothed {
+            Some(smoothed) => {
+                bindings.push((11, smoothed));
+                "guard_smoothed"
+            }
+            None => "guard_direct",
+        };
+        Self(Pass::new(ctx, "guard", &particle_source(SOURCE), entry, &bindings, s.groups))
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.0.record(encoder);
+    }
+}

@@ -122,7 +122,11 @@ fn the_reduction_gives_the_largest_value_and_the_sum() {
         println!("reduction of {n}: max {max} (CPU {cpu_max}), sum {sum} (CPU f64 {cpu_sum:.3}, {error:.1e} off)");
         assert_eq!(max, cpu_max);
         assert!(error < 1e-5, "the f32 tree sum is {error:.1e} off the f64 sum");
-        // The vector sum (the wall force) over the same values in four lanes.
+        // The vector sum (the wall force) over the same values in four lanes, where 16 bytes a
+        // value fit one buffer.
+        if n * 16 > ctx.limits.max_buffer_size as usize {
+            continue;
+        }
         let vectors: Vec<[f32; 4]> = values.iter().map(|&v| [v, -2.0 * v, 0.5, 0.0]).collect();
         let buffer = storage_from(ctx, "vectors", &vectors);
         let pass = ReducePass::vector_sum(ctx, &buffer, n as u32);

@@ -3,7 +3,8 @@
 //! SPH fluids that behave right at their interfaces, after Yang et al., *Versatile
 //! Interactions at Interfaces for SPH-Based Simulations* (SCA 2016), on a PCISPH solver.
 //!
-//! This facade re-exports the engine ([`sph_core`]) and adds the preview renderer
+//! This facade re-exports the engine ([`sph_core`]) and the GPU backend ([`gpu`], whose
+//! [`gpu::start`] builds a scene on any `BackendChoice`), and adds the preview renderer
 //! ([`render`]); the `sphrs` binary runs scene files.
 //!
 //! ```no_run
@@ -18,3 +19,4 @@ pub mod render;
 pub mod runner;
 
 pub use sph_core::*;
+pub use sph_gpu as gpu;

@@ -58,7 +58,10 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Strin
         .or_else(|| scene.output.directory.clone().map(PathBuf::from))
         .unwrap_or_else(|| PathBuf::from("out").join(scene.name.as_deref().unwrap_or("scene")));
     let output = scene.output.clone();
-    let mut sim = Simulation::with_backend(scene, options.backend).map_err(|e| e.to_string())?;
+    let (mut sim, selector) = sph_gpu::start(scene, options.backend).map_err(|e| e.to_string())?;
+    if let Some(notice) = selector.notice() {
+        eprintln!("{notice}");
+    }
     let frames = options.frames.unwrap_or_else(|| sim.frame_count());
     if frames == 0 {
         return Err("--frames must be at least 1".into());

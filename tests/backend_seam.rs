@@ -194,8 +194,8 @@ fn the_host_loop_drives_a_second_backend_like_the_cpu_one() {
 #[test]
 fn an_unknown_backend_lists_the_available_ones() {
     let e = "vulkan".parse::<BackendChoice>().unwrap_err().to_string();
-    assert_eq!(e, "unknown backend \"vulkan\"; available: cpu");
-    let e = "gpu".parse::<BackendChoice>().unwrap_err().to_string();
-    assert!(e.contains("planned") && e.ends_with("available: cpu"), "{e}");
-    assert_eq!("cpu".parse::<BackendChoice>().unwrap(), BackendChoice::Cpu);
+    assert_eq!(e, "unknown backend \"vulkan\"; available: cpu, gpu, auto");
+    for choice in BackendChoice::ALL {
+        assert_eq!(choice.name().parse::<BackendChoice>().unwrap(), choice);
+    }
 }

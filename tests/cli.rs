@@ -182,6 +182,6 @@ fn backend_is_chosen_by_name_and_an_unknown_one_lists_the_available() {
         let o = sphrs(&[&[command, &scene(), "--backend", "vulkan"][..], &coarse].concat());
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{command}: {err}");
-        assert!(err.contains("unknown backend \"vulkan\"; available: cpu"), "{command}: {err}");
+        assert!(err.contains("unknown backend \"vulkan\"; available: cpu, gpu, auto"), "{command}: {err}");
     }
 }

@@ -26,6 +26,9 @@ pub struct BenchArgs {
 #[derive(Serialize)]
 struct BenchReport {
     scene: String,
+    backend: String,
+    /// The GPU's name, kind and driver (GPU runs).
+    adapter: Option<String>,
     n_fluid: usize,
     n_boundary: usize,
     steps: u32,
@@ -41,7 +44,11 @@ struct BenchReport {
     non_pressure_ms: f64,
     pressure_ms: f64,
     integrate_ms: f64,
+    /// The whole step on a device backend, which does not time its stages.
+    device_ms: f64,
     engine_bytes: usize,
+    engine_bytes_per_fluid_particle: f64,
+    m_particle_updates_per_s: f64,
     peak_rss_bytes: Option<u64>,
     peak_rss_bytes_per_particle: Option<f64>,
 }
@@ -64,12 +71,12 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         }
         rayon::ThreadPoolBuilder::new().num_threads(t).build_global().map_err(|e| e.to_string())?;
     }
-    let mut sim = args.scene.simulation()?;
+    let (mut sim, selector) = args.scene.simulation()?;
     for _ in 0..args.warmup {
         sim.step().map_err(|e| e.to_string())?;
     }
     let (mut iterations, mut max_iterations, mut max_error) = (0u64, 0u32, 0.0f32);
-    let mut stages = [0.0f64; 5];
+    let mut stages = [0.0f64; 6];
     let start = Instant::now();
     for _ in 0..args.steps {
         let s = sim.step().map_err(|e| e.to_string())?;
@@ -77,7 +84,8 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         max_iterations = max_iterations.max(s.iterations);
         max_error = max_error.max(s.max_density_error);
         let t = s.times;
-        let stage_times = [t.neighbours_ms, t.surface_ms, t.non_pressure_ms, t.pressure_ms, t.integrate_ms];
+        let stage_times =
+            [t.neighbours_ms, t.surface_ms, t.non_pressure_ms, t.pressure_ms, t.integrate_ms, t.device_ms];
         for (acc, v) in stages.iter_mut().zip(stage_times) {
             *acc += v;
         }
@@ -89,6 +97,8 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
     let peak = peak_rss_bytes();
     let report = BenchReport {
         scene: info.name.clone(),
+        backend: info.backend.to_owned(),
+        adapter: selector.device().map(|d| d.adapter.to_string()),
         n_fluid: info.n_fluid,
         n_boundary: info.n_boundary,
         steps: args.steps,
@@ -104,7 +114,10 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         non_pressure_ms: stages[2] / steps,
         pressure_ms: stages[3] / steps,
         integrate_ms: stages[4] / steps,
+        device_ms: stages[5] / steps,
         engine_bytes: sim.memory_bytes(),
+        engine_bytes_per_fluid_particle: sim.memory_bytes() as f64 / info.n_fluid.max(1) as f64,
+        m_particle_updates_per_s: info.n_fluid as f64 * steps / elapsed / 1e6,
         peak_rss_bytes: peak,
         peak_rss_bytes_per_particle: peak.map(|p| p as f64 / (info.n_fluid + info.n_boundary) as f64),
     };
@@ -112,9 +125,12 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
         println!("{}", serde_json::to_string(&report).expect("report serializes"));
     } else {
         println!(
-            "{}: {} fluid + {} boundary, {} threads, Δt = {:.3e} s",
-            report.scene, report.n_fluid, report.n_boundary, report.threads, report.dt
+            "{}: {} fluid + {} boundary, {} backend, {} threads, Δt = {:.3e} s",
+            report.scene, report.n_fluid, report.n_boundary, report.backend, report.threads, report.dt
         );
+        if let Some(adapter) = &report.adapter {
+            println!("device: {adapter}");
+        }
         println!(
             "{:.2} ms/step, {:.0} ns per fluid particle-step, {:.2} iterations/step (max {}), max density error {:.3} %",
             report.ms_per_step,
@@ -123,9 +139,25 @@ pub fn bench(args: BenchArgs) -> Result<(), String> {
             report.max_iterations,
             report.max_density_error * 100.0
         );
+        if report.adapter.is_some() {
+            println!(
+                "{:.2} M particle updates/s; the device does not time stages: {:.2} ms/step on it (submission to readback)",
+                report.m_particle_updates_per_s, report.device_ms
+            );
+        } else {
+            println!(
+                "stages (ms/step): neighbours {:.2}, surface detection {:.2}, non-pressure {:.2}, pressure {:.2}, integrate {:.2}",
+                report.neighbours_ms,
+                report.surface_ms,
+                report.non_pressure_ms,
+                report.pressure_ms,
+                report.integrate_ms
+            );
+        }
         println!(
-            "stages (ms/step): neighbours {:.2}, surface detection {:.2}, non-pressure {:.2}, pressure {:.2}, integrate {:.2}",
-            report.neighbours_ms, report.surface_ms, report.non_pressure_ms, report.pressure_ms, report.integrate_ms
+            "backend memory {:.1} MiB, {:.0} bytes per fluid particle",
+            report.engine_bytes as f64 / 1048576.0,
+            report.engine_bytes_per_fluid_particle
         );
         if let Some(p) = report.peak_rss_bytes_per_particle {
             println!("peak memory {:.1} MiB, {:.0} bytes per particle", peak.unwrap_or(0) as f64 / 1048576.0, p);

@@ -13,14 +13,36 @@ pub struct InfoArgs {
 }
 
 pub fn info(args: InfoArgs) -> Result<(), String> {
-    let sim = args.scene.simulation()?;
+    let (sim, selector) = args.scene.simulation()?;
     let i = sim.info();
+    let memory = sim.memory_bytes();
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&i).expect("info serializes"));
+        let mut value = serde_json::to_value(&i).expect("info serializes");
+        value["memory_bytes"] = memory.into();
+        if let Some(d) = selector.device() {
+            value["device"] = serde_json::json!({
+                "adapter": d.adapter.name,
+                "device_type": d.adapter.device_type,
+                "api": d.adapter.backend,
+                "driver": d.adapter.driver,
+                "limits": d.limit_lines().into_iter().map(|(k, v)| (k.to_owned(), serde_json::Value::from(v))).collect::<serde_json::Map<_, _>>(),
+            });
+        }
+        println!("{}", serde_json::to_string_pretty(&value).expect("info serializes"));
         return Ok(());
     }
     println!("scene            {}", i.name);
     println!("backend          {}", i.backend);
+    if let Some(d) = selector.device() {
+        println!("device           {}", d.adapter);
+        let limits: Vec<String> = d.limit_lines().iter().map(|(k, v)| format!("{v} {k}")).collect();
+        println!("limits           {}", limits.join(", "));
+    }
+    println!(
+        "memory           {:.1} MiB held by the backend, {:.0} bytes per fluid particle",
+        memory as f64 / 1048576.0,
+        memory as f64 / i.n_fluid.max(1) as f64
+    );
     println!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary);
     for p in &i.phases {
         let viscosity = match (p.kind, p.viscosity) {

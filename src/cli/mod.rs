@@ -11,6 +11,7 @@ mod wetting;
 use clap::{Parser, Subcommand};
 use sph_core::scene::{Override, SceneSource, Warning};
 use sph_core::{BackendChoice, Scene, Simulation};
+use sph_gpu::BackendSelector;
 use std::path::PathBuf;
 
 /// SPH fluids with versatile interface interactions (Yang et al., SCA 2016).
@@ -45,7 +46,8 @@ struct SceneArgs {
     /// Override a scene value, e.g. `--set simulation.particle_spacing=0.02` (repeatable).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE", value_parser = parse_override)]
     overrides: Vec<Override>,
-    /// The backend that steps the particles (this build: cpu).
+    /// The backend that steps the particles: cpu, gpu (wgpu), or auto (the GPU when an
+    /// adapter exists and has the scene's features, else the CPU with a notice).
     #[arg(long, value_name = "NAME", default_value = "cpu", value_parser = parse_backend)]
     backend: BackendChoice,
 }
@@ -70,9 +72,18 @@ impl SceneArgs {
     }
 
     /// Loads the scene and builds it on the chosen backend.
-    fn simulation(&self) -> Result<Simulation, String> {
-        Simulation::with_backend(self.load()?, self.backend).map_err(|e| e.to_string())
+    fn simulation(&self) -> Result<(Simulation, BackendSelector), String> {
+        start(self.load()?, self.backend)
     }
+}
+
+/// `scene` on the backend `choice`, with `auto`'s notice on stderr.
+pub(crate) fn start(scene: Scene, choice: BackendChoice) -> Result<(Simulation, BackendSelector), String> {
+    let (sim, selector) = sph_gpu::start(scene, choice).map_err(|e| e.to_string())?;
+    if let Some(notice) = selector.notice() {
+        eprintln!("{notice}");
+    }
+    Ok((sim, selector))
 }
 
 /// Runs the chosen subcommand.

@@ -2,7 +2,6 @@
 //! paper's Fig. 6) and writes one PLY file per layer.
 
 use super::SceneArgs;
-use sph_core::Simulation;
 use sph_core::io::{Snapshot, ply};
 use sph_core::surface::NOT_PEELED;
 use std::path::PathBuf;
@@ -29,7 +28,7 @@ pub fn surface(args: SurfaceArgs) -> Result<(), String> {
     let scene = args.scene.load()?;
     let name = scene.name.clone().unwrap_or_else(|| "scene".into());
     let detector = scene.simulation.surface.detector.name();
-    let mut sim = Simulation::with_backend(scene, args.scene.backend).map_err(|e| e.to_string())?;
+    let (mut sim, _) = super::start(scene, args.scene.backend)?;
     while sim.time() < args.time - 1e-9 {
         sim.advance_frame().map_err(|e| e.to_string())?;
     }

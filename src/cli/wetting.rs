@@ -11,7 +11,7 @@ pub struct WettingArgs {
 }
 
 pub fn wetting(args: WettingArgs) -> Result<(), String> {
-    let sim = args.scene.simulation()?;
+    let (sim, _) = args.scene.simulation()?;
     let phases = sim.phases();
     let predictions = sim.coefficients().contact_angles(phases);
     if predictions.is_empty() {

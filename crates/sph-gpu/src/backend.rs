@@ -190,8 +190,9 @@ impl Backend for GpuBackend {
         self.stepped = true;
         self.last_iterations = control.iterations;
         let bound = self.clock.max_speed_bound(dt, self.model.resolution.h);
-        // NaN fails the comparison as it does on the CPU.
-        if !(control.max_speed2 <= bound * bound) {
+        // NaN (a non-finite particle) is above every bound, as on the CPU.
+        let within = control.max_speed2.partial_cmp(&(bound * bound)).is_some_and(|o| o.is_le());
+        if !within {
             return Err(self.instability(dt, clock, bound));
         }
         let [fx, fy, fz, _] = control.wall_force;

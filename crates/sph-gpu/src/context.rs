@@ -40,7 +40,7 @@ pub struct AdapterSummary {
 
 impl fmt::Display for AdapterSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} ({:?} via {}, driver {})", self.name, self.device_type, self.backend, self.driver)
+        write!(f, "{} ({} via {}, driver {})", self.name, self.device_type, self.backend, self.driver)
     }
 }
 

@@ -34,7 +34,7 @@ pub fn check(model: &Model, particles: &ParticleState, ctx: &GpuContext) -> Resu
             ),
         });
     }
-    let largest = ctx.limits.max_storage_buffer_binding_size as u64;
+    let largest = ctx.limits.max_storage_buffer_binding_size;
     let g = &model.grid;
     let cells =
         sph_core::neighbours::grid::UniformGrid::new(g.lo, g.hi, g.reach, g.cells_per_radius).cell_count() as u64;

@@ -42,7 +42,8 @@ const SIGNAL_CHECK_INTERVAL: Duration = Duration::from_millis(50);
 #[pyclass(module = "sphrs", name = "Simulation", frozen)]
 pub struct PySimulation {
     inner: Mutex<Simulation>,
-    backend: BackendChoice,
+    /// The backend that runs it (what `auto` chose).
+    backend: &'static str,
 }
 
 /// The snapshot of the engine as a dict of numpy arrays.
@@ -168,17 +169,22 @@ impl PySimulation {
     #[new]
     #[pyo3(signature = (scene, backend = "cpu"))]
     fn new(py: Python<'_>, scene: &Bound<'_, PyAny>, backend: &str) -> PyResult<Self> {
-        let Ok(backend) = backend.parse::<BackendChoice>() else {
+        let Ok(choice) = backend.parse::<BackendChoice>() else {
             return Err(BackendError::new_err(format!(
-                "unknown backend {backend:?}: this build of sphrs has {:?} (a GPU backend is planned, not built yet)",
+                "unknown backend {backend:?}: valid backends are {:?}",
                 backends()
             )));
         };
         let scene = scene_argument(py, scene)?.scene;
-        let sim = py.detach(|| Simulation::with_backend(scene, backend)).map_err(|e| match e {
+        let (sim, selector) = py.detach(|| sph_gpu::start(scene, choice)).map_err(|e| match e {
             StartError::Scene(e) => scene_error(py, e, false),
             StartError::Backend(e) => BackendError::new_err(e.to_string()),
         })?;
+        if let Some(notice) = selector.notice() {
+            let message = std::ffi::CString::new(notice).unwrap_or_default();
+            PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyRuntimeWarning>(), &message, 1)?;
+        }
+        let backend = sim.info().backend;
         Ok(Self { inner: Mutex::new(sim), backend })
     }
 
@@ -258,10 +264,10 @@ impl PySimulation {
         Ok(self.lock(py)?.boundary().len())
     }
 
-    /// The backend in use ("cpu").
+    /// The backend in use ("cpu" or "gpu"; for "auto", the one it chose).
     #[getter]
     fn backend(&self) -> &'static str {
-        self.backend.name()
+        self.backend
     }
 
     /// The scene this simulation runs (as validated; a copy).
@@ -429,7 +435,7 @@ impl PySimulation {
         Ok(format!(
             "Simulation(scene={:?}, backend={:?}, n_particles={}, n_boundary={}, time={:.6}, frame={}, steps={})",
             sim.scene().name.as_deref().unwrap_or(""),
-            self.backend.name(),
+            self.backend,
             sim.fluid().len(),
             sim.boundary().len(),
             sim.time(),

@@ -3,8 +3,10 @@ setting state, bubbles, exports and the errors for bad input."""
 
 from __future__ import annotations
 
+import os
 import re
 import threading
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -15,11 +17,54 @@ from conftest import SCENES, TANK
 
 def test_unknown_backend_names_the_valid_ones(tank_scene: sphrs.Scene) -> None:
     with pytest.raises(sphrs.BackendError) as e:
-        sphrs.Simulation(tank_scene, backend="gpu")
+        sphrs.Simulation(tank_scene, backend="vulkan")
     assert isinstance(e.value, sphrs.SphError)
-    assert 'unknown backend "gpu"' in str(e.value) and '["cpu"]' in str(e.value)
-    assert sphrs.BACKENDS == ["cpu"]
+    assert 'unknown backend "vulkan"' in str(e.value) and '["cpu", "gpu", "auto"]' in str(e.value)
+    assert sphrs.BACKENDS == ["cpu", "gpu", "auto"]
     assert sphrs.Simulation(tank_scene, backend="cpu").backend == "cpu"
+
+
+def gpu_or_skip(scene: sphrs.Scene) -> sphrs.Simulation:
+    """The scene on the GPU backend; skipped without an adapter unless SPHRS_REQUIRE_GPU=1."""
+    try:
+        return sphrs.Simulation(scene, backend="gpu")
+    except sphrs.BackendError as e:
+        if os.environ.get("SPHRS_REQUIRE_GPU") == "1" or "adapter" not in str(e):
+            raise
+        pytest.skip(str(e))
+
+
+def test_the_gpu_backend_steps_as_the_cpu_does(tank_scene: sphrs.Scene) -> None:
+    gpu = gpu_or_skip(tank_scene)
+    cpu = sphrs.Simulation(tank_scene)
+    assert gpu.backend == "gpu" and "gpu" in repr(gpu)
+    gpu.step(5)
+    cpu.step(5)
+    np.testing.assert_array_equal(gpu.ids, cpu.ids)
+    np.testing.assert_allclose(gpu.positions, cpu.positions, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(gpu.densities, cpu.densities, rtol=1e-4)
+    assert gpu.stats()["iterations"] == cpu.stats()["iterations"]
+
+
+def test_auto_picks_a_backend_and_says_so(tank_scene: sphrs.Scene) -> None:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sim = sphrs.Simulation(tank_scene, backend="auto")
+    assert sim.backend in ("cpu", "gpu")
+    if sim.backend == "cpu":
+        assert any("auto: running on the CPU" in str(w.message) for w in caught)
+
+
+def test_a_gpu_scene_without_a_feature_names_it() -> None:
+    scene = sphrs.Scene.load(SCENES / "dripping_tap.toml")
+    try:
+        sphrs.Simulation(scene, backend="gpu")
+    except sphrs.BackendError as e:
+        if "adapter" in str(e) and os.environ.get("SPHRS_REQUIRE_GPU") != "1":
+            pytest.skip(str(e))
+        assert "emitters" in str(e) and "--backend cpu" in str(e)
+    else:
+        pytest.fail("the GPU backend took a scene with an emitter")
 
 
 def test_a_simulation_takes_a_scene_a_path_or_a_dict(tank_scene: sphrs.Scene) -> None:

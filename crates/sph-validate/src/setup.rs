@@ -119,10 +119,17 @@ phases = ["water", "water"]
         let (scene, _) = SceneSource::from_text("validate.toml", SourceFormat::Toml, &text)
             .load(&[])
             .unwrap_or_else(|e| panic!("validation scene: {e}"));
-        Simulation::with_backend(scene, self.backend).unwrap_or_else(|e| match e {
-            StartError::Scene(e) => panic!("validation scene: {e}"),
-            StartError::Backend(e) => panic!("validation backend: {e}"),
-        })
+        start(scene, self.backend)
+    }
+}
+
+/// `scene` on `backend` (any choice, the GPU's through sph-gpu); a validation scene that does
+/// not start is a bug in the driver, so it panics with the reason.
+pub fn start(scene: sph_core::Scene, backend: BackendChoice) -> Simulation {
+    match sph_gpu::start(scene, backend) {
+        Ok((sim, _)) => sim,
+        Err(StartError::Scene(e)) => panic!("validation scene: {e}"),
+        Err(StartError::Backend(e)) => panic!("validation backend: {e}"),
     }
 }
 

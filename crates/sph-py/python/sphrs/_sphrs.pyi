@@ -91,7 +91,9 @@ class Simulation:
     """A running simulation; per-particle arrays cover the fluid particles in ascending id order."""
 
     def __init__(self, scene: Scene | _Path | Mapping[str, Any], backend: str = "cpu") -> None:
-        """Builds the particles of ``scene``; BackendError for a backend other than "cpu"."""
+        """Builds the particles of ``scene`` on ``backend``: "cpu", "gpu" (BackendError without
+        an adapter or for a scene feature the GPU backend lacks) or "auto" (the GPU when it can,
+        else the CPU with a RuntimeWarning saying why)."""
     def step(self, n: int = 1) -> dict[str, Any]:
         """Advances ``n`` steps with the GIL released; returns the last step's figures."""
     def advance_frames(self, n: int = 1) -> list[dict[str, Any]]:

@@ -4,106 +4,26 @@
 
 use sph_core::Simulation;
 use sph_core::scene::Override;
+use sph_validate::Options;
+use sph_validate::hydrostatic::hydrostatic_tank;
 
 fn set(s: &str) -> Override {
     s.parse().unwrap()
 }
 
-/// Least-squares slope, intercept and R² of y against x.
-fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
-    let syy: f64 = y.iter().map(|b| (b - my).powi(2)).sum();
-    let slope = sxy / sxx;
-    (slope, my - slope * mx, sxy * sxy / (sxx * syy))
-}
-
-/// Runs the tank with one kernel pair and checks it. "At rest" means the largest particle speed
-/// of every step in the last second stays below 1e-2·sqrt(g·depth). Also checks that the walls'
-/// pressure force carries the water's weight within 1 % (docs/validation.md).
+/// Runs the tank with one kernel pair (sph_validate::hydrostatic) and checks it. "At rest"
+/// means the largest particle speed of every step in the last second stays below
+/// 1e-2·sqrt(g·depth). Also checks that the walls' pressure force carries the water's weight
+/// within 1 % (docs/validation.md).
 fn check_tank(kernel: &str) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hydrostatic_tank.toml");
-    let settle_s = 6.0;
-    let overrides = [set(&format!("simulation.duration={settle_s}")), set(&format!("simulation.kernel={kernel}"))];
-    let mut sim = Simulation::from_file(path, &overrides).unwrap();
-    let frames = sim.frame_count();
-    let (mut max_iterations_late, mut iterations_late, mut steps_late) = (0u32, 0u64, 0u64);
-    let mut worst_mean_error_late = 0.0f32;
-    let mut kinetic = Vec::new();
-    let mut max_speed_late = 0.0f32;
-    // Pressure per particle id, averaged over the last second: one step's PCISPH pressure is
-    // noisy particle by particle, the time average is the hydrostatic field.
-    let averaged_frames = 50;
-    let mut mean_pressure = vec![0.0f64; sim.fluid().len()];
-    let mut wall_force_y = 0.0f64;
-    for frame in 0..frames {
-        let stats = sim.advance_frame().unwrap();
-        let f = sim.fluid();
-        if frame >= frames - averaged_frames {
-            wall_force_y += sim.last_step().wall_force[1] / averaged_frames as f64;
-            for (id, p) in f.id.iter().zip(&f.pressure) {
-                mean_pressure[*id as usize] += *p as f64 / averaged_frames as f64;
-            }
-        }
-        let rms = (f.velocity.iter().map(|v| v.length_squared() as f64).sum::<f64>() / f.len() as f64).sqrt();
-        kinetic.push((stats.time, rms, sim.last_step().max_speed));
-        if frame >= frames - 50 {
-            max_speed_late = max_speed_late.max(sim.last_step().max_speed);
-            max_iterations_late = max_iterations_late.max(sim.last_step().iterations);
-            iterations_late += (stats.avg_iterations * stats.steps as f64).round() as u64;
-            steps_late += stats.steps as u64;
-            worst_mean_error_late = worst_mean_error_late.max(stats.mean_density_error);
-        }
-    }
-    for (t, rms, max) in kinetic.iter().step_by(25) {
-        println!("t = {t:.2} s: rms speed {rms:.5} m/s, max speed {max:.5} m/s");
-    }
-
-    let scene = sim.scene().clone();
-    let g = 9.81f64;
-    let rho0 = scene.phases[0].rest_density as f64;
-    let dx = scene.simulation.particle_spacing as f64;
-    let h = sim.support_radius() as f64;
-    let f = sim.fluid();
-    let surface = f.position.iter().map(|p| p.y as f64).fold(f64::MIN, f64::max) + 0.5 * dx;
-    let (width, depth_total) = (0.5f64, surface);
-    let (mut depths, mut pressures) = (Vec::new(), Vec::new());
-    for (p, id) in f.position.iter().zip(&f.id) {
-        let pressure = mean_pressure[*id as usize];
-        let (x, y, z) = (p.x as f64, p.y as f64, p.z as f64);
-        let d = surface - y;
-        let inner = |c: f64| c > 2.0 * h && c < width - 2.0 * h;
-        if inner(x) && inner(z) && d > 2.0 * h && d < depth_total - 2.0 * h {
-            depths.push(d);
-            pressures.push(pressure);
-        }
-    }
-    let (slope, intercept, r2) = linear_fit(&depths, &pressures);
-    let ratio = slope / (rho0 * g);
-    let residual = (pressures.iter().zip(&depths).map(|(p, d)| (p - slope * d - intercept).powi(2)).sum::<f64>()
-        / pressures.len() as f64)
-        .sqrt();
-    let rest_bound = 1e-2 * (g * depth_total).sqrt();
-    let max_speed = max_speed_late as f64;
-    let avg_iterations = iterations_late as f64 / steps_late as f64;
-    let weight = f.len() as f64 * sim.phases().get(0).mass as f64 * g;
-    let support = wall_force_y / weight;
-    println!(
-        "hydrostatic tank ({kernel} kernels) after {settle_s} s, {} fluid particles, {} in the fit:\n  dp/dd = {slope:.1} Pa/m = {ratio:.4}·ρ0·g (R² = {r2:.4}, intercept {intercept:.1} Pa, residual {:.3}·ρ0·g·Δx)\n  mean density error (worst of the last second) {:.4} % (threshold {:.2} %)\n  iterations/step over the last second: mean {avg_iterations:.2}, max {max_iterations_late}\n  largest speed over the last second {max_speed:.5} m/s (bound 1e-2·sqrt(g·depth) = {rest_bound:.5} m/s)\n  upward pressure force of the walls (mean over the last second) = {support:.4} × the water's weight",
-        f.len(),
-        depths.len(),
-        residual / (rho0 * g * dx),
-        worst_mean_error_late * 100.0,
-        scene.simulation.solver.max_density_error * 100.0,
-    );
-    assert!(depths.len() > 200);
-    assert!((ratio - 1.0).abs() < 0.03, "pressure slope {ratio:.4}·ρ0·g");
-    assert!(worst_mean_error_late <= scene.simulation.solver.max_density_error);
-    assert!(max_iterations_late <= 10, "iterations per step not bounded: {max_iterations_late}");
-    assert!(max_speed < rest_bound, "tank not at rest: max speed {max_speed} m/s");
-    assert!((support - 1.0).abs() < 0.01, "the walls carry {support:.4} of the water's weight");
+    let t = hydrostatic_tank(Options::default(), kernel, 6.0, None);
+    println!("hydrostatic tank ({kernel} kernels) after 6 s: {t}");
+    assert!(t.fitted > 200);
+    assert!((t.slope_ratio - 1.0).abs() < 0.03, "pressure slope {:.4}·ρ0·g", t.slope_ratio);
+    assert!(t.worst_mean_error <= t.max_density_error_threshold);
+    assert!(t.max_iterations <= 10, "iterations per step not bounded: {}", t.max_iterations);
+    assert!(t.max_speed < t.rest_bound, "tank not at rest: max speed {} m/s", t.max_speed);
+    assert!((t.support - 1.0).abs() < 0.01, "the walls carry {:.4} of the water's weight", t.support);
 }
 
 #[test]

@@ -11,6 +11,8 @@
 //!   docs/validation.md and returns the figures the tests assert: [`cube`] (cube → sphere,
 //!   Fig. 2), [`laplace`] (Young–Laplace), [`oscillation`] (the l = 2 mode), [`contact`]
 //!   (contact angles and the wetting sweep);
+//! - the solver drivers: [`hydrostatic`] (the settled tank's pressure slope and support) and
+//!   [`dam_break`] (the surge front against time);
 //! - [`surface_shapes`]: lattice shapes with a ground truth for the surface detectors (§4.3)
 //!   and their comparison table;
 //! - [`plot`]: the contact-angle figure, docs/contact_angle.png.
@@ -23,10 +25,12 @@ pub mod analysis;
 pub mod args;
 pub mod contact;
 pub mod cube;
+pub mod dam_break;
+pub mod hydrostatic;
 pub mod laplace;
 pub mod oscillation;
 pub mod plot;
 mod setup;
 pub mod surface_shapes;
 
-pub use setup::Options;
+pub use setup::{Options, start};

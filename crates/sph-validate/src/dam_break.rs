@@ -1,0 +1,27 @@
+//! The dam break's surge front (docs/validation.md, "Dam break"): scenes/dam_break.toml at a
+//! given spacing, the front's position (the largest x of the fluid) at every frame, the figure
+//! two backends or two resolutions are compared by.
+
+use crate::Options;
+use crate::setup::start;
+use sph_core::scene::{Override, SceneSource};
+
+/// (time in s, front position in m) at every frame of the first `duration` seconds of the dam
+/// break at `spacing`, on the options' backend; also the fluid particle count.
+pub fn dam_break_front(options: Options, spacing: f32, duration: f32) -> (usize, Vec<(f64, f64)>) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/dam_break.toml");
+    let overrides: Vec<Override> =
+        [format!("simulation.particle_spacing={spacing}"), format!("simulation.duration={duration}")]
+            .iter()
+            .map(|s| s.parse().expect("an override"))
+            .collect();
+    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).expect("the dam-break scene");
+    let mut sim = start(scene, options.backend);
+    let front = |sim: &sph_core::Simulation| sim.fluid().position.iter().map(|p| p.x as f64).fold(f64::MIN, f64::max);
+    let mut history = vec![(0.0, front(&sim))];
+    for _ in 0..sim.frame_count() {
+        let stats = sim.advance_frame().unwrap_or_else(|e| panic!("{e}"));
+        history.push((stats.time, front(&sim)));
+    }
+    (sim.fluid().len(), history)
+}

@@ -111,6 +111,27 @@ impl GpuContext {
         })
     }
 
+    /// The group-0 bindings that `entry` of `source` uses: what its automatic layout holds, so
+    /// that a pass can offer every buffer it might bind and bind only these. None when naga
+    /// rejects the source (wgpu then reports the error when the pipeline is made).
+    pub fn used_bindings(source: &str, entry: &str) -> Option<Vec<u32>> {
+        use wgpu::naga;
+        let module = naga::front::wgsl::parse_str(source).ok()?;
+        let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .ok()?;
+        let index = module.entry_points.iter().position(|e| e.name == entry)?;
+        let uses = info.get_entry_point(index);
+        Some(
+            module
+                .global_variables
+                .iter()
+                .filter(|(handle, _)| !uses[*handle].is_empty())
+                .filter_map(|(_, var)| var.binding.as_ref().filter(|b| b.group == 0).map(|b| b.binding))
+                .collect(),
+        )
+    }
+
     /// A bind group of `pipeline`'s group 0 with each (binding, buffer) of `buffers`: the
     /// bindings its entry point uses.
     pub fn bind(&self, pipeline: &wgpu::ComputePipeline, buffers: &[(u32, &wgpu::Buffer)]) -> wgpu::BindGroup {

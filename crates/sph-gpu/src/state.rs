@@ -119,7 +119,21 @@ impl DeviceState {
         }
     }
 
-    /// Bytes of the fluid's buffers per particle and of everything else, as held on the device.
+    /// The buffers of the shared headers' bindings (0–6): the grid, the constants, the cell
+    /// ranges, the tables, the control record and the shapes.
+    pub fn header(&self) -> [(u32, &wgpu::Buffer); 7] {
+        [
+            (0, &self.grid),
+            (1, &self.constants),
+            (2, &self.fluid_start),
+            (3, &self.boundary_start),
+            (4, &self.tables),
+            (5, &self.control),
+            (6, &self.shapes),
+        ]
+    }
+
+    /// Bytes of every buffer the backend holds on the device.
     pub fn memory_bytes(&self) -> usize {
         let buffers = [
             &self.x,

@@ -7,20 +7,11 @@
 //! Without an adapter the tests say so and pass, unless `SPHRS_REQUIRE_GPU=1` (as in CI).
 
 use sph_core::glam::Vec3;
-use sph_core::scene::{SceneSource, load::SourceFormat};
 use sph_core::{BackendChoice, Scene, Simulation};
 use sph_gpu::BackendSelector;
 
-fn gpu_available() -> bool {
-    match sph_gpu::GpuContext::new() {
-        Ok(_) => true,
-        Err(e) if std::env::var("SPHRS_REQUIRE_GPU").is_ok_and(|v| v == "1") => panic!("SPHRS_REQUIRE_GPU=1: {e}"),
-        Err(e) => {
-            eprintln!("skipped: {e}");
-            false
-        }
-    }
-}
+mod common;
+use common::{gpu_available, scene};
 
 /// Two fluids (water under oil) in a closed box, with every pair of the table set.
 fn two_fluid_box(model: &str, kernel: &str, xsph: f32, iterations: u32) -> Scene {
@@ -84,7 +75,7 @@ inside = true
 layers = 2
 "#
     );
-    SceneSource::from_text("gpu_vs_cpu", SourceFormat::Toml, text).load(&[]).expect("a valid scene").0
+    scene(&text)
 }
 
 fn start(scene: Scene, choice: BackendChoice) -> Simulation {
@@ -110,14 +101,15 @@ struct Differences {
     pressure: f32,
     pressure_accel: f32,
     interaction_accel: f32,
+    velocity: f32,
 }
 
 impl std::fmt::Display for Differences {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "density {:.2e}, pressure {:.2e}, pressure accel {:.2e}, interaction accel {:.2e}",
-            self.density, self.pressure, self.pressure_accel, self.interaction_accel
+            "density {:.2e}, pressure {:.2e}, pressure accel {:.2e}, interaction accel {:.2e}, velocity {:.2e}",
+            self.density, self.pressure, self.pressure_accel, self.interaction_accel, self.velocity
         )
     }
 }
@@ -131,6 +123,7 @@ fn differences(a: &Simulation, b: &Simulation) -> Differences {
         pressure: fa.pressure.iter().zip(&fb.pressure).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max) / p_scale,
         pressure_accel: worst_relative(a.pressure_acceleration(), b.pressure_acceleration()),
         interaction_accel: worst_relative(a.interaction_acceleration(), b.interaction_acceleration()),
+        velocity: worst_relative(&fa.velocity, &fb.velocity),
     }
 }
 
@@ -147,7 +140,7 @@ fn one_step_matches_the_cpu_for_every_model() {
     for (model, kernel) in
         [("cosine", "cubic"), ("dpd", "poly6_spiky"), ("akinci", "cubic"), ("akinci2013", "poly6_spiky")]
     {
-        let scene = two_fluid_box(model, kernel, 0.0, 3);
+        let scene = two_fluid_box(model, kernel, 0.3, 3);
         let mut cpu = start(scene.clone(), BackendChoice::Cpu);
         let mut gpu = start(scene.clone(), BackendChoice::Gpu);
         let mut nudged = start(scene, BackendChoice::Cpu);
@@ -175,5 +168,7 @@ fn one_step_matches_the_cpu_for_every_model() {
             on_gpu.pressure_accel <= 1.5 * rounding.pressure_accel.max(1e-4),
             "{model}: pressure acceleration {on_gpu:?} vs {rounding:?}"
         );
+        // After integration, XSPH (ε = 0.3) and the wall guard.
+        assert!(on_gpu.velocity <= 1.5 * rounding.velocity.max(1e-5), "{model}: velocity {on_gpu:?} vs {rounding:?}");
     }
 }

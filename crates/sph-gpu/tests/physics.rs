@@ -6,25 +6,13 @@
 //!
 //! Without an adapter the tests say so and pass, unless `SPHRS_REQUIRE_GPU=1` (as in CI).
 
+use sph_core::BackendChoice;
 use sph_core::glam::DVec3;
-use sph_core::scene::{SceneSource, load::SourceFormat};
-use sph_core::{BackendChoice, Scene};
+use sph_core::scene::SceneSource;
 use sph_validate::Options;
 
-fn gpu_available() -> bool {
-    match sph_gpu::GpuContext::new() {
-        Ok(_) => true,
-        Err(e) if std::env::var("SPHRS_REQUIRE_GPU").is_ok_and(|v| v == "1") => panic!("SPHRS_REQUIRE_GPU=1: {e}"),
-        Err(e) => {
-            eprintln!("skipped: {e}");
-            false
-        }
-    }
-}
-
-fn scene(text: &str) -> Scene {
-    SceneSource::from_text("physics.toml", SourceFormat::Toml, text).load(&[]).expect("a valid scene").0
-}
+mod common;
+use common::{gpu_available, scene};
 
 /// Two drops of two fluids flying at each other in zero gravity, with cohesion, mixing and
 /// no walls: only the pairwise and pressure forces act, so the total momentum stays what it
@@ -141,4 +129,57 @@ fn the_dam_break_front_follows_the_cpu() {
     }
     println!("{n} fluid particles: worst front difference {:.2} % of the distance travelled", worst * 100.0);
     assert!(worst < 0.03, "the GPU front is {:.2} % off the CPU's", worst * 100.0);
+}
+
+/// The hydrostatic tank settled on the GPU (6400 particles, 3 s; about 15 minutes on a
+/// two-core software adapter): the pressure slope within 3 % of ρ0·g and the walls carrying
+/// the weight, as on the CPU (tests/hydrostatic.rs checks 6 s there).
+#[test]
+#[ignore]
+fn the_hydrostatic_tank_on_the_gpu() {
+    if !gpu_available() {
+        return;
+    }
+    let t = sph_validate::hydrostatic::hydrostatic_tank(Options::default().on(BackendChoice::Gpu), "cubic", 3.0, None);
+    println!("hydrostatic tank on the GPU after 3 s: {t}");
+    assert!(t.fitted > 200);
+    assert!((t.slope_ratio - 1.0).abs() < 0.03, "pressure slope {:.4}·ρ0·g", t.slope_ratio);
+    assert!(t.worst_mean_error <= t.max_density_error_threshold);
+    assert!((t.support - 1.0).abs() < 0.01, "the walls carry {:.4} of the weight", t.support);
+}
+
+/// Cube → sphere at k = 1.0 and 1.4 (the quick table: 12³ particles, 3 s) on the GPU: as
+/// round as the CPU's run within 0.5 %, and within the table's bound.
+#[test]
+#[ignore]
+fn cube_to_sphere_on_the_gpu_is_as_round_as_on_the_cpu() {
+    if !gpu_available() {
+        return;
+    }
+    let cpu = sph_validate::cube::cube_to_sphere(Options::quick());
+    let gpu = sph_validate::cube::cube_to_sphere(Options::quick().on(BackendChoice::Gpu));
+    for (c, g) in cpu.iter().zip(&gpu) {
+        println!("{} k = {}: r_max/r_min cpu {:.4}, gpu {:.4} (bound {:.4})", c.model, c.k, c.ratio, g.ratio, g.bound);
+        assert!(g.ratio <= g.bound && g.clustered < 0.01, "k = {}: gpu {:.4}", g.k, g.ratio);
+        assert!((g.ratio - c.ratio).abs() < 0.005, "k = {}: gpu {:.4} vs cpu {:.4}", g.k, g.ratio, c.ratio);
+    }
+    assert_eq!(cpu.len(), gpu.len());
+}
+
+/// A drop asked for 90° on a plate (the quick contact-angle run: a 15Δx hemisphere's volume
+/// from a flat and a tall start, 3 s) settles on the GPU at the CPU's angle within 3°.
+#[test]
+#[ignore]
+fn a_90_degree_drop_on_the_gpu_settles_at_the_cpus_angle() {
+    if !gpu_available() {
+        return;
+    }
+    let (cpu, _) = sph_validate::contact::contact_angles_of(Options::quick(), Some(90.0));
+    let (gpu, _) = sph_validate::contact::contact_angles_of(Options::quick().on(BackendChoice::Gpu), Some(90.0));
+    let (c, g) = (&cpu[0], &gpu[0]);
+    println!(
+        "asked 90°: cpu {:.1}° (hysteresis {:.1}°), gpu {:.1}° (hysteresis {:.1}°)",
+        c.measured, c.hysteresis, g.measured, g.hysteresis
+    );
+    assert!((g.measured - c.measured).abs() <= 3.0, "gpu {:.1}° vs cpu {:.1}°", g.measured, c.measured);
 }

@@ -21,13 +21,11 @@ impl ConvergencePass {
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
         let partial = storage::<[f32; 2]>(ctx, "convergence.partial", s.n.div_ceil(WORKGROUP_SIZE) as usize);
         let source = particle_source(SOURCE);
-        let blocks = [(1, &s.constants), (8, &s.solve), (9, &partial)];
-        let finish = [(1, &s.constants), (5, &s.control), (9, &partial)];
-        let close = [(5, &s.control)];
+        let own = [&s.header()[..], &[(8, &s.solve), (9, &partial)]].concat();
         Self {
-            blocks: Pass::new(ctx, "convergence.blocks", &source, "blocks", &blocks, s.groups),
-            finish: Pass::new(ctx, "convergence.finish", &source, "finish", &finish, (1, 1)),
-            close: Pass::new(ctx, "convergence.close", &source, "close", &close, (1, 1)),
+            blocks: Pass::new(ctx, "convergence.blocks", &source, "blocks", &own, s.groups),
+            finish: Pass::new(ctx, "convergence.finish", &source, "finish", &own, (1, 1)),
+            close: Pass::new(ctx, "convergence.close", &source, "close", &own, (1, 1)),
             _partial: partial,
         }
     }

@@ -2,7 +2,7 @@
 //! `backend::cpu::forces::curvature`: the normals, then their differences added to the
 //! non-pressure acceleration.
 
-use super::{Pass, particle_source};
+use super::Pass;
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
@@ -18,13 +18,10 @@ impl CurvaturePass {
     /// None when the state has no normals buffer (the model has no curvature term).
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Option<Self> {
         let normals = s.normals.as_ref()?;
-        let source = particle_source(SOURCE);
-        let head = [(0, &s.grid), (1, &s.constants), (2, &s.fluid_start), (8, &s.x)];
-        let compute = [head.as_slice(), &[(9, normals)]].concat();
-        let add = [head.as_slice(), &[(4, &s.tables), (10, normals), (11, &s.nonpressure)]].concat();
+        let (compute, add) = ([(8, &s.x), (9, normals)], [(8, &s.x), (10, normals), (11, &s.nonpressure)]);
         Some(Self {
-            normals: Pass::new(ctx, "curvature.normals", &source, "compute_normals", &compute, s.groups),
-            curvature: Pass::new(ctx, "curvature.add", &source, "add_curvature", &add, s.groups),
+            normals: Pass::particle(ctx, "curvature.normals", SOURCE, "compute_normals", s, &compute),
+            curvature: Pass::particle(ctx, "curvature.add", SOURCE, "add_curvature", s, &add),
         })
     }
 

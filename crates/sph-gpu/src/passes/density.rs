@@ -4,7 +4,7 @@
 //! within h, gathered over the grid's cells (the CPU sums its h-lists; the order of the
 //! additions differs, so the two agree to rounding).
 
-use super::{Pass, particle_source};
+use super::Pass;
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
@@ -15,19 +15,14 @@ pub struct DensityPass(Pass);
 
 impl DensityPass {
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
-        let bindings = [
-            (0, &s.grid),
-            (1, &s.constants),
-            (2, &s.fluid_start),
-            (3, &s.boundary_start),
-            (4, &s.tables),
-            (5, &s.control),
-            (8, &s.x),
-            (9, &s.predicted),
-            (10, &s.boundary),
-            (11, &s.solve),
-        ];
-        Self(Pass::new(ctx, "density", &particle_source(SOURCE), "main", &bindings, s.groups))
+        Self(Pass::particle(
+            ctx,
+            "density",
+            SOURCE,
+            "main",
+            s,
+            &[(8, &s.x), (9, &s.predicted), (10, &s.boundary), (11, &s.solve)],
+        ))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

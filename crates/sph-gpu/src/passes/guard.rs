@@ -2,7 +2,7 @@
 //! the CPU's `geometry::collide::Collider::resolve` after integration (and XSPH); it writes the
 //! step's final positions and velocities.
 
-use super::{Pass, particle_source};
+use super::Pass;
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
@@ -13,23 +13,15 @@ pub struct GuardPass(Pass);
 
 impl GuardPass {
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
-        let mut bindings = vec![
-            (1, &s.constants),
-            (5, &s.control),
-            (8, &s.predicted),
-            (9, &s.x),
-            (10, &s.v),
-            (12, &s.speed2),
-            (16, &s.colliders),
-        ];
+        let mut own = vec![(8, &s.predicted), (9, &s.x), (10, &s.v), (12, &s.speed2), (16, &s.colliders)];
         let entry = match &s.smoothed {
             Some(smoothed) => {
-                bindings.push((11, smoothed));
+                own.push((11, smoothed));
                 "guard_smoothed"
             }
             None => "guard_direct",
         };
-        Self(Pass::new(ctx, "guard", &particle_source(SOURCE), entry, &bindings, s.groups))
+        Self(Pass::particle(ctx, "guard", SOURCE, entry, s, &own))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

@@ -3,7 +3,7 @@
 //! `backend::cpu::forces::pairwise`: every model's shape, fluid–fluid and fluid–solid, from the
 //! phase-pair table, gathered so that f_i←j = −f_j←i.
 
-use super::{Pass, particle_source};
+use super::Pass;
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
@@ -15,22 +15,9 @@ pub struct InteractionPass(Pass);
 
 impl InteractionPass {
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
-        let bindings = [
-            (0, &s.grid),
-            (1, &s.constants),
-            (2, &s.fluid_start),
-            (3, &s.boundary_start),
-            (4, &s.tables),
-            (5, &s.control),
-            (6, &s.shapes),
-            (8, &s.x),
-            (9, &s.predicted),
-            (10, &s.boundary),
-            (11, &s.boundary_phase),
-            (12, &s.interaction_accel),
-        ];
-        let source = particle_source(&format!("{SHAPES}\n{SOURCE}"));
-        Self(Pass::new(ctx, "interaction", &source, "main", &bindings, s.groups))
+        let own =
+            [(8, &s.x), (9, &s.predicted), (10, &s.boundary), (11, &s.boundary_phase), (12, &s.interaction_accel)];
+        Self(Pass::particle(ctx, "interaction", &format!("{SHAPES}\n{SOURCE}"), "main", s, &own))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

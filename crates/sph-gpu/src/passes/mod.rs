@@ -21,6 +21,7 @@ pub mod viscosity;
 pub mod xsph;
 
 use crate::context::GpuContext;
+use crate::state::DeviceState;
 
 const SPH_HEADER: &str = include_str!("../../../../shaders/sph.wgsl");
 
@@ -41,7 +42,8 @@ pub struct Pass {
 }
 
 impl Pass {
-    /// `entry` of `source` bound to `bindings`, dispatched over `groups`.
+    /// `entry` of `source` bound to those of `bindings` it uses (offering more is fine: a
+    /// pass offers the shared headers' buffers whole), dispatched over `groups`.
     pub fn new(
         ctx: &GpuContext,
         label: &'static str,
@@ -51,8 +53,24 @@ impl Pass {
         groups: (u32, u32),
     ) -> Self {
         let pipeline = ctx.pipeline(label, source, entry);
-        let bind = ctx.bind(&pipeline, bindings);
+        let used = GpuContext::used_bindings(source, entry);
+        let bindings: Vec<(u32, &wgpu::Buffer)> =
+            bindings.iter().copied().filter(|(b, _)| used.as_ref().is_none_or(|u| u.contains(b))).collect();
+        let bind = ctx.bind(&pipeline, &bindings);
         Self { label, pipeline, bind, groups }
+    }
+
+    /// A particle pass: `entry` of `body` after the shared headers, offered the state's header
+    /// buffers (bindings 0–7) and `own` (8 on), one invocation per fluid particle.
+    pub fn particle(
+        ctx: &GpuContext,
+        label: &'static str,
+        body: &str,
+        entry: &str,
+        state: &DeviceState,
+        own: &[(u32, &wgpu::Buffer)],
+    ) -> Self {
+        Self::new(ctx, label, &particle_source(body), entry, &[&state.header()[..], own].concat(), state.groups)
     }
 
     /// Records the dispatch.

@@ -2,7 +2,7 @@
 //! (`shaders/pressure.wgsl`), the CPU's `backend::cpu::solver::pcisph`; also the wall's force
 //! on each particle.
 
-use super::{Pass, particle_source};
+use super::Pass;
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
@@ -13,20 +13,14 @@ pub struct PressurePass(Pass);
 
 impl PressurePass {
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
-        let bindings = [
-            (0, &s.grid),
-            (1, &s.constants),
-            (2, &s.fluid_start),
-            (3, &s.boundary_start),
-            (4, &s.tables),
-            (5, &s.control),
-            (8, &s.x),
-            (9, &s.solve),
-            (10, &s.boundary),
-            (11, &s.pressure_accel),
-            (12, &s.wall_force),
-        ];
-        Self(Pass::new(ctx, "pressure", &particle_source(SOURCE), "main", &bindings, s.groups))
+        Self(Pass::particle(
+            ctx,
+            "pressure",
+            SOURCE,
+            "main",
+            s,
+            &[(8, &s.x), (9, &s.solve), (10, &s.boundary), (11, &s.pressure_accel), (12, &s.wall_force)],
+        ))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

@@ -1,7 +1,7 @@
 //! Gravity, viscosity and wall friction at x(t) (`shaders/viscosity.wgsl`): the non-pressure
 //! acceleration of the CPU's `backend::cpu::forces::viscosity`, before the pressure loop.
 
-use super::{Pass, particle_source};
+use super::Pass;
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
@@ -12,19 +12,14 @@ pub struct ViscosityPass(Pass);
 
 impl ViscosityPass {
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
-        let bindings = [
-            (0, &s.grid),
-            (1, &s.constants),
-            (2, &s.fluid_start),
-            (3, &s.boundary_start),
-            (4, &s.tables),
-            (8, &s.x),
-            (9, &s.v),
-            (10, &s.boundary),
-            (11, &s.boundary_phase),
-            (12, &s.nonpressure),
-        ];
-        Self(Pass::new(ctx, "viscosity", &particle_source(SOURCE), "main", &bindings, s.groups))
+        Self(Pass::particle(
+            ctx,
+            "viscosity",
+            SOURCE,
+            "main",
+            s,
+            &[(8, &s.x), (9, &s.v), (10, &s.boundary), (11, &s.boundary_phase), (12, &s.nonpressure)],
+        ))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

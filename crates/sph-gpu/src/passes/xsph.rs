@@ -1,7 +1,7 @@
 //! XSPH velocity smoothing after integration (`shaders/xsph.wgsl`), the CPU's
 //! `backend::cpu::forces::xsph`.
 
-use super::{Pass, particle_source};
+use super::Pass;
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
@@ -14,17 +14,8 @@ impl XsphPass {
     /// None when the state has no `smoothed` buffer (XSPH off).
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Option<Self> {
         let smoothed = s.smoothed.as_ref()?;
-        let bindings = [
-            (0, &s.grid),
-            (1, &s.constants),
-            (2, &s.fluid_start),
-            (5, &s.control),
-            (8, &s.x),
-            (9, &s.predicted),
-            (10, &s.v),
-            (11, smoothed),
-        ];
-        Some(Self(Pass::new(ctx, "xsph", &particle_source(SOURCE), "main", &bindings, s.groups)))
+        let own = [(8, &s.x), (9, &s.predicted), (10, &s.v), (11, smoothed)];
+        Some(Self(Pass::particle(ctx, "xsph", SOURCE, "main", s, &own)))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

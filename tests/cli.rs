@@ -185,3 +185,45 @@ fn backend_is_chosen_by_name_and_an_unknown_one_lists_the_available() {
         assert!(err.contains("unknown backend \"vulkan\"; available: cpu, gpu, auto"), "{command}: {err}");
     }
 }
+
+/// `--backend gpu`: info prints the device and its limits, bench's JSON names the adapter, a
+/// scene with a feature the GPU backend lacks is refused naming it, and `auto` on that scene
+/// runs on the CPU with a notice. Without an adapter (and without SPHRS_REQUIRE_GPU=1) the
+/// error must say how to get one, and the rest is skipped.
+#[test]
+fn the_gpu_backend_from_the_command_line() {
+    let coarse = ["--set", "simulation.particle_spacing=0.15"];
+    let o = sphrs(&[&["info", &scene(), "--backend", "gpu"][..], &coarse].concat());
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    if !o.status.success() && std::env::var("SPHRS_REQUIRE_GPU").as_deref() != Ok("1") {
+        assert!(err.contains("no GPU adapter found") && err.contains("mesa-vulkan-drivers"), "{err}");
+        eprintln!("skipped: {err}");
+        return;
+    }
+    assert!(o.status.success(), "{err}");
+    for line in ["backend          gpu", "device           ", "storage buffers per stage", "bytes per fluid particle"] {
+        assert!(out.contains(line), "info lacks {line:?}:\n{out}");
+    }
+    let o = sphrs(
+        &[&["bench", &scene(), "--backend", "gpu", "--json", "--steps", "2", "--warmup", "1"][..], &coarse].concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("bench prints JSON");
+    assert_eq!(report["backend"], "gpu");
+    assert!(report["adapter"].as_str().is_some_and(|a| !a.is_empty()), "{report}");
+    assert!(
+        report["ms_per_step"].as_f64().is_some_and(|t| t > 0.0)
+            && report["engine_bytes_per_fluid_particle"].as_f64().is_some()
+    );
+    let tap = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/dripping_tap.toml");
+    let o = sphrs(&["info", tap, "--backend", "gpu"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("emitters") && err.contains("--backend cpu"), "{err}");
+    let o = sphrs(&["info", tap, "--backend", "auto"]);
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{err}");
+    assert!(
+        out.contains("backend          cpu") && err.contains("auto: running on the CPU") && err.contains("emitters"),
+        "{err}"
+    );
+}

@@ -2,7 +2,8 @@
 // `geometry::collide::Collider::resolve` applied collider by collider to the integrated
 // particles: a particle whose centre crossed a static plane, box or sphere is put back on its
 // surface and loses its velocity into the solid (counted). It writes the final x and v, and
-// |v|² for the largest speed (+∞ for a non-finite position or velocity, found by the bits).
+// before the guard acts |v|² for the largest speed (+∞ for a non-finite position or velocity,
+// found by the bits), as the CPU checks stability before its guard.
 
 struct Collider {
     // x: kind (0 plane, 1 box container, 2 box obstacle, 3 sphere container,
@@ -123,6 +124,12 @@ fn resolve(c: Collider, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>
 fn guard(i: u32, velocity: vec3<f32>) {
     var xi = moved[i].xyz;
     var vi = velocity;
+    // The stability figure first, so that the guard cannot hide a blow-up.
+    if (non_finite(xi) || non_finite(vi)) {
+        speed2[i] = bitcast<f32>(0x7f800000u);
+    } else {
+        speed2[i] = dot(vi, vi);
+    }
     var crossed = false;
     for (var k = 0u; k < constants.n_colliders; k = k + 1u) {
         crossed = resolve(colliders.items[k], &xi, &vi) || crossed;
@@ -132,11 +139,6 @@ fn guard(i: u32, velocity: vec3<f32>) {
     }
     x[i] = vec4<f32>(xi, moved[i].w);
     v[i] = vec4<f32>(vi, 0.0);
-    if (non_finite(xi) || non_finite(vi)) {
-        speed2[i] = bitcast<f32>(0x7f800000u);
-    } else {
-        speed2[i] = dot(vi, vi);
-    }
 }
 
 // Whether this submission integrates the step (the loop stopped, not yet integrated).

@@ -15,6 +15,7 @@
 //! }
 //! ```
 
+pub mod failure;
 pub mod render;
 pub mod runner;
 

@@ -1,6 +1,7 @@
 //! Running a scene to its end: frames, stats, previews and progress. The `sphrs run` command
 //! and the paper-scene examples (`cargo run --release --example egg`) share this loop.
 
+use crate::failure::Failure;
 use crate::render::preview::PreviewSummary;
 use crate::render::{self, Preview, preview};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -41,8 +42,8 @@ pub struct RunSummary {
 }
 
 /// Loads a scene file with overrides, printing its validation warnings to stderr.
-pub fn load_scene(path: &Path, overrides: &[Override]) -> Result<Scene, String> {
-    let (scene, warnings) = SceneSource::from_file(path).and_then(|s| s.load(overrides)).map_err(|e| e.to_string())?;
+pub fn load_scene(path: &Path, overrides: &[Override]) -> Result<Scene, Failure> {
+    let (scene, warnings) = SceneSource::from_file(path).and_then(|s| s.load(overrides))?;
     for Warning(w) in warnings {
         eprintln!("warning: {w}");
     }
@@ -51,33 +52,34 @@ pub fn load_scene(path: &Path, overrides: &[Override]) -> Result<Scene, String> 
 
 /// Runs a validated scene and writes its frames (PLY/VTK, stats.jsonl, scene.json and, when
 /// asked, previews).
-pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, String> {
+pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failure> {
     let out = options
         .out
         .clone()
         .or_else(|| scene.output.directory.clone().map(PathBuf::from))
         .unwrap_or_else(|| PathBuf::from("out").join(scene.name.as_deref().unwrap_or("scene")));
     let output = scene.output.clone();
-    let (mut sim, selector) = sph_gpu::start(scene, options.backend).map_err(|e| e.to_string())?;
+    let (mut sim, selector) = sph_gpu::start(scene, options.backend)?;
     if let Some(notice) = selector.notice() {
         eprintln!("{notice}");
     }
     let frames = options.frames.unwrap_or_else(|| sim.frame_count());
     if frames == 0 {
-        return Err("--frames must be at least 1".into());
+        return Err(Failure::input("--frames must be at least 1"));
     }
     let info = sim.info();
-    let mut writer = FrameWriter::create(&out, &output.formats).map_err(|e| e.to_string())?;
+    let mut writer = FrameWriter::create(&out, &output.formats)?;
     // The scene as run (overrides applied), so that `sphrs render DIR` needs no other file.
     let scene_copy = out.join("scene.json");
     let json = serde_json::to_string_pretty(sim.scene()).expect("a scene serializes");
-    std::fs::write(&scene_copy, json + "\n").map_err(|e| format!("{}: {e}", scene_copy.display()))?;
-    let mut preview = if options.preview { Some(start_preview(&sim, &out, frames)?) } else { None };
+    std::fs::write(&scene_copy, json + "\n").map_err(|e| Failure::io(format!("{}: {e}", scene_copy.display())))?;
+    let mut preview =
+        if options.preview { Some(start_preview(&sim, &out, frames).map_err(Failure::input)?) } else { None };
     let snap = sim.snapshot(output.include_boundary);
-    writer.write_frame(0, &snap).map_err(|e| e.to_string())?;
+    writer.write_frame(0, &snap)?;
     if let Some(p) = &mut preview {
         preview_frame(p, &sim, 0, snap, output.include_boundary)
-            .map_err(|e| format!("{e}\n(frame 0 is in {})", out.display()))?;
+            .map_err(|e| Failure::io(format!("{e}\n(frame 0 is in {})", out.display())))?;
     }
     if !options.quiet {
         eprintln!(
@@ -116,17 +118,21 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Strin
             Ok(s) => s,
             Err(e) => {
                 bar.abandon();
-                return Err(format!("{e}\n(frames up to {} are in {})", sim.frame(), out.display()));
+                return Err(Failure::from(e).with_note(format!(
+                    "(frames up to {} are in {})",
+                    sim.frame(),
+                    out.display()
+                )));
             }
         };
         let snap = sim.snapshot(output.include_boundary);
-        writer.write_frame(stats.frame, &snap).map_err(|e| e.to_string())?;
-        writer.write_stats(&stats).map_err(|e| e.to_string())?;
+        writer.write_frame(stats.frame, &snap)?;
+        writer.write_stats(&stats)?;
         if let Some(p) = &mut preview
             && let Err(e) = preview_frame(p, &sim, stats.frame, snap, output.include_boundary)
         {
             bar.abandon();
-            return Err(format!("{e}\n(frames up to {} are in {})", stats.frame, out.display()));
+            return Err(Failure::io(format!("{e}\n(frames up to {} are in {})", stats.frame, out.display())));
         }
         let line = format!(
             "frame {:>5}  t = {:.3} s  {} steps  {:.2} it/step  max ρ err {:.2} %  mean {:.3} %  {:.1} ms/step",
@@ -152,7 +158,7 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Strin
     }
     let preview = match preview {
         Some(p) => {
-            let summary = p.finish(sim.scene().simulation.fps).map_err(|e| e.to_string())?;
+            let summary = p.finish(sim.scene().simulation.fps).map_err(|e| Failure::io(e.to_string()))?;
             report_preview(&summary, &out, options.quiet);
             Some(summary)
         }
@@ -204,12 +210,12 @@ pub fn example_main(name: &str, reduced: &[&str]) -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
+            std::process::ExitCode::from(e.code)
         }
     }
 }
 
-fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), String> {
+fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), Failure> {
     let usage = format!(
         "usage: cargo run --release --example {name} -- [--full] [--set KEY=VALUE]... [--out DIR] [--frames N] \
          [--no-preview] [--quiet]\n  default: the reduced size ({}); --full: scenes/{name}.toml as written",
@@ -218,14 +224,15 @@ fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), String
     let (mut full, mut sets, mut options) = (false, Vec::new(), RunOptions { preview: true, ..Default::default() });
     let mut it = args.into_iter();
     while let Some(arg) = it.next() {
-        let mut value = |flag: &str| it.next().ok_or_else(|| format!("{flag} needs a value\n{usage}"));
+        let mut value = |flag: &str| it.next().ok_or_else(|| Failure::input(format!("{flag} needs a value\n{usage}")));
         match arg.as_str() {
             "--full" => full = true,
             "--set" => sets.push(value("--set")?),
             "--out" => options.out = Some(PathBuf::from(value("--out")?)),
             "--frames" => {
                 let v = value("--frames")?;
-                options.frames = Some(v.parse().map_err(|_| format!("--frames takes a whole number, got `{v}`"))?);
+                options.frames =
+                    Some(v.parse().map_err(|_| Failure::input(format!("--frames takes a whole number, got `{v}`")))?);
             }
             "--no-preview" => options.preview = false,
             "--quiet" => options.quiet = true,
@@ -233,7 +240,7 @@ fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), String
                 println!("{usage}");
                 return Ok(());
             }
-            other => return Err(format!("unknown argument `{other}`\n{usage}")),
+            other => return Err(Failure::input(format!("unknown argument `{other}`\n{usage}"))),
         }
     }
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(format!("{name}.toml"));
@@ -242,7 +249,7 @@ fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), String
         .iter()
         .map(|s| s.to_string())
         .chain(sets)
-        .map(|s| s.parse::<Override>().map_err(|e| format!("--set: {e}")))
+        .map(|s| s.parse::<Override>().map_err(|e| Failure::input(format!("--set: {e}"))))
         .collect::<Result<Vec<_>, _>>()?;
     let scene = load_scene(&path, &overrides)?;
     let fps = scene.simulation.fps as f64;

@@ -227,3 +227,33 @@ fn the_gpu_backend_from_the_command_line() {
         "{err}"
     );
 }
+
+/// Exit codes say what happened: 2 bad input (a missing scene, `--threads` beyond reason, at
+/// once), 3 a diverged run (ν = 1e7 m²/s in the tank: the error names the step, the particle and
+/// the viscosity limit Δt ≤ 0.125·h²/ν, before the wall guard can hide it), 4 output that
+/// cannot be written.
+#[test]
+fn exit_codes_say_what_happened() {
+    let tank = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hydrostatic_tank.toml");
+    let o = sphrs(&["run", "scenes/no_such_scene.toml"]);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = sphrs(&["bench", tank, "--threads", "100000"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--threads 100000: give 1 to"), "{err}");
+    let out = temp_dir("diverged");
+    let diverging = ["simulation.particle_spacing=0.05", "simulation.duration=0.1", "phase[0].viscosity=1e7"];
+    let mut args = vec!["run", tank, "--quiet", "--out", out.to_str().unwrap()];
+    for s in &diverging {
+        args.extend(["--set", s]);
+    }
+    let o = sphrs(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("step 1 ") && err.contains("particle id") && err.contains("0.125·h²/ν"), "{err}");
+    assert!(out.join("frames/frame_00000.ply").is_file(), "the frames before the blow-up stay");
+    let o = sphrs(&["run", tank, "--quiet", "--out", "/dev/null/sphrs", "--set", "simulation.particle_spacing=0.1"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(4), "{err}");
+    assert!(err.contains("/dev/null/sphrs"), "{err}");
+}

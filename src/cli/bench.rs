@@ -3,6 +3,7 @@
 
 use super::SceneArgs;
 use serde::Serialize;
+use sphrs::failure::Failure;
 use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
@@ -61,25 +62,36 @@ fn peak_rss_bytes() -> Option<u64> {
     Some(kib * 1024)
 }
 
-pub fn bench(args: BenchArgs) -> Result<(), String> {
+/// `--threads` above this many per core is refused: more only adds switching, and a huge count
+/// exhausts the OS's threads minutes into a run.
+const MAX_THREADS_PER_CORE: usize = 16;
+
+pub fn bench(args: BenchArgs) -> Result<(), Failure> {
     if args.steps == 0 {
-        return Err("--steps must be at least 1".into());
+        return Err(Failure::input("--steps must be at least 1"));
     }
     if let Some(t) = args.threads {
-        if t == 0 {
-            return Err("--threads must be at least 1".into());
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let most = MAX_THREADS_PER_CORE * cores;
+        if t == 0 || t > most {
+            return Err(Failure::input(format!(
+                "--threads {t}: give 1 to {most} ({MAX_THREADS_PER_CORE} per core on this machine's {cores} cores)"
+            )));
         }
-        rayon::ThreadPoolBuilder::new().num_threads(t).build_global().map_err(|e| e.to_string())?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .map_err(|e| Failure::other(format!("--threads {t}: {e}")))?;
     }
-    let (mut sim, selector) = args.scene.simulation()?;
+    let (mut sim, selector) = args.scene.simulation().map_err(Failure::input)?;
     for _ in 0..args.warmup {
-        sim.step().map_err(|e| e.to_string())?;
+        sim.step()?;
     }
     let (mut iterations, mut max_iterations, mut max_error) = (0u64, 0u32, 0.0f32);
     let mut stages = [0.0f64; 6];
     let start = Instant::now();
     for _ in 0..args.steps {
-        let s = sim.step().map_err(|e| e.to_string())?;
+        let s = sim.step()?;
         iterations += s.iterations as u64;
         max_iterations = max_iterations.max(s.iterations);
         max_error = max_error.max(s.max_density_error);

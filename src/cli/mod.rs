@@ -12,6 +12,7 @@ use clap::{Parser, Subcommand};
 use sph_core::scene::{Override, SceneSource, Warning};
 use sph_core::{BackendChoice, Scene, Simulation};
 use sph_gpu::BackendSelector;
+use sphrs::failure::Failure;
 use std::path::PathBuf;
 
 /// SPH fluids with versatile interface interactions (Yang et al., SCA 2016).
@@ -86,14 +87,15 @@ pub(crate) fn start(scene: Scene, choice: BackendChoice) -> Result<(Simulation, 
     Ok((sim, selector))
 }
 
-/// Runs the chosen subcommand.
-pub fn dispatch(cli: Cli) -> Result<(), String> {
+/// Runs the chosen subcommand; the failure's code is the process's exit code
+/// (`sphrs::failure`).
+pub fn dispatch(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Run(a) => run::run(a),
-        Command::Info(a) => info::info(a),
-        Command::Wetting(a) => wetting::wetting(a),
-        Command::Surface(a) => surface::surface(a),
+        Command::Info(a) => info::info(a).map_err(Failure::input),
+        Command::Wetting(a) => wetting::wetting(a).map_err(Failure::input),
+        Command::Surface(a) => surface::surface(a).map_err(Failure::input),
         Command::Bench(a) => bench::bench(a),
-        Command::Render(a) => render::render(a),
+        Command::Render(a) => render::render(a).map_err(Failure::other),
     }
 }

@@ -2,6 +2,7 @@
 //! [`sphrs::runner`]).
 
 use super::SceneArgs;
+use sphrs::failure::Failure;
 use sphrs::runner::{RunOptions, run_scene};
 use std::path::PathBuf;
 #[derive(clap::Args, Debug)]
@@ -23,8 +24,8 @@ pub struct RunArgs {
     preview: bool,
 }
 
-pub fn run(args: RunArgs) -> Result<(), String> {
-    let scene = args.scene.load()?;
+pub fn run(args: RunArgs) -> Result<(), Failure> {
+    let scene = args.scene.load().map_err(Failure::input)?;
     let options = RunOptions {
         out: args.out,
         frames: args.frames,

@@ -76,6 +76,19 @@ pub enum SimulationError {
         /// A likely cause and what to change.
         cause: String,
     },
+    /// The run is failing in a way the speed check does not see: a pressure solve far from
+    /// converging step after step, or a wall guard holding most of the fluid in place.
+    #[error("step {step} (t = {time:.5} s): the simulation diverged: {what}; likely cause: {cause}")]
+    Diverged {
+        /// Index of the step that tripped the watch (0-based).
+        step: u64,
+        /// Simulated time at the start of that step.
+        time: f64,
+        /// The figure, and the worst particle.
+        what: String,
+        /// The likely causes and what to change.
+        cause: String,
+    },
     /// State handed in from outside (Python, a tool) does not fit the simulation.
     #[error("invalid {field}: {message}")]
     InvalidState {

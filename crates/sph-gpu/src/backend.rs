@@ -18,7 +18,7 @@ use sph_core::backend::{
 };
 use sph_core::bubbles::Bubble;
 use sph_core::glam::Vec3;
-use sph_core::model::{ClockParams, Model, ParticleState};
+use sph_core::model::{Model, ParticleState};
 use sph_core::neighbours::grid::{CellSort, UniformGrid};
 use sph_core::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
 use sph_core::surface::{Detector, SurfaceClassifier};
@@ -43,7 +43,6 @@ pub struct GpuBackend {
     /// The boundary as uploaded (sorted by cell), for reads.
     boundary: BoundaryParticles,
     detector: Detector,
-    clock: ClockParams,
     /// Iterations of the last step: the next step's first batch.
     last_iterations: u32,
     /// Whether a step has run (accelerations exist).
@@ -85,7 +84,6 @@ impl GpuBackend {
             surface: fluid.surface.clone(),
             boundary,
             detector: model.surface.detector.clone(),
-            clock: model.clock,
             last_iterations: model.solver.min_iterations,
             stepped: false,
             ctx,
@@ -159,18 +157,27 @@ impl GpuBackend {
     }
 
     /// The error for a step whose largest speed is above the bound, found on the host from
-    /// the particles as the CPU finds it.
+    /// the particles before the wall guard moved them (the integrated positions and |v|², which
+    /// the guard pass keeps), as the CPU finds it.
     fn instability(&self, dt: f32, clock: Clock, bound: f32) -> SimulationError {
         let (ids, order) = self.id_order();
-        let position = self.read_vec3(&self.state.x, &order);
-        let velocity = self.read_vec3(&self.state.v, &order);
+        let position = self.read_vec3(&self.state.predicted, &order);
+        let speed2: Vec<f32> = self.read(&self.state.speed2, order.len());
+        let speed: Vec<f32> = order.iter().map(|&k| speed2[k].sqrt()).collect();
         let sorted_ids: Vec<u32> = order.iter().map(|&k| ids[k]).collect();
-        unstable_error(&position, &velocity, &sorted_ids, bound, dt, clock, &self.clock).unwrap_or_else(|| {
-            SimulationError::Device {
-                step: clock.step,
-                backend: "gpu",
-                message: format!("the device reported a speed above {bound} m/s that its particles do not hold"),
-            }
+        unstable_error(
+            &position,
+            &speed,
+            &sorted_ids,
+            bound,
+            dt,
+            clock,
+            (&self.model.phases, self.model.resolution.h, &self.model.clock),
+        )
+        .unwrap_or_else(|| SimulationError::Device {
+            step: clock.step,
+            backend: "gpu",
+            message: format!("the device reported a speed above {bound} m/s that its particles do not hold"),
         })
     }
 }
@@ -189,7 +196,7 @@ impl Backend for GpuBackend {
         })?;
         self.stepped = true;
         self.last_iterations = control.iterations;
-        let bound = self.clock.max_speed_bound(dt, self.model.resolution.h);
+        let bound = self.model.clock.max_speed_bound(dt, self.model.resolution.h);
         // NaN (a non-finite particle) is above every bound, as on the CPU.
         let within = control.max_speed2.partial_cmp(&(bound * bound)).is_some_and(|o| o.is_le());
         if !within {

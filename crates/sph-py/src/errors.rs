@@ -60,12 +60,12 @@ pub fn scene_error(py: Python<'_>, mut e: sph_core::SceneError, generated: bool)
     err
 }
 
-/// `Unstable` and `Device` (the GPU failed) → `SimulationError`; `InvalidState` (state handed
+/// `Unstable`, `Diverged` and `Device` (the GPU failed) → `SimulationError`; `InvalidState` (state handed
 /// in from Python that does not fit) → `ValueError`; `Io` → `OSError`.
 pub fn simulation_error(e: sph_core::SimulationError) -> PyErr {
     use sph_core::SimulationError as E;
     match e {
-        E::Unstable { .. } | E::Device { .. } => SimulationError::new_err(e.to_string()),
+        E::Unstable { .. } | E::Diverged { .. } | E::Device { .. } => SimulationError::new_err(e.to_string()),
         E::InvalidState { .. } => PyValueError::new_err(e.to_string()),
         E::Io { .. } => PyOSError::new_err(e.to_string()),
     }

@@ -2,6 +2,7 @@
 //! reads and writes, over a [`Backend`] that owns the particles and steps them (Algorithm 1).
 //! [`info`] says what a scene resolves to; [`stats`] holds the figures a run reports.
 
+pub mod divergence;
 pub mod info;
 pub mod stats;
 
@@ -20,6 +21,7 @@ use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::phase::PhaseTable;
 use crate::phase::coefficients::CoefficientTable;
 use crate::scene::{Scene, TimeStepMode};
+use divergence::DivergenceWatch;
 use glam::Vec3;
 use std::cell::OnceCell;
 use std::time::Instant;
@@ -52,6 +54,7 @@ pub struct Simulation {
     steps: u64,
     frame: u64,
     last: StepStats,
+    watch: DivergenceWatch,
     bubbles: Vec<Bubble>,
     /// (time, index into `bubbles`) of pops not yet done.
     pending_pops: Vec<(f64, usize)>,
@@ -113,6 +116,7 @@ impl Simulation {
             steps: 0,
             frame: 0,
             last: StepStats::default(),
+            watch: DivergenceWatch::default(),
             bubbles,
             pending_pops: pops,
             emitters,
@@ -403,6 +407,10 @@ impl Simulation {
         let clock = Clock { step: self.steps, time: self.time };
         self.last = self.backend.step(dt, clock, &mut self.bubbles)?;
         self.last.times.neighbours_ms += moving_ms;
+        let tolerance = self.model.solver.max_density_error;
+        if let Some(divergence) = self.watch.check(&self.last, self.backend.fluid_len(), tolerance) {
+            return Err(divergence.error(clock, dt, self.fluid(), &self.model));
+        }
         self.steps += 1;
         let clock = &self.model.clock;
         self.time = match clock.mode {

@@ -254,8 +254,8 @@ impl CpuBackend {
         solve
     }
 
-    /// Symplectic Euler, XSPH, then the wall guard; returns the particles the guard moved.
-    fn integrate(&mut self, dt: f32) -> u32 {
+    /// Symplectic Euler, then XSPH.
+    fn integrate(&mut self, dt: f32) {
         let pressure_accel = self.solver.pressure_acceleration();
         let interaction_accel = self.solver.predicted_acceleration();
         let accel = &self.accel;
@@ -273,7 +273,12 @@ impl CpuBackend {
                 KernelPair::Cubic(k) => xsph::apply(eps, &k, n0, pos, vel, list, scratch),
             }
         }
-        // After XSPH, so no smoothing gives a corrected particle velocity into a wall again.
+    }
+
+    /// The wall guard, after XSPH (so no smoothing gives a corrected particle velocity into a
+    /// wall again) and after the stability check (so it cannot hide a blow-up); returns the
+    /// particles it moved.
+    fn wall_guard(&mut self) -> u32 {
         let colliders = &self.colliders;
         if colliders.is_empty() {
             return 0;
@@ -301,7 +306,8 @@ impl CpuBackend {
         if max_speed2 <= bound * bound {
             return Ok(max_speed2.sqrt());
         }
-        Err(unstable_error(&fluid.position, &fluid.velocity, &fluid.id, bound, dt, clock, &self.clock)
+        let speed: Vec<f32> = fluid.velocity.iter().map(|v| v.length()).collect();
+        Err(unstable_error(&fluid.position, &speed, &fluid.id, bound, dt, clock, (&self.phases, self.h, &self.clock))
             .expect("a particle exceeded the bound"))
     }
 }
@@ -348,12 +354,13 @@ impl Backend for CpuBackend {
         }
         let solve = self.solve_forces(dt, &mut times);
         let t = Instant::now();
-        let wall_corrections = self.integrate(dt);
+        self.integrate(dt);
+        let max_speed = self.check_stability(dt, clock)?;
+        let wall_corrections = self.wall_guard();
         let left_domain = match self.domain {
             Some((lo, hi)) => self.remove_fluid(Removal::Outside(lo, hi)) as u32,
             None => 0,
         };
-        let max_speed = self.check_stability(dt, clock)?;
         times.integrate_ms = ms_since(t);
         Ok(StepStats {
             step: clock.step,

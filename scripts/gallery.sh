@@ -15,7 +15,7 @@ for shot in "${shots[@]}"; do
   if [ -f "examples/$scene.rs" ]; then
     cargo run --release -q --example "$scene" -- --quiet --no-preview --out "$out"
   else
-    ./target/release/sphrs run "scenes/$scene.toml" --quiet --out "$out"
+    ./target/release/sphrs run "scenes/$scene.toml" --quiet --overwrite --out "$out"
   fi
   ./target/release/sphrs render "$out" --width 320 --height 240 --quiet
   printf -v name 'frame_%05d.png' "$frame"

@@ -7,7 +7,8 @@ use crate::render::{self, Preview, preview};
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::Simulation;
 use sph_core::io::Snapshot;
-use sph_core::io::output::FrameWriter;
+use sph_core::io::output::{FrameWriter, RunDirectory};
+use sph_core::io::write_atomically;
 use sph_core::scene::{Override, Scene, SceneSource, Warning};
 use std::path::{Path, PathBuf};
 
@@ -24,6 +25,9 @@ pub struct RunOptions {
     pub preview: bool,
     /// The backend that steps the particles.
     pub backend: sph_core::BackendChoice,
+    /// Replace the output of an earlier run in the directory (else such a directory is
+    /// refused, so that two runs never mix their frames).
+    pub overwrite: bool,
 }
 
 /// What a finished run produced.
@@ -59,6 +63,18 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
         .or_else(|| scene.output.directory.clone().map(PathBuf::from))
         .unwrap_or_else(|| PathBuf::from("out").join(scene.name.as_deref().unwrap_or("scene")));
     let output = scene.output.clone();
+    let earlier = RunDirectory::scan(&out);
+    if earlier.holds_a_run() {
+        if !options.overwrite {
+            return Err(Failure::input(format!(
+                "{} holds another run's output ({} files, e.g. {}): pass --overwrite to replace it, or choose another --out",
+                out.display(),
+                earlier.files.len(),
+                earlier.files[0].display()
+            )));
+        }
+        earlier.clear()?;
+    }
     let (mut sim, selector) = sph_gpu::start(scene, options.backend)?;
     if let Some(notice) = selector.notice() {
         eprintln!("{notice}");
@@ -72,7 +88,8 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
     // The scene as run (overrides applied), so that `sphrs render DIR` needs no other file.
     let scene_copy = out.join("scene.json");
     let json = serde_json::to_string_pretty(sim.scene()).expect("a scene serializes");
-    std::fs::write(&scene_copy, json + "\n").map_err(|e| Failure::io(format!("{}: {e}", scene_copy.display())))?;
+    write_atomically(&scene_copy, |p| std::fs::write(p, json + "\n"))
+        .map_err(|e| Failure::io(format!("cannot write {}: {e}", scene_copy.display())))?;
     let mut preview =
         if options.preview { Some(start_preview(&sim, &out, frames).map_err(Failure::input)?) } else { None };
     let snap = sim.snapshot(output.include_boundary);
@@ -221,7 +238,9 @@ fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), Failur
          [--no-preview] [--quiet]\n  default: the reduced size ({}); --full: scenes/{name}.toml as written",
         reduced.join(", ")
     );
-    let (mut full, mut sets, mut options) = (false, Vec::new(), RunOptions { preview: true, ..Default::default() });
+    // An example owns its output directory: a rerun replaces its earlier frames.
+    let (mut full, mut sets, mut options) =
+        (false, Vec::new(), RunOptions { preview: true, overwrite: true, ..Default::default() });
     let mut it = args.into_iter();
     while let Some(arg) = it.next() {
         let mut value = |flag: &str| it.next().ok_or_else(|| Failure::input(format!("{flag} needs a value\n{usage}")));

@@ -22,6 +22,10 @@ pub struct RunArgs {
     /// ffmpeg, DIR/preview.mp4 (camera and colours from the scene's [camera]).
     #[arg(long)]
     preview: bool,
+    /// Replace the output of an earlier run in the output directory (its frames, series, stats
+    /// and previews; nothing else). Without it such a directory is refused, so runs never mix.
+    #[arg(long)]
+    overwrite: bool,
 }
 
 pub fn run(args: RunArgs) -> Result<(), Failure> {
@@ -32,6 +36,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         quiet: args.quiet,
         preview: args.preview,
         backend: args.scene.backend,
+        overwrite: args.overwrite,
     };
     run_scene(scene, &options).map(|_| ())
 }

@@ -5,6 +5,27 @@ pub mod output;
 pub mod ply;
 pub mod vtk;
 
+use std::path::{Path, PathBuf};
+
+/// Writes `path` by `write`ing a hidden temporary file beside it (`.NAME.partial`) and renaming
+/// that into place, so that a kill or a full disk mid-write never leaves a truncated file under
+/// the final name: the old file, if any, stays until the new one is whole. (Not fsynced: a power
+/// loss may still lose the newest file.)
+pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> std::io::Result<()>) -> std::io::Result<()> {
+    let temporary = partial_path(path);
+    let written = write(&temporary).and_then(|()| std::fs::rename(&temporary, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    written
+}
+
+/// The temporary name [`write_atomically`] writes `path` under.
+pub fn partial_path(path: &Path) -> PathBuf {
+    let name = path.file_name().map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".{name}.partial"))
+}
+
 /// Particle kinds as exported (`kind` property).
 pub const KIND_FLUID: u8 = 0;
 /// Boundary particle.

@@ -1,7 +1,9 @@
 //! A run's output directory: `frames/frame_NNNNN.{ply,vtp}`, the ParaView series
-//! `frames.pvd` and `stats.jsonl` (one JSON object per frame).
+//! `frames.pvd` and `stats.jsonl` (one JSON object per frame). Frames and the series are
+//! written atomically ([`super::write_atomically`]); a directory holding another run's output
+//! is refused unless the caller clears it ([`RunDirectory`]).
 
-use super::{Snapshot, ply, vtk};
+use super::{Snapshot, ply, vtk, write_atomically};
 use crate::error::SimulationError;
 use serde::{Deserialize, Serialize};
 use std::fs::File;
@@ -16,6 +18,55 @@ pub enum FrameFormat {
     Ply,
     /// VTK XML PolyData `.vtp` plus a `.pvd` series (ParaView).
     Vtk,
+}
+
+/// What an output directory holds of a run: the files sphrs writes there, by pattern, so that
+/// clearing one never touches a user's other files.
+#[derive(Debug, Default)]
+pub struct RunDirectory {
+    /// The run files found (frames, series, stats log, scene copy, previews).
+    pub files: Vec<PathBuf>,
+}
+
+impl RunDirectory {
+    /// The run files under `dir` (none when it does not exist).
+    pub fn scan(dir: &Path) -> Self {
+        let mut files = Vec::new();
+        for top in ["stats.jsonl", "scene.json", "frames.pvd", "preview.mp4"] {
+            let path = dir.join(top);
+            if path.is_file() {
+                files.push(path);
+            }
+        }
+        let ours = |sub: &str, name: &str| match sub {
+            "frames" => {
+                (name.starts_with("frame_") && (name.ends_with(".ply") || name.ends_with(".vtp")))
+                    || name == "frames.pvd"
+            }
+            _ => name.starts_with("frame_") && name.ends_with(".png") || name == "contact_sheet.png",
+        };
+        for sub in ["frames", "preview"] {
+            let Ok(entries) = std::fs::read_dir(dir.join(sub)) else { continue };
+            for entry in entries.flatten() {
+                let name = entry.file_name().to_string_lossy().into_owned();
+                if entry.file_type().is_ok_and(|t| t.is_file()) && (ours(sub, &name) || name.ends_with(".partial")) {
+                    files.push(entry.path());
+                }
+            }
+        }
+        files.sort();
+        Self { files }
+    }
+
+    /// Whether another run's output is there.
+    pub fn holds_a_run(&self) -> bool {
+        !self.files.is_empty()
+    }
+
+    /// Removes the run files found.
+    pub fn clear(&self) -> Result<(), SimulationError> {
+        self.files.iter().try_for_each(|f| std::fs::remove_file(f).map_err(|e| io_error(f, e)))
+    }
 }
 
 /// Writes frames, the series index and the stats log of one run.
@@ -52,15 +103,15 @@ impl FrameWriter {
             match format {
                 FrameFormat::Ply => {
                     let path = self.dir.join(format!("frames/frame_{index:05}.ply"));
-                    ply::write_ply(&path, snap).map_err(|e| io_error(&path, e))?;
+                    write_atomically(&path, |p| ply::write_ply(p, snap)).map_err(|e| io_error(&path, e))?;
                 }
                 FrameFormat::Vtk => {
                     let name = format!("frames/frame_{index:05}.vtp");
                     let path = self.dir.join(&name);
-                    vtk::write_vtp(&path, snap).map_err(|e| io_error(&path, e))?;
+                    write_atomically(&path, |p| vtk::write_vtp(p, snap)).map_err(|e| io_error(&path, e))?;
                     self.pvd.push(snap.time, name);
                     let pvd = self.dir.join("frames.pvd");
-                    self.pvd.write(&pvd).map_err(|e| io_error(&pvd, e))?;
+                    write_atomically(&pvd, |p| self.pvd.write(p)).map_err(|e| io_error(&pvd, e))?;
                 }
             }
         }

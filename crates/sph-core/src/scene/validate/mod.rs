@@ -68,6 +68,7 @@ fn positive(v: f32) -> bool {
 pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
     let mut issues = Vec::new();
     check_format(scene, &mut issues);
+    check_name_and_output(scene, &mut issues);
     let sim = &scene.simulation;
     simulation::check_settings(sim, &mut issues);
     simulation::check_dpd(sim, &mut issues);
@@ -100,6 +101,34 @@ pub fn validate(scene: &Scene) -> Result<Vec<Warning>, Vec<Issue>> {
 }
 
 /// `format` must be the one this version reads.
+/// The scene's `name` names the default output directory `out/<name>`, so it must be one plain
+/// file-name component; `[output] formats` must name at least one format.
+fn check_name_and_output(scene: &Scene, issues: &mut Vec<Issue>) {
+    if let Some(name) = &scene.name {
+        let component = !name.is_empty()
+            && name != "."
+            && name != ".."
+            && !name.contains(['/', '\\', '\0'])
+            && !name.chars().any(char::is_control);
+        if !component {
+            issues.push(Issue {
+                path: vec![key("name")],
+                message: format!(
+                    "{name:?} is not a plain name: the default output directory is out/<name>, so it may not be empty, \
+                     \".\" or \"..\", or hold a path separator or control character; set [output] directory (or --out) \
+                     to choose where frames go"
+                ),
+            });
+        }
+    }
+    if scene.output.formats.is_empty() {
+        issues.push(Issue {
+            path: vec![key("output"), key("formats")],
+            message: "is empty, so the run would write no frames: give at least one of \"ply\", \"vtk\"".into(),
+        });
+    }
+}
+
 fn check_format(scene: &Scene, issues: &mut Vec<Issue>) {
     if scene.format != FORMAT {
         issues.push(Issue {

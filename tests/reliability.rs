@@ -1,0 +1,102 @@
+//! Nothing lost, nothing hidden (docs/reliability.md): each case a careless or hostile user
+//! found, as a regression test — a scene name used as a path, a rerun into another run's
+//! directory, frames that a failed write leaves truncated, a run that writes no frames.
+
+use sph_core::io::write_atomically;
+use sph_core::scene::{SceneSource, load::SourceFormat};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn sphrs(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sphrs")).args(args).output().expect("sphrs runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sphrs-reliability-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+const TANK: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/hydrostatic_tank.toml");
+
+fn tank_with(line: &str) -> String {
+    let text = std::fs::read_to_string(TANK).unwrap();
+    text.replacen("name = \"hydrostatic_tank\"", line, 1)
+}
+
+fn load_error(text: &str) -> String {
+    match SceneSource::from_text("scene.toml", SourceFormat::Toml, text).load(&[]) {
+        Ok(_) => panic!("the scene should have been refused"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn a_scene_name_is_a_file_name_never_a_path() {
+    for name in ["/some/abs/path", "../../x", "a/b", "..", "", "tab\there"] {
+        let e = load_error(&tank_with(&format!("name = {name:?}")));
+        println!("name = {name:?}: {e}");
+        assert!(e.contains("name") && e.contains("not a plain name") && e.contains("--out"), "{e}");
+    }
+    // A plain name with spaces and dots is fine.
+    let text = tank_with("name = \"tank v2.1 (coarse)\"");
+    assert!(SceneSource::from_text("scene.toml", SourceFormat::Toml, text).load(&[]).is_ok());
+}
+
+#[test]
+fn an_empty_formats_list_is_refused() {
+    let text = std::fs::read_to_string(TANK).unwrap().replace("formats = [\"ply\", \"vtk\"]", "formats = []");
+    let e = load_error(&text);
+    assert!(e.contains("output.formats") && e.contains("no frames"), "{e}");
+}
+
+/// A second run into a directory that holds a first run's frames is refused (exit 2) and
+/// touches nothing; with --overwrite the old frames are gone, so a 4-frame run after an
+/// 11-frame one leaves 4 frames, not 11 of two runs; a user's own file there stays.
+#[test]
+fn a_rerun_never_mixes_with_an_earlier_run() {
+    let out = temp_dir("rerun");
+    let run = |frames: &str, spacing: &str, extra: &[&str]| {
+        let set = format!("simulation.particle_spacing={spacing}");
+        let mut args = vec!["run", TANK, "--quiet", "--out", out.to_str().unwrap(), "--frames", frames, "--set", &set];
+        args.extend(extra);
+        sphrs(&args)
+    };
+    let frames = |dir: &Path| std::fs::read_dir(dir.join("frames")).unwrap().count();
+    assert!(run("10", "0.1", &[]).status.success());
+    assert_eq!(frames(&out), 2 * 11, "11 frames in PLY and VTK");
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = run("3", "0.08", &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("holds another run's output") && err.contains("--overwrite"), "{err}");
+    assert_eq!(frames(&out), 22, "a refused run changes nothing");
+    let o = run("3", "0.08", &["--overwrite"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(frames(&out), 2 * 4, "only the new run's frames");
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    let stats = std::fs::read_to_string(out.join("stats.jsonl")).unwrap();
+    assert_eq!(stats.lines().count(), 3, "the stats log is the new run's");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// A write that fails halfway (a full disk, a kill) leaves the earlier file whole under its
+/// name and no temporary behind; a successful one replaces it.
+#[test]
+fn a_failed_write_never_leaves_a_truncated_file() {
+    let dir = temp_dir("atomic");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("frame_00001.ply");
+    std::fs::write(&path, "the whole earlier frame").unwrap();
+    let failed = write_atomically(&path, |p| {
+        std::fs::write(p, "half a fr")?;
+        Err(std::io::Error::other("no space left on device"))
+    });
+    assert!(failed.is_err());
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "the whole earlier frame");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "no temporary file left");
+    write_atomically(&path, |p| std::fs::write(p, "the new frame")).unwrap();
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "the new frame");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}

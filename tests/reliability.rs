@@ -100,3 +100,53 @@ fn a_failed_write_never_leaves_a_truncated_file() {
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// NaN and ∞ are refused wherever a number goes, optional or not, each at its key and line
+/// (converted to JSON they would have been "unset": `coefficient_spacing = nan` skipped the
+/// rescaling, γ 35× the intended value), and in `--set` values; so is a gravity so large that
+/// the CFL bound stops being a number.
+#[test]
+fn no_value_may_be_nan_or_infinite() {
+    let text = std::fs::read_to_string(TANK)
+        .unwrap()
+        .replace("particle_spacing = 0.025", "particle_spacing = nan\ncoefficient_spacing = nan\nmax_speed = inf");
+    let e = load_error(&text);
+    println!("{e}");
+    for key in ["simulation.particle_spacing", "simulation.coefficient_spacing", "simulation.max_speed"] {
+        assert!(e.contains(&format!("`{key}`: must be a finite number")), "{key}: {e}");
+    }
+    assert!(!e.contains("null"), "{e}");
+    let o = sphrs(&["info", TANK, "--set", "simulation.gravity=[0,nan,0]"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("must be a finite number, got NaN"), "{err}");
+    let o = sphrs(&["info", TANK, "--set", "simulation.gravity=[0,-3e19,0]"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("simulation.gravity") && err.contains("beyond"), "{err}");
+}
+
+/// Output that cannot be written never panics: a closed pipe ends quietly with success, a full
+/// device with exit code 4 and the error.
+#[test]
+fn output_errors_are_errors_not_panics() {
+    use std::process::Stdio;
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full");
+    let o = Command::new(env!("CARGO_BIN_EXE_sphrs")).args(["info", TANK]).stdout(full).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(4), "{err}");
+    assert!(err.contains("cannot write to standard output") && !err.contains("panicked"), "{err}");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sphrs"))
+        .args(["info", TANK])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
+    // A run's frames into a full device: exit code 4 naming the file.
+    let o = sphrs(&["run", TANK, "--quiet", "--out", "/dev/full/run", "--set", "simulation.particle_spacing=0.1"]);
+    assert_eq!(o.status.code(), Some(4), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -134,16 +134,21 @@ pub fn bench(args: BenchArgs) -> Result<(), Failure> {
         peak_rss_bytes_per_particle: peak.map(|p| p as f64 / (info.n_fluid + info.n_boundary) as f64),
     };
     if args.json {
-        println!("{}", serde_json::to_string(&report).expect("report serializes"));
+        outln!("{}", serde_json::to_string(&report).expect("report serializes"));
     } else {
-        println!(
+        outln!(
             "{}: {} fluid + {} boundary, {} backend, {} threads, Δt = {:.3e} s",
-            report.scene, report.n_fluid, report.n_boundary, report.backend, report.threads, report.dt
+            report.scene,
+            report.n_fluid,
+            report.n_boundary,
+            report.backend,
+            report.threads,
+            report.dt
         );
         if let Some(adapter) = &report.adapter {
-            println!("device: {adapter}");
+            outln!("device: {adapter}");
         }
-        println!(
+        outln!(
             "{:.2} ms/step, {:.0} ns per fluid particle-step, {:.2} iterations/step (max {}), max density error {:.3} %",
             report.ms_per_step,
             report.ns_per_particle_step,
@@ -152,12 +157,13 @@ pub fn bench(args: BenchArgs) -> Result<(), Failure> {
             report.max_density_error * 100.0
         );
         if report.adapter.is_some() {
-            println!(
+            outln!(
                 "{:.2} M particle updates/s; the device does not time stages: {:.2} ms/step on it (submission to readback)",
-                report.m_particle_updates_per_s, report.device_ms
+                report.m_particle_updates_per_s,
+                report.device_ms
             );
         } else {
-            println!(
+            outln!(
                 "stages (ms/step): neighbours {:.2}, surface detection {:.2}, non-pressure {:.2}, pressure {:.2}, integrate {:.2}",
                 report.neighbours_ms,
                 report.surface_ms,
@@ -166,13 +172,13 @@ pub fn bench(args: BenchArgs) -> Result<(), Failure> {
                 report.integrate_ms
             );
         }
-        println!(
+        outln!(
             "backend memory {:.1} MiB, {:.0} bytes per fluid particle",
             report.engine_bytes as f64 / 1048576.0,
             report.engine_bytes_per_fluid_particle
         );
         if let Some(p) = report.peak_rss_bytes_per_particle {
-            println!("peak memory {:.1} MiB, {:.0} bytes per particle", peak.unwrap_or(0) as f64 / 1048576.0, p);
+            outln!("peak memory {:.1} MiB, {:.0} bytes per particle", peak.unwrap_or(0) as f64 / 1048576.0, p);
         }
     }
     Ok(())

@@ -28,92 +28,99 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
                 "limits": d.limit_lines().into_iter().map(|(k, v)| (k.to_owned(), serde_json::Value::from(v))).collect::<serde_json::Map<_, _>>(),
             });
         }
-        println!("{}", serde_json::to_string_pretty(&value).expect("info serializes"));
+        outln!("{}", serde_json::to_string_pretty(&value).expect("info serializes"));
         return Ok(());
     }
-    println!("scene            {}", i.name);
-    println!("backend          {}", i.backend);
+    outln!("scene            {}", i.name);
+    outln!("backend          {}", i.backend);
     if let Some(d) = selector.device() {
-        println!("device           {}", d.adapter);
+        outln!("device           {}", d.adapter);
         let limits: Vec<String> = d.limit_lines().iter().map(|(k, v)| format!("{v} {k}")).collect();
-        println!("limits           {}", limits.join(", "));
+        outln!("limits           {}", limits.join(", "));
     }
-    println!(
+    outln!(
         "memory           {:.1} MiB held by the backend, {:.0} bytes per fluid particle",
         memory as f64 / 1048576.0,
         memory as f64 / i.n_fluid.max(1) as f64
     );
-    println!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary);
+    outln!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary);
     for p in &i.phases {
         let viscosity = match (p.kind, p.viscosity) {
             (PhaseKind::Solid, 0.0) => "wall friction ν = 0 (free slip)".to_string(),
             (PhaseKind::Solid, nu) => format!("wall friction ν = {nu:e} m²/s"),
             (PhaseKind::Fluid, nu) => format!("ν = {nu:e} m²/s"),
         };
-        println!(
+        outln!(
             "  phase {:<10} {:?}: {} particles, ρ0 = {} kg/m³, m = {:.6e} kg, {viscosity}",
-            p.name, p.kind, p.particles, p.rest_density, p.mass
+            p.name,
+            p.kind,
+            p.particles,
+            p.rest_density,
+            p.mass
         );
     }
     if i.removed_overlapping > 0 {
-        println!(
+        outln!(
             "  ({} fluid particles inside solids or within 0.5Δx of a boundary particle were removed)",
             i.removed_overlapping
         );
     }
-    println!("spacing Δx       {} m", i.particle_spacing);
-    println!("support h        {} m ({:?} kernels)", i.support_radius, i.kernel);
-    println!(
+    outln!("spacing Δx       {} m", i.particle_spacing);
+    outln!("support h        {} m ({:?} kernels)", i.support_radius, i.kernel);
+    outln!(
         "n0 = ΣW          {:.6e} 1/m³ (Δx³·n0 = {:.4})",
         i.rest_number_density,
         i.rest_number_density * i.particle_spacing.powi(3)
     );
-    println!("prototype        {} neighbours within h", i.prototype_neighbours);
-    println!("PCISPH δ         {:.6e} (δ·Δt²/Δx² = {:.4}), the same for every phase", i.delta, i.delta_dt2_over_dx2);
-    println!(
-        "time step        {:?}, Δt = {:.4e} s, {} steps/frame, {} frames",
-        i.time_step, i.dt, i.substeps, i.frames
-    );
-    println!("CFL bound        {:.4e} s (v ≈ {:.3} m/s)", i.cfl_dt, i.speed_estimate);
-    println!("speed bound      {:.3} m/s", i.max_speed);
-    println!("wall guard       {}", if i.wall_guard { "on" } else { "off" });
+    outln!("prototype        {} neighbours within h", i.prototype_neighbours);
+    outln!("PCISPH δ         {:.6e} (δ·Δt²/Δx² = {:.4}), the same for every phase", i.delta, i.delta_dt2_over_dx2);
+    outln!("time step        {:?}, Δt = {:.4e} s, {} steps/frame, {} frames", i.time_step, i.dt, i.substeps, i.frames);
+    outln!("CFL bound        {:.4e} s (v ≈ {:.3} m/s)", i.cfl_dt, i.speed_estimate);
+    outln!("speed bound      {:.3} m/s", i.max_speed);
+    outln!("wall guard       {}", if i.wall_guard { "on" } else { "off" });
     match &i.interaction {
-        None => println!("interaction      none (no [[interaction]] coefficient involves a fluid)"),
+        None => outln!("interaction      none (no [[interaction]] coefficient involves a fluid)"),
         Some(f) => {
-            println!(
+            outln!(
                 "interaction      {} model, k = {}, R = {:.5} m, {} prototype neighbours within R",
-                f.model, f.ratio, f.radius, f.prototype_neighbours
+                f.model,
+                f.ratio,
+                f.radius,
+                f.prototype_neighbours
             );
-            println!(
+            outln!(
                 "  discrete ratio {:.4} (γ simulated ÷ continuum estimate; {} measured at k = {:.1}–{:.1})",
-                f.discrete_ratio, f.model, f.measured_k_range[0], f.measured_k_range[1]
+                f.discrete_ratio,
+                f.model,
+                f.measured_k_range[0],
+                f.measured_k_range[1]
             );
             for c in &f.coefficients {
-                println!("  c {:<22} {:>13.5e} ({})", format!("{}–{}", c.phases[0], c.phases[1]), c.c, c.source);
+                outln!("  c {:<22} {:>13.5e} ({})", format!("{}–{}", c.phases[0], c.phases[1]), c.c, c.source);
             }
         }
     }
     for p in i.phases.iter().filter(|p| p.surface_tension.is_some()) {
-        println!(
+        outln!(
             "  γ of {:<16} {:.5} N/m (what its c means, docs/interaction.md)",
             p.name,
             p.surface_tension.unwrap_or(0.0)
         );
     }
-    println!("capacity         {} fluid particles", i.capacity);
+    outln!("capacity         {} fluid particles", i.capacity);
     if let Some(note) = &i.capacity_note {
-        println!("  warning: {note}");
+        outln!("  warning: {note}");
     }
     if let Some(note) = &i.time_step_note {
-        println!("warning: {note}");
+        outln!("warning: {note}");
     }
-    println!("surface          {}", i.surface_detection);
+    outln!("surface          {}", i.surface_detection);
     for b in sim.body_stats() {
         let film = match (b.film_fraction, b.film_volume) {
             (Some(a), Some(v)) => format!(", film fraction a = {a:.4}, film volume {v:.4e} m³"),
             _ => String::new(),
         };
-        println!("  body {:<20} {:>8} particles, {:>7} on the surface{film}", b.name, b.particles, b.surface);
+        outln!("  body {:<20} {:>8} particles, {:>7} on the surface{film}", b.name, b.particles, b.surface);
     }
     Ok(())
 }

@@ -1,6 +1,15 @@
 //! Command-line interface: `sphrs run`, `sphrs info`, `sphrs wetting`, `sphrs surface`, `sphrs bench`,
 //! `sphrs render`.
 
+/// `println!` for the commands' output: a closed pipe (`sphrs info … | head -1`) ends the
+/// process quietly with success, any other write error (`> /dev/full`) ends it with exit code 4
+/// and the error, instead of the panic `println!` gives.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::cli::write_line(format_args!($($arg)*))
+    };
+}
+
 mod bench;
 mod info;
 mod render;
@@ -75,6 +84,19 @@ impl SceneArgs {
     /// Loads the scene and builds it on the chosen backend.
     fn simulation(&self) -> Result<(Simulation, BackendSelector), String> {
         start(self.load()?, self.backend)
+    }
+}
+
+/// One line of a command's output on stdout (see `outln!`).
+pub(crate) fn write_line(line: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(line).and_then(|()| out.write_all(b"\n")) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(Failure::IO.into());
     }
 }
 

@@ -36,7 +36,7 @@ pub fn surface(args: SurfaceArgs) -> Result<(), String> {
     let layers = sim.surface_layers(args.layers);
     let dir = args.out.unwrap_or_else(|| PathBuf::from("out").join(&name).join("layers"));
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    println!("{name}: {} fluid particles at t = {:.3} s, detector {detector}", snap.len(), sim.time());
+    outln!("{name}: {} fluid particles at t = {:.3} s, detector {detector}", snap.len(), sim.time());
     let write = |label: &str, want: u32| -> Result<usize, String> {
         let keep: Vec<usize> = (0..snap.len()).filter(|&k| layers[k] == want).collect();
         let part = subset(&snap, &keep);
@@ -46,14 +46,14 @@ pub fn surface(args: SurfaceArgs) -> Result<(), String> {
     };
     for l in 0..args.layers {
         let n = write(&format!("layer_{l:02}"), l)?;
-        println!("  layer {l:>2}: {n:>8} particles");
+        outln!("  layer {l:>2}: {n:>8} particles");
         if n == 0 {
             break;
         }
     }
     let rest = write("rest", NOT_PEELED)?;
-    println!("  below:    {rest:>8} particles");
-    println!("wrote {}", dir.display());
+    outln!("  below:    {rest:>8} particles");
+    outln!("wrote {}", dir.display());
     Ok(())
 }
 

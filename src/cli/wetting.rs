@@ -15,16 +15,16 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
     let phases = sim.phases();
     let predictions = sim.coefficients().contact_angles(phases);
     if predictions.is_empty() {
-        println!("the scene has no fluid–solid pair: no contact angle to predict");
+        outln!("the scene has no fluid–solid pair: no contact angle to predict");
         return Ok(());
     }
     let in_use = sim.scene().simulation.effective_wetting_relation();
-    println!(
+    outln!(
         "contact angle through the fluid; `{}` (*) is the relation contact_angle_deg entries use (simulation.wetting_relation)",
         in_use.name()
     );
     let names = WettingRelation::ALL.map(WettingRelation::name);
-    println!("{:<36} {:>34} {:>34} {:>34}", "fluid on solid (surrounded by)", names[0], names[1], names[2]);
+    outln!("{:<36} {:>34} {:>34} {:>34}", "fluid on solid (surrounded by)", names[0], names[1], names[2]);
     let any_three_phase = predictions.iter().any(|p| p.surrounding.is_some());
     for p in predictions {
         let around = p.surrounding.map_or("nothing".to_owned(), |a| phases.get(a).name.clone());
@@ -43,15 +43,15 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
                 }
             })
             .collect();
-        println!("{case:<36} {:>34} {:>34} {:>34}", cells[0], cells[1], cells[2]);
+        outln!("{case:<36} {:>34} {:>34} {:>34}", cells[0], cells[1], cells[2]);
     }
     if any_three_phase {
-        println!("(1) {}", WettingError::NotCalibrated);
+        outln!("(1) {}", WettingError::NotCalibrated);
     }
     if let Err(why) =
         sph_core::calibration::contact_angle::CONDITIONS.check(&sim.scene().simulation.interaction_setup())
     {
-        println!("(2) {why}");
+        outln!("(2) {why}");
     }
     Ok(())
 }

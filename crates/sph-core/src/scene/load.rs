@@ -92,10 +92,28 @@ impl SceneSource {
 
     fn parse_document(&self) -> Result<Value, SceneError> {
         match self.format {
-            SourceFormat::Toml => toml::from_str::<Value>(&self.text).map_err(|e| {
-                let line = e.span().map(|s| line_of(&self.text, s.start));
-                SceneError::single(&self.origin, "", line, format!("not valid TOML: {}", e.message().trim()))
-            }),
+            SourceFormat::Toml => {
+                let doc = toml::from_str::<toml::Value>(&self.text).map_err(|e| {
+                    let line = e.span().map(|s| line_of(&self.text, s.start));
+                    SceneError::single(&self.origin, "", line, format!("not valid TOML: {}", e.message().trim()))
+                })?;
+                // JSON has no NaN or ∞: converted, they would silently become "unset".
+                let mut found = Vec::new();
+                non_finite(&doc, &mut Vec::new(), &mut found);
+                if !found.is_empty() {
+                    let mut problems: Vec<Problem> = found
+                        .into_iter()
+                        .map(|(path, x)| Problem {
+                            key: display_path(&path),
+                            line: self.locate(&path),
+                            message: not_finite(x),
+                        })
+                        .collect();
+                    problems.sort_by_key(|p| p.line);
+                    return Err(SceneError { origin: self.origin.clone(), problems });
+                }
+                Ok(serde_json::to_value(doc).expect("a TOML document of finite numbers is JSON"))
+            }
             SourceFormat::Json => serde_json::from_str::<Value>(&self.text).map_err(|e| {
                 // serde_json's message ends with " at line L column C"; give the line once.
                 let message = e.to_string();
@@ -326,11 +344,15 @@ impl FromStr for Override {
             }
         }
         let text = value.trim();
-        let value = toml::from_str::<toml::Table>(&format!("v = {text}"))
-            .ok()
-            .and_then(|t| t.get("v").cloned())
-            .and_then(|v| serde_json::to_value(v).ok())
-            .unwrap_or_else(|| Value::String(text.to_owned()));
+        let parsed = toml::from_str::<toml::Table>(&format!("v = {text}")).ok().and_then(|t| t.get("v").cloned());
+        let mut found = Vec::new();
+        if let Some(v) = &parsed {
+            non_finite(v, &mut Vec::new(), &mut found);
+        }
+        if let Some((_, x)) = found.first() {
+            return Err(format!("`{raw}`: {}", not_finite(*x)));
+        }
+        let value = parsed.and_then(|v| serde_json::to_value(v).ok()).unwrap_or_else(|| Value::String(text.to_owned()));
         Ok(Self { path, value, raw: raw.to_owned() })
     }
 }
@@ -375,4 +397,30 @@ impl Override {
         }
         Err(err("empty key".into()))
     }
+}
+
+/// Every NaN or ±∞ in a TOML value, with its path below `path`.
+fn non_finite(value: &toml::Value, path: &mut Vec<Segment>, found: &mut Vec<(Vec<Segment>, f64)>) {
+    match value {
+        toml::Value::Float(x) if !x.is_finite() => found.push((path.clone(), *x)),
+        toml::Value::Array(items) => {
+            for (i, v) in items.iter().enumerate() {
+                path.push(Segment::Index(i));
+                non_finite(v, path, found);
+                path.pop();
+            }
+        }
+        toml::Value::Table(table) => {
+            for (k, v) in table {
+                path.push(Segment::Key(k.clone()));
+                non_finite(v, path, found);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn not_finite(x: f64) -> String {
+    format!("must be a finite number, got {x} (no value in a scene may be NaN or infinite)")
 }

@@ -46,8 +46,14 @@ pub(super) fn check_settings(sim: &SimulationSettings, issues: &mut Vec<Issue>) 
     if !(sim.cfl_number.is_finite() && sim.cfl_number > 0.0 && sim.cfl_number <= 1.0) {
         bad(at("cfl_number"), format!("must be within (0, 1] (0.4 is usual), got {}", sim.cfl_number));
     }
+    let g2: f64 = sim.gravity.iter().map(|&g| g as f64 * g as f64).sum();
     if sim.gravity.iter().any(|g| !g.is_finite()) {
         bad(at("gravity"), "must be three finite numbers in m/s²".into());
+    } else if g2.sqrt() > MAX_GRAVITY {
+        bad(
+            at("gravity"),
+            format!("|g| = {:.3e} m/s² is beyond {MAX_GRAVITY:e} m/s² (10⁵ g), which no step can resolve", g2.sqrt()),
+        );
     }
     if let Some(v) = sim.max_speed
         && !positive(v)
@@ -153,9 +159,23 @@ pub(super) fn check_surface(surface: &SurfaceSettings, issues: &mut Vec<Issue>) 
 
 /// A fixed step above the CFL bound fails at `simulation.substeps`, with the substeps that
 /// would do; an adaptive step keeps under the bound by itself.
+/// The largest |g| a scene may set (m/s²): 10⁵ standard gravities.
+const MAX_GRAVITY: f64 = 9.81e5;
+
 pub(super) fn check_time_step(scene: &Scene, issues: &mut Vec<Issue>) {
     let sim = &scene.simulation;
     let bounds = time_step_bounds(scene);
+    if !(bounds.cfl_dt.is_finite() && bounds.cfl_dt > 0.0) {
+        issues.push(Issue {
+            path: vec![key("simulation")],
+            message: format!(
+                "the CFL bound cfl_number·Δx/v is {:e} s with v ≈ {:e} m/s (the fastest initial speed plus free fall over \
+                 the scene's height): the speeds or the gravity are out of range",
+                bounds.cfl_dt, bounds.speed_estimate
+            ),
+        });
+        return;
+    }
     if sim.time_step == TimeStepMode::Fixed && bounds.dt > bounds.cfl_dt {
         let needed = (1.0 / (sim.fps * bounds.cfl_dt)).ceil() as u32;
         issues.push(Issue {

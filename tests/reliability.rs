@@ -150,3 +150,36 @@ fn output_errors_are_errors_not_panics() {
     let o = sphrs(&["run", TANK, "--quiet", "--out", "/dev/full/run", "--set", "simulation.particle_spacing=0.1"]);
     assert_eq!(o.status.code(), Some(4), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// Files are read only when they are regular files under a size limit: a scene or mesh path at
+/// `/dev/zero` or a FIFO is refused at once (it was read until the kernel killed the process,
+/// or hung), naming the file and what would be valid.
+#[test]
+fn only_regular_files_of_bounded_size_are_read() {
+    let dir = temp_dir("files");
+    std::fs::create_dir_all(&dir).unwrap();
+    let zero = dir.join("zero.toml");
+    std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+    let fifo = dir.join("fifo.toml");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for path in [&zero, &fifo, &dir.join("nothing.toml")] {
+        let start = std::time::Instant::now();
+        let o = sphrs(&["info", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        println!("{}: {err}", path.display());
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(path.to_str().unwrap()), "{err}");
+        assert!(start.elapsed().as_secs() < 5, "it took {:?}", start.elapsed());
+    }
+    let cherry = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cherry_sauce.toml");
+    let o = sphrs(&["info", cherry, "--set", "solid[0].shape.path=\"/dev/zero\""]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("/dev/zero") && err.contains("not a regular file"), "{err}");
+    let big = dir.join("big.toml");
+    let file = std::fs::File::create(&big).unwrap();
+    file.set_len(sph_core::io::MAX_SCENE_BYTES + 1).unwrap();
+    let err = String::from_utf8_lossy(&sphrs(&["info", big.to_str().unwrap()]).stderr).into_owned();
+    assert!(err.contains("above the limit of"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

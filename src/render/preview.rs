@@ -153,6 +153,7 @@ pub fn list_frames(run_dir: &Path) -> Result<Vec<(u64, PathBuf)>, RenderError> {
 
 /// Reads one PLY frame, with an error naming the file.
 pub fn read_frame(path: &Path) -> Result<Snapshot, RenderError> {
-    let bytes = std::fs::read(path).map_err(|e| io_error(path, format!("cannot read the frame: {e}")))?;
+    let bytes = sph_core::io::read_bounded(path, sph_core::io::MAX_INPUT_BYTES)
+        .map_err(|e| io_error(path, format!("the frame {e}")))?;
     sph_core::io::ply::read_ply(&bytes).map_err(|e| io_error(path, format!("not a readable PLY frame: {e}")))
 }

@@ -5,7 +5,35 @@ pub mod output;
 pub mod ply;
 pub mod vtk;
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
+
+/// The largest scene file read (bytes): a scene is text of a few kilobytes.
+pub const MAX_SCENE_BYTES: u64 = 64 << 20;
+/// The largest mesh or frame file read (bytes).
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+/// The bytes of `path`, which must be a regular file of at most `limit` bytes: a FIFO, a device
+/// (`/dev/zero`) or a directory is refused at once instead of being read until memory runs out
+/// or forever. The message says what the file is and what is allowed.
+pub fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    if !meta.is_file() {
+        let kind = if meta.is_dir() { "a directory" } else { "not a regular file (a device, FIFO or socket)" };
+        return Err(format!("is {kind}; give a regular file"));
+    }
+    if meta.len() > limit {
+        return Err(format!("is {} bytes, above the limit of {limit} bytes for this kind of file", meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read the file: {e}"))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    // A file that grows while it is read stops at the limit too.
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| format!("cannot read the file: {e}"))?;
+    if bytes.len() as u64 > limit {
+        return Err(format!("grew past the limit of {limit} bytes while being read"));
+    }
+    Ok(bytes)
+}
 
 /// Writes `path` by `write`ing a hidden temporary file beside it (`.NAME.partial`) and renaming
 /// that into place, so that a kill or a full disk mid-write never leaves a truncated file under

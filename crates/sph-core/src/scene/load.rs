@@ -47,8 +47,10 @@ impl SceneSource {
                 ));
             }
         };
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SceneError::single(origin.clone(), "", None, format!("cannot read the file: {e}")))?;
+        let bytes = crate::io::read_bounded(path, crate::io::MAX_SCENE_BYTES)
+            .map_err(|e| SceneError::single(origin.clone(), "", None, e))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| SceneError::single(origin.clone(), "", None, format!("is not UTF-8 text: {e}")))?;
         Ok(Self { origin, format, text })
     }
 

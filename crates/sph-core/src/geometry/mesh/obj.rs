@@ -104,8 +104,8 @@ impl TriMesh {
     /// Reads an OBJ file. Bytes that are not UTF-8 (names in a legacy encoding) are replaced,
     /// not rejected: only the ASCII statements matter.
     pub fn from_obj_file(path: &Path) -> Result<TriMesh, MeshError> {
-        let bytes =
-            std::fs::read(path).map_err(|e| MeshError::Io { path: path.to_path_buf(), message: e.to_string() })?;
+        let bytes = crate::io::read_bounded(path, crate::io::MAX_INPUT_BYTES)
+            .map_err(|message| MeshError::Io { path: path.to_path_buf(), message })?;
         Self::from_obj_str(&String::from_utf8_lossy(&bytes), &path.display().to_string())
     }
 }

@@ -183,3 +183,31 @@ fn only_regular_files_of_bounded_size_are_read() {
     assert!(err.contains("above the limit of"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The memory a run needs is checked against the machine's before any particle is made (a
+/// scene under the particle limit aborted on allocation partway): the message gives both.
+#[test]
+fn a_run_that_cannot_fit_in_memory_is_refused_at_load() {
+    use sph_core::scene::validate::budget::{available_memory, memory_shortfall};
+    let text = std::fs::read_to_string(TANK).unwrap();
+    let (scene, _) = SceneSource::from_text("tank.toml", SourceFormat::Toml, text).load(&[]).unwrap();
+    let message = memory_shortfall(&scene, 1 << 20).expect("the tank needs more than 1 MiB");
+    println!("{message}");
+    assert!(message.contains("GiB") && message.contains("particles × 1024 bytes"), "{message}");
+    assert_eq!(memory_shortfall(&scene, 1 << 40), None);
+    if let Some(available) = available_memory() {
+        // A dam break whose particles need about twice the memory available (its estimate is
+        // ∝ Δx⁻³), refused by the memory check, or by the particle limit on a huge machine.
+        let o = sphrs(&[
+            "info",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/dam_break.toml"),
+            "--set",
+            &format!("simulation.particle_spacing={}", 0.0055 * (available as f64 / 20e9).cbrt()),
+            "--set",
+            "simulation.substeps=200",
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("available") || err.contains("above the limit"), "{err}");
+    }
+}

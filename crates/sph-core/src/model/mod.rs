@@ -306,6 +306,13 @@ impl Model {
             },
         };
         model.clock.capillary_dt = model.capillary_time_step();
+        // Before the particles are made: a run that cannot fit stops here, not on an
+        // allocation partway.
+        let budget = crate::scene::validate::budget::available_memory()
+            .and_then(|available| crate::scene::validate::budget::memory_shortfall(scene, available));
+        if let Some(message) = budget {
+            return Err(SceneError::single(model.name.clone(), "simulation.particle_spacing", None, message));
+        }
         let initial = InitialState::build(scene, &mut model)?;
         Ok((model, initial))
     }

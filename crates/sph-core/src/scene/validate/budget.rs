@@ -1,6 +1,7 @@
 //! The particle budget: an estimate of how many particles a scene creates (fluid volumes,
-//! boundary layers, bubbles, every emitter's stream) against [`MAX_PARTICLES`], and the
-//! `simulation.max_fluid_particles` cap.
+//! boundary layers, bubbles, every emitter's stream) against [`MAX_PARTICLES`], the
+//! `simulation.max_fluid_particles` cap, and the memory that many need against the machine's
+//! ([`memory_shortfall`], checked when a run is built).
 
 use super::bounds::shape_bounds;
 use super::{Issue, key, positive};
@@ -33,6 +34,38 @@ pub(super) fn check_budget(scene: &Scene, issues: &mut Vec<Issue>) {
             ),
         });
     }
+}
+
+/// Bytes a run holds per particle on the CPU backend, neighbour lists included: about 900
+/// measured without an interaction force (docs/performance.md, "Memory"), whose R-lists hold
+/// about k³ ≈ 2.7 times the pairs at k = 1.4.
+pub const BYTES_PER_PARTICLE: f64 = 1024.0;
+/// The same with an interaction force.
+pub const BYTES_PER_PARTICLE_WITH_INTERACTION: f64 = 3072.0;
+
+/// The memory a run of `scene` needs (bytes) against `available` (the machine's, e.g.
+/// MemAvailable): the message of a run that would abort on allocation partway, or None.
+pub fn memory_shortfall(scene: &Scene, available: u64) -> Option<String> {
+    let particles = estimate_particles(scene);
+    let per = if scene.interactions.is_empty() { BYTES_PER_PARTICLE } else { BYTES_PER_PARTICLE_WITH_INTERACTION };
+    let needed = particles * per;
+    let gib = |b: f64| b / (1u64 << 30) as f64;
+    (needed > available as f64).then(|| {
+        format!(
+            "this scene needs about {:.1} GiB ({particles:.3e} particles × {per} bytes, neighbour lists included), more \
+             than the {:.1} GiB this machine has available; use a larger spacing or a smaller scene",
+            gib(needed),
+            gib(available as f64)
+        )
+    })
+}
+
+/// The memory this machine has available now (Linux: MemAvailable), if it can tell.
+pub fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 /// Fluid and boundary particles the scene creates over the run. Summed section by section in

@@ -6,7 +6,7 @@
 
 mod bounds;
 mod bubbles;
-mod budget;
+pub mod budget;
 mod calibration;
 mod camera;
 mod emitters;

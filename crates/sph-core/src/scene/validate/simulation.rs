@@ -165,7 +165,8 @@ const MAX_GRAVITY: f64 = 9.81e5;
 pub(super) fn check_time_step(scene: &Scene, issues: &mut Vec<Issue>) {
     let sim = &scene.simulation;
     let bounds = time_step_bounds(scene);
-    if !(bounds.cfl_dt.is_finite() && bounds.cfl_dt > 0.0) {
+    // ∞ is a still scene without gravity (no speed to bound Δt); NaN or 0 is out of range.
+    if bounds.cfl_dt.is_nan() || bounds.cfl_dt <= 0.0 {
         issues.push(Issue {
             path: vec![key("simulation")],
             message: format!(

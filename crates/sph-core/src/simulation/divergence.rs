@@ -1,7 +1,7 @@
 //! The host loop's divergence watch: the signs of a blow-up that a step's speed check does not
 //! see, on every backend alike (they read only [`StepStats`]). A run whose pressure solve ends
 //! far above its tolerance for several steps in a row, or whose wall guard has to put back a
-//! large share of the particles in one step, is failing — its frames would be garbage — so it
+//! large share of the particles step after step, is failing — its frames would be garbage — so it
 //! stops with [`SimulationError::Diverged`] naming the step, the figure, the densest particle
 //! and the likely causes, while the frames written so far stay valid.
 
@@ -15,8 +15,12 @@ use crate::particles::FluidParticles;
 pub const UNCONVERGED_FACTOR: f32 = 10.0;
 /// Unconverged steps in a row that stop a run.
 pub const UNCONVERGED_STEPS: u32 = 5;
-/// The share of the fluid the wall guard may correct in one step.
-pub const GUARD_FRACTION: f64 = 0.05;
+/// The share of the fluid the wall guard may correct in one step: a jet hitting the floor of
+/// a small box has it correct 6 % in a step (tests/emitters.rs), a healthy run never a quarter
+/// step after step.
+pub const GUARD_FRACTION: f64 = 0.25;
+/// Steps in a row above [`GUARD_FRACTION`] that stop a run.
+pub const GUARD_STEPS: u32 = 3;
 /// Corrections in one step always allowed (a few splash particles in a small scene).
 pub const GUARD_MIN: u32 = 20;
 
@@ -24,6 +28,7 @@ pub const GUARD_MIN: u32 = 20;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct DivergenceWatch {
     unconverged_run: u32,
+    guarded_run: u32,
 }
 
 /// Which sign tripped the watch, with its figure.
@@ -32,8 +37,9 @@ pub enum Divergence {
     /// The pressure solve ended at this density error for the given steps in a row, the last
     /// after `iterations` iterations.
     Unconverged { error: f32, tolerance: f32, steps: u32, iterations: u32 },
-    /// The wall guard corrected this many of the fluid's particles in one step.
-    WallGuard { corrected: u32, fluid: usize },
+    /// The wall guard corrected this many of the fluid's particles in the last of `steps`
+    /// steps in a row above the share allowed.
+    WallGuard { corrected: u32, fluid: usize, steps: u32 },
 }
 
 impl DivergenceWatch {
@@ -53,8 +59,16 @@ impl DivergenceWatch {
             });
         }
         let allowed = (GUARD_FRACTION * fluid as f64).max(GUARD_MIN as f64);
-        (stats.wall_corrections as f64 > allowed)
-            .then_some(Divergence::WallGuard { corrected: stats.wall_corrections, fluid })
+        if stats.wall_corrections as f64 > allowed {
+            self.guarded_run += 1;
+        } else {
+            self.guarded_run = 0;
+        }
+        (self.guarded_run >= GUARD_STEPS).then_some(Divergence::WallGuard {
+            corrected: stats.wall_corrections,
+            fluid,
+            steps: self.guarded_run,
+        })
     }
 }
 
@@ -70,9 +84,10 @@ impl Divergence {
                 tolerance * 100.0,
                 model.solver.max_iterations
             ),
-            Self::WallGuard { corrected, fluid } => format!(
-                "a wall guard that had to put {corrected} of {fluid} fluid particles ({:.0} %) back out of the solids in one step",
-                100.0 * *corrected as f64 / (*fluid).max(1) as f64
+            Self::WallGuard { corrected, fluid, steps } => format!(
+                "a wall guard that had to put more than {:.0} % of the fluid back out of the solids for {steps} steps in a \
+                 row ({corrected} of {fluid} particles in the last)",
+                GUARD_FRACTION * 100.0
             ),
         };
         let densest = (0..fluid.len()).max_by(|&a, &b| {
@@ -122,11 +137,18 @@ mod tests {
     }
 
     #[test]
-    fn a_guard_holding_more_than_five_percent_of_the_fluid_trips_it() {
+    fn a_guard_holding_a_quarter_of_the_fluid_three_steps_in_a_row_trips_it() {
         let mut watch = DivergenceWatch::default();
-        assert_eq!(watch.check(&step(0.0, 50), 1000, 0.01), None);
-        assert_eq!(watch.check(&step(0.0, 51), 1000, 0.01), Some(Divergence::WallGuard { corrected: 51, fluid: 1000 }));
+        // A splash: many corrections in one or two steps, then few.
+        assert_eq!(watch.check(&step(0.0, 400), 1000, 0.01), None);
+        assert_eq!(watch.check(&step(0.0, 400), 1000, 0.01), None);
+        assert_eq!(watch.check(&step(0.0, 250), 1000, 0.01), None);
+        assert_eq!(watch.check(&step(0.0, 400), 1000, 0.01), None);
+        assert_eq!(watch.check(&step(0.0, 400), 1000, 0.01), None);
+        let tripped = watch.check(&step(0.0, 1000), 1000, 0.01);
+        assert_eq!(tripped, Some(Divergence::WallGuard { corrected: 1000, fluid: 1000, steps: 3 }));
         // In a small scene a few corrections are always allowed.
-        assert_eq!(watch.check(&step(0.0, GUARD_MIN), 10, 0.01), None);
+        let mut watch = DivergenceWatch::default();
+        assert!((0..10).all(|_| watch.check(&step(0.0, GUARD_MIN), 10, 0.01).is_none()));
     }
 }

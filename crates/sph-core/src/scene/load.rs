@@ -175,8 +175,9 @@ fn deserialize(doc: Value, origin: &str, locate: &dyn Fn(&[Segment]) -> Option<u
             })
             .collect();
         let message = e.inner().to_string();
-        // For an unknown key serde may report the enclosing table; point at the key itself.
-        if let Some(rest) = message.strip_prefix("unknown field `")
+        // For an unknown or a missing key serde reports the enclosing table; point at the key
+        // itself (a missing key has no line, but its name is its location).
+        if let Some(rest) = message.strip_prefix("unknown field `").or_else(|| message.strip_prefix("missing field `"))
             && let Some(end) = rest.find('`')
         {
             let key = Segment::Key(rest[..end].to_owned());

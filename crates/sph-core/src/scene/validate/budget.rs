@@ -70,7 +70,7 @@ pub fn available_memory() -> Option<u64> {
 
 /// Fluid and boundary particles the scene creates over the run. Summed section by section in
 /// a fixed order, so that the figure an error reports rounds the same way every time.
-fn estimate_particles(scene: &Scene) -> f64 {
+pub fn estimate_particles(scene: &Scene) -> f64 {
     let sim = &scene.simulation;
     let dx = sim.particle_spacing.max(1e-9) as f64;
     let mut estimated = 0.0f64;
@@ -86,8 +86,10 @@ fn estimate_particles(scene: &Scene) -> f64 {
     for e in &scene.emitters {
         // An emitter with invalid figures has its own issue; its stream has no size to count.
         if positive(e.radius) && positive(e.speed) && positive(sim.particle_spacing) && e.start.is_finite() {
-            estimated += e.nozzle(sim.duration).layer_count(sim.particle_spacing) as f64
-                * crate::emitter::disc_offsets(e.radius, sim.particle_spacing).len() as f64;
+            // The disc's lattice points by its area: counting them would loop (r/Δx)² times for
+            // any radius a typo makes.
+            let disc = std::f64::consts::PI * (e.radius as f64 / sim.particle_spacing as f64).powi(2) + 1.0;
+            estimated += e.nozzle(sim.duration).layer_count(sim.particle_spacing) as f64 * disc;
         }
     }
     estimated

@@ -317,6 +317,7 @@ fn run_dam_break(out: &Path, extra: &[&str]) {
         "--frames",
         "2",
         "--quiet",
+        "--overwrite",
         "--set",
         "simulation.particle_spacing=0.12",
     ];

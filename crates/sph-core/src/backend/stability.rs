@@ -72,8 +72,9 @@ pub fn likely_causes(phases: &PhaseTable, h: f32, clock: &ClockParams, dt: f32) 
     }
     if causes.is_empty() {
         causes.push(format!(
-            "Δt = {dt:.3e} s is within the viscosity, capillary and CFL bounds; check the [[interaction]] coefficients \
-             and for fluid placed inside a solid"
+            "Δt = {dt:.3e} s is within the viscosity, capillary and CFL bounds: raise simulation.substeps (or use \
+             time_step = \"adaptive\"), check the [[interaction]] coefficients and for fluid placed inside a solid; \
+             simulation.max_speed sets the speed bound"
         ));
     }
     causes.join("; ")

@@ -54,6 +54,15 @@ pub fn load_scene(path: &Path, overrides: &[Override]) -> Result<Scene, Failure>
     Ok(scene)
 }
 
+/// `scene` on the backend `choice` (`sph_gpu::start`), with `auto`'s notice on stderr.
+pub fn start(scene: Scene, choice: sph_core::BackendChoice) -> Result<(Simulation, sph_gpu::BackendSelector), Failure> {
+    let (sim, selector) = sph_gpu::start(scene, choice)?;
+    if let Some(notice) = selector.notice() {
+        eprintln!("{notice}");
+    }
+    Ok((sim, selector))
+}
+
 /// Runs a validated scene and writes its frames (PLY/VTK, stats.jsonl, scene.json and, when
 /// asked, previews).
 pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failure> {
@@ -75,10 +84,7 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
         }
         earlier.clear()?;
     }
-    let (mut sim, selector) = sph_gpu::start(scene, options.backend)?;
-    if let Some(notice) = selector.notice() {
-        eprintln!("{notice}");
-    }
+    let (mut sim, _) = start(scene, options.backend)?;
     let frames = options.frames.unwrap_or_else(|| sim.frame_count());
     if frames == 0 {
         return Err(Failure::input("--frames must be at least 1"));

@@ -102,11 +102,7 @@ pub(crate) fn write_line(line: std::fmt::Arguments<'_>) {
 
 /// `scene` on the backend `choice`, with `auto`'s notice on stderr.
 pub(crate) fn start(scene: Scene, choice: BackendChoice) -> Result<(Simulation, BackendSelector), String> {
-    let (sim, selector) = sph_gpu::start(scene, choice).map_err(|e| e.to_string())?;
-    if let Some(notice) = selector.notice() {
-        eprintln!("{notice}");
-    }
-    Ok((sim, selector))
+    sphrs::runner::start(scene, choice).map_err(|e| e.message)
 }
 
 /// Runs the chosen subcommand; the failure's code is the process's exit code

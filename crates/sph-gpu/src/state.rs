@@ -133,6 +133,19 @@ impl DeviceState {
         ]
     }
 
+    /// What the prediction and the integration read and write (bindings 8–13): x, v, the
+    /// three accelerations, and the predicted (or integrated) positions.
+    pub fn motion(&self) -> [(u32, &wgpu::Buffer); 6] {
+        [
+            (8, &self.x),
+            (9, &self.v),
+            (10, &self.nonpressure),
+            (11, &self.pressure_accel),
+            (12, &self.interaction_accel),
+            (13, &self.predicted),
+        ]
+    }
+
     /// Bytes of every buffer the backend holds on the device.
     pub fn memory_bytes(&self) -> usize {
         let buffers = [

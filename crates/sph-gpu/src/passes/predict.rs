@@ -12,21 +12,7 @@ pub struct PredictPass(Pass);
 
 impl PredictPass {
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
-        Self(Pass::particle(
-            ctx,
-            "predict",
-            SOURCE,
-            "main",
-            s,
-            &[
-                (8, &s.x),
-                (9, &s.v),
-                (10, &s.nonpressure),
-                (11, &s.pressure_accel),
-                (12, &s.interaction_accel),
-                (13, &s.predicted),
-            ],
-        ))
+        Self(Pass::particle(ctx, "predict", SOURCE, "main", s, &s.motion()))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

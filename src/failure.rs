@@ -1,7 +1,8 @@
 //! Why a command failed, and the exit code that says so: 0 success, 1 any other failure (a
 //! device lost, a bug), 2 bad input (a scene, a flag, a backend that cannot run it), 3 a
 //! simulation that diverged (its frames so far stay valid), 4 an output that could not be
-//! written. Scripts and schedulers tell a bad scene from a blow-up from a full disk by the code.
+//! written, 130 a run stopped by SIGINT/SIGTERM that wrote a checkpoint to resume from. Scripts and
+//! schedulers tell a bad scene from a blow-up from a full disk from a stop by the code.
 
 use sph_core::{SceneError, SimulationError, StartError};
 use std::fmt;
@@ -24,6 +25,9 @@ impl Failure {
     pub const DIVERGED: u8 = 3;
     /// Output could not be written (4).
     pub const IO: u8 = 4;
+    /// Stopped by SIGINT or SIGTERM after writing a checkpoint to resume from (130, the shell's
+    /// code for Ctrl-C).
+    pub const INTERRUPTED: u8 = 130;
 
     pub fn input(message: impl Into<String>) -> Self {
         Self { code: Self::BAD_INPUT, message: message.into() }

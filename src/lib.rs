@@ -18,6 +18,7 @@
 pub mod failure;
 pub mod render;
 pub mod runner;
+pub mod signals;
 
 pub use sph_core::*;
 pub use sph_gpu as gpu;

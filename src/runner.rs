@@ -6,6 +6,7 @@ use crate::render::preview::PreviewSummary;
 use crate::render::{self, Preview, preview};
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::Simulation;
+use sph_core::checkpoint::{self, Checkpoint};
 use sph_core::io::Snapshot;
 use sph_core::io::output::{FrameWriter, RunDirectory};
 use sph_core::io::write_atomically;
@@ -28,6 +29,8 @@ pub struct RunOptions {
     /// Replace the output of an earlier run in the directory (else such a directory is
     /// refused, so that two runs never mix their frames).
     pub overwrite: bool,
+    /// Write a checkpoint every this many frames (and after the last), to resume from.
+    pub checkpoint_every: Option<u64>,
 }
 
 /// What a finished run produced.
@@ -35,7 +38,7 @@ pub struct RunOptions {
 pub struct RunSummary {
     /// Where the frames are.
     pub out: PathBuf,
-    /// Frames written after frame 0.
+    /// Frames this run wrote after its first (frame 0, or the checkpoint's frame).
     pub frames: u64,
     /// Steps taken.
     pub steps: u64,
@@ -63,8 +66,8 @@ pub fn start(scene: Scene, choice: sph_core::BackendChoice) -> Result<(Simulatio
     Ok((sim, selector))
 }
 
-/// Runs a validated scene and writes its frames (PLY/VTK, stats.jsonl, scene.json and, when
-/// asked, previews).
+/// Runs a validated scene and writes its frames (PLY/VTK, stats.jsonl, scene.json, checkpoints
+/// when asked and, when asked, previews).
 pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failure> {
     let out = options
         .out
@@ -76,20 +79,21 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
     if earlier.holds_a_run() {
         if !options.overwrite {
             return Err(Failure::input(format!(
-                "{} holds another run's output ({} files, e.g. {}): pass --overwrite to replace it, or choose another --out",
+                "{} holds another run's output ({} files, e.g. {}): pass --overwrite to replace it, --resume {} to \
+                 continue it from its checkpoint, or choose another --out",
                 out.display(),
                 earlier.files.len(),
-                earlier.files[0].display()
+                earlier.files[0].display(),
+                out.display()
             )));
         }
         earlier.clear()?;
     }
-    let (mut sim, _) = start(scene, options.backend)?;
+    let (sim, _) = start(scene, options.backend)?;
     let frames = options.frames.unwrap_or_else(|| sim.frame_count());
     if frames == 0 {
         return Err(Failure::input("--frames must be at least 1"));
     }
-    let info = sim.info();
     let mut writer = FrameWriter::create(&out, &output.formats)?;
     // The scene as run (overrides applied), so that `sphrs render DIR` needs no other file.
     let scene_copy = out.join("scene.json");
@@ -104,6 +108,7 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
         preview_frame(p, &sim, 0, snap, output.include_boundary)
             .map_err(|e| Failure::io(format!("{e}\n(frame 0 is in {})", out.display())))?;
     }
+    let info = sim.info();
     if !options.quiet {
         eprintln!(
             "{}: {} fluid + {} boundary particles, Δt = {:.3e} s, {} frames → {}",
@@ -127,13 +132,117 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
             info.removed_overlapping
         );
     }
+    drive(sim, Output { dir: out, writer, preview, include_boundary: output.include_boundary }, frames, options)
+}
+
+/// Continues the run in `dir` from its checkpoint (`sphrs run --resume DIR`) to `--frames` or
+/// the scene's end. With `scene` (a scene file given with --resume) the checkpoint must be of
+/// that scene. The frames, series and stats written after the checkpoint are replaced, so the
+/// directory ends as an uninterrupted run would have left it.
+pub fn resume_run(dir: &Path, scene: Option<Scene>, options: &RunOptions) -> Result<RunSummary, Failure> {
+    let refused = |what: &str| Failure::input(format!("--resume continues {}: {what}", dir.display()));
+    if options.out.is_some() {
+        return Err(refused("it writes there, so --out cannot be given"));
+    }
+    if options.overwrite {
+        return Err(refused("--overwrite would delete the run it continues"));
+    }
+    if options.preview {
+        return Err(refused(&format!(
+            "--preview cannot be resumed; render the whole run afterwards with `sphrs render {}`",
+            dir.display()
+        )));
+    }
+    let path = dir.join(checkpoint::FILE_NAME);
+    if !path.exists() {
+        let hint =
+            if dir.is_dir() { "the run wrote none (run it with --checkpoint-every N)" } else { "no such directory" };
+        return Err(Failure::input(format!("no checkpoint to resume: {} does not exist ({hint})", path.display())));
+    }
+    let checkpoint = Checkpoint::read(&path).map_err(|e| Failure::input(e.to_string()))?;
+    if let Some(scene) = &scene
+        && let Some(difference) = checkpoint.scene_difference(scene)
+    {
+        return Err(Failure::input(format!(
+            "the checkpoint {} is of another scene than the one given: {difference}; resume without a scene file \
+             to continue the checkpoint's own",
+            path.display()
+        )));
+    }
+    if checkpoint.written_by() != checkpoint::WRITTEN_BY {
+        eprintln!(
+            "warning: the checkpoint was written by sphrs {} and is resumed by {}: the run goes on, but not \
+             necessarily bit for bit as the old version would have",
+            checkpoint.written_by(),
+            checkpoint::WRITTEN_BY
+        );
+    }
+    let (frame, time, backend) = (checkpoint.frame(), checkpoint.time(), checkpoint.backend().to_owned());
+    let formats = checkpoint.scene().output.formats.clone();
+    let include_boundary = checkpoint.scene().output.include_boundary;
+    let (sim, _) = sph_gpu::resume(checkpoint, options.backend)?;
+    if sim.backend().name() != backend {
+        eprintln!(
+            "warning: the checkpoint was written by the {backend} backend and continues on the {}: the frames after \
+             it differ from an uninterrupted run by rounding",
+            sim.backend().name()
+        );
+    }
+    let frames = options.frames.unwrap_or_else(|| sim.frame_count());
+    if frames <= frame {
+        let message = format!("the checkpoint is at frame {frame}, and the run has {frames} frames: nothing to do");
+        if !options.quiet {
+            eprintln!("{message}");
+        }
+        return Ok(RunSummary { out: dir.to_owned(), frames: 0, steps: sim.steps(), seconds: 0.0, preview: None });
+    }
+    let writer = FrameWriter::resume(dir, &formats, frame)?;
+    if !options.quiet {
+        eprintln!(
+            "{}: resuming at frame {frame} (t = {time:.4} s, step {}) from {}, {} frames to go",
+            sim.info().name,
+            sim.steps(),
+            path.display(),
+            frames - frame
+        );
+    }
+    drive(sim, Output { dir: dir.to_owned(), writer, preview: None, include_boundary }, frames, options)
+}
+
+/// Where a run's frames go.
+struct Output {
+    dir: PathBuf,
+    writer: FrameWriter,
+    preview: Option<Preview>,
+    include_boundary: bool,
+}
+
+impl Output {
+    /// Writes the checkpoint of `sim` into the run directory.
+    fn checkpoint(&self, sim: &Simulation) -> Result<PathBuf, Failure> {
+        let path = self.dir.join(checkpoint::FILE_NAME);
+        sim.save_checkpoint(&path)?;
+        Ok(path)
+    }
+}
+
+/// Steps `sim` from its frame to `frames`, writing each frame, a checkpoint every
+/// `--checkpoint-every` frames (and at the end), and stopping with a checkpoint after the
+/// frame a SIGINT/SIGTERM arrives in.
+fn drive(mut sim: Simulation, mut out: Output, frames: u64, options: &RunOptions) -> Result<RunSummary, Failure> {
+    let first = sim.frame();
+    let signals = crate::signals::install();
+    if !signals && !options.quiet {
+        eprintln!("warning: another signal handler is installed: Ctrl-C will stop the run without a checkpoint");
+    }
     let bar = if options.quiet { ProgressBar::hidden() } else { ProgressBar::new(frames) };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {elapsed_precise} (eta {eta})  {msg}")
             .expect("valid template"),
     );
+    bar.set_position(first);
     let mut stepping = 0.0;
-    for _ in 0..frames {
+    while sim.frame() < frames {
         let started = std::time::Instant::now();
         let stats = sim.advance_frame();
         stepping += started.elapsed().as_secs_f64();
@@ -144,18 +253,36 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
                 return Err(Failure::from(e).with_note(format!(
                     "(frames up to {} are in {})",
                     sim.frame(),
-                    out.display()
+                    out.dir.display()
                 )));
             }
         };
-        let snap = sim.snapshot(output.include_boundary);
-        writer.write_frame(stats.frame, &snap)?;
-        writer.write_stats(&stats)?;
-        if let Some(p) = &mut preview
-            && let Err(e) = preview_frame(p, &sim, stats.frame, snap, output.include_boundary)
+        let snap = sim.snapshot(out.include_boundary);
+        out.writer.write_frame(stats.frame, &snap)?;
+        out.writer.write_stats(&stats)?;
+        if let Some(p) = &mut out.preview
+            && let Err(e) = preview_frame(p, &sim, stats.frame, snap, out.include_boundary)
         {
             bar.abandon();
-            return Err(Failure::io(format!("{e}\n(frames up to {} are in {})", stats.frame, out.display())));
+            return Err(Failure::io(format!("{e}\n(frames up to {} are in {})", stats.frame, out.dir.display())));
+        }
+        let due = options.checkpoint_every.is_some_and(|every| stats.frame % every == 0 || stats.frame == frames);
+        if due {
+            out.checkpoint(&sim)?;
+        }
+        if crate::signals::stop_requested() {
+            bar.abandon();
+            let path = if due { out.dir.join(checkpoint::FILE_NAME) } else { out.checkpoint(&sim)? };
+            return Err(Failure {
+                code: Failure::INTERRUPTED,
+                message: format!(
+                    "interrupted after frame {} (t = {:.4} s); its checkpoint is {}: continue with `sphrs run --resume {}`",
+                    stats.frame,
+                    stats.time,
+                    path.display(),
+                    out.dir.display()
+                ),
+            });
         }
         let line = format!(
             "frame {:>5}  t = {:.3} s  {} steps  {:.2} it/step  max ρ err {:.2} %  mean {:.3} %  {:.1} ms/step",
@@ -175,19 +302,25 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
         bar.inc(1);
     }
     bar.finish();
+    let written = frames - first;
     if !options.quiet {
         // Frame 0 is the initial state, written before the first step.
-        eprintln!("wrote {} frames (0–{frames}) to {}", frames + 1, out.display());
+        let range = if first == 0 {
+            format!("{} frames (0–{frames})", frames + 1)
+        } else {
+            format!("frames {}–{frames}", first + 1)
+        };
+        eprintln!("wrote {range} to {}", out.dir.display());
     }
-    let preview = match preview {
+    let preview = match out.preview {
         Some(p) => {
             let summary = p.finish(sim.scene().simulation.fps).map_err(|e| Failure::io(e.to_string()))?;
-            report_preview(&summary, &out, options.quiet);
+            report_preview(&summary, &out.dir, options.quiet);
             Some(summary)
         }
         None => None,
     };
-    Ok(RunSummary { out, frames, steps: sim.steps(), seconds: stepping, preview })
+    Ok(RunSummary { out: out.dir, frames: written, steps: sim.steps(), seconds: stepping, preview })
 }
 
 /// The closing lines: where the previews went and what became of the video.

@@ -53,6 +53,13 @@ enum Command {
 struct SceneArgs {
     /// Scene file (.toml or .json).
     scene: PathBuf,
+    #[command(flatten)]
+    options: SceneOptions,
+}
+
+/// The overrides and the backend of a scene.
+#[derive(clap::Args, Debug)]
+struct SceneOptions {
     /// Override a scene value, e.g. `--set simulation.particle_spacing=0.02` (repeatable).
     #[arg(long = "set", value_name = "KEY.PATH=VALUE", value_parser = parse_override)]
     overrides: Vec<Override>,
@@ -70,20 +77,32 @@ fn parse_override(s: &str) -> Result<Override, String> {
     s.parse()
 }
 
-impl SceneArgs {
-    /// Loads and validates the scene, printing warnings to stderr.
-    fn load(&self) -> Result<Scene, String> {
+impl SceneOptions {
+    /// Loads and validates the scene at `path` with the overrides, printing warnings to stderr.
+    fn load(&self, path: &std::path::Path) -> Result<Scene, String> {
         let (scene, warnings) =
-            SceneSource::from_file(&self.scene).and_then(|s| s.load(&self.overrides)).map_err(|e| e.to_string())?;
+            SceneSource::from_file(path).and_then(|s| s.load(&self.overrides)).map_err(|e| e.to_string())?;
         for Warning(w) in warnings {
             eprintln!("warning: {w}");
         }
         Ok(scene)
     }
+}
+
+impl SceneArgs {
+    /// Loads and validates the scene, printing warnings to stderr.
+    fn load(&self) -> Result<Scene, String> {
+        self.options.load(&self.scene)
+    }
+
+    /// The backend chosen.
+    fn backend(&self) -> BackendChoice {
+        self.options.backend
+    }
 
     /// Loads the scene and builds it on the chosen backend.
     fn simulation(&self) -> Result<(Simulation, BackendSelector), String> {
-        start(self.load()?, self.backend)
+        start(self.load()?, self.backend())
     }
 }
 

@@ -28,7 +28,7 @@ pub fn surface(args: SurfaceArgs) -> Result<(), String> {
     let scene = args.scene.load()?;
     let name = scene.name.clone().unwrap_or_else(|| "scene".into());
     let detector = scene.simulation.surface.detector.name();
-    let (mut sim, _) = super::start(scene, args.scene.backend)?;
+    let (mut sim, _) = super::start(scene, args.scene.backend())?;
     while sim.time() < args.time - 1e-9 {
         sim.advance_frame().map_err(|e| e.to_string())?;
     }

@@ -72,7 +72,7 @@ pub struct Emitter {
     layer: Vec<Vec3>,
     /// How far the last layer has travelled past the nozzle plane (m); None until the nozzle
     /// opens.
-    travelled: Option<f64>,
+    pub(crate) travelled: Option<f64>,
     /// Particles emitted so far.
     pub emitted: u64,
     /// The film phase its particles carry (a film-forming emitter), else their own phase.

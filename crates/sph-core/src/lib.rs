@@ -19,6 +19,7 @@
 pub mod backend;
 pub mod bubbles;
 pub mod calibration;
+pub mod checkpoint;
 pub mod emitter;
 pub mod error;
 pub mod geometry;

@@ -23,4 +23,4 @@ pub mod uniforms;
 
 pub use backend::GpuBackend;
 pub use context::{AdapterSummary, GpuContext, GpuError};
-pub use select::{BackendSelector, DeviceSummary, start};
+pub use select::{BackendSelector, DeviceSummary, resume, start};

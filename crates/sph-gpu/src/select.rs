@@ -15,6 +15,17 @@ pub fn start(scene: Scene, choice: BackendChoice) -> Result<(Simulation, Backend
     Ok((sim, selector))
 }
 
+/// The run `checkpoint` holds, continued on the backend `choice` names (on the backend that
+/// wrote it, bit for bit where that backend is deterministic: the CPU).
+pub fn resume(
+    checkpoint: sph_core::checkpoint::Checkpoint,
+    choice: BackendChoice,
+) -> Result<(Simulation, BackendSelector), StartError> {
+    let mut selector = BackendSelector::new(choice);
+    let sim = Simulation::resume_from(checkpoint, &mut |model, particles| selector.build(model, particles))?;
+    Ok((sim, selector))
+}
+
 /// The device a GPU run opened: the adapter and the limits its passes are held to.
 #[derive(Clone, Debug)]
 pub struct DeviceSummary {

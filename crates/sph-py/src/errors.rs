@@ -28,6 +28,23 @@ pyo3::create_exception!(
      simulation keeps the state of the failed step."
 );
 pyo3::create_exception!(sphrs, BackendError, SphError, "A backend that this build of sphrs does not have.");
+pyo3::create_exception!(
+    sphrs,
+    CheckpointError,
+    SphError,
+    "A checkpoint that cannot be read (not one, another format, damaged) or cannot resume its run \
+     (its scene no longer builds to the state it holds)."
+);
+
+/// A simulation that cannot start: its scene, its backend or its checkpoint, each as its own
+/// exception.
+pub fn start_error(py: Python<'_>, e: sph_core::StartError) -> PyErr {
+    match e {
+        sph_core::StartError::Scene(e) => scene_error(py, e, false),
+        sph_core::StartError::Backend(e) => BackendError::new_err(e.to_string()),
+        sph_core::StartError::Checkpoint(e) => CheckpointError::new_err(e.to_string()),
+    }
+}
 
 /// A `SceneError` exception carrying the engine's message (one line per problem) and the
 /// problems as `problems`, `origin` as `origin`. `generated`: the scene text was generated
@@ -83,5 +100,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
     m.add("BackendError", py.get_type::<BackendError>())?;
+    m.add("CheckpointError", py.get_type::<CheckpointError>())?;
     Ok(())
 }

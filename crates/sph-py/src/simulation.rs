@@ -7,14 +7,15 @@
 
 use crate::arrays::{IdOrder, array1, read_vec3, vec3_array};
 use crate::convert::to_python;
-use crate::errors::{BackendError, SimulationError, scene_error, simulation_error, value_error};
+use crate::errors::{BackendError, CheckpointError, SimulationError, simulation_error, start_error, value_error};
 use crate::scene::{PyScene, scene_argument};
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLikeDyn};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use sph_core::checkpoint::Checkpoint;
 use sph_core::io::Snapshot;
-use sph_core::{BackendChoice, Simulation, StartError};
+use sph_core::{BackendChoice, Simulation};
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard, TryLockError};
 use std::time::{Duration, Instant};
@@ -164,28 +165,55 @@ impl PySimulation {
     }
 }
 
-#[pymethods]
+/// The backend a Python `backend=` names.
+fn backend_choice(backend: &str) -> PyResult<BackendChoice> {
+    backend
+        .parse::<BackendChoice>()
+        .map_err(|_| BackendError::new_err(format!("unknown backend {backend:?}: valid backends are {:?}", backends())))
+}
+
 impl PySimulation {
-    #[new]
-    #[pyo3(signature = (scene, backend = "cpu"))]
-    fn new(py: Python<'_>, scene: &Bound<'_, PyAny>, backend: &str) -> PyResult<Self> {
-        let Ok(choice) = backend.parse::<BackendChoice>() else {
-            return Err(BackendError::new_err(format!(
-                "unknown backend {backend:?}: valid backends are {:?}",
-                backends()
-            )));
-        };
-        let scene = scene_argument(py, scene)?.scene;
-        let (sim, selector) = py.detach(|| sph_gpu::start(scene, choice)).map_err(|e| match e {
-            StartError::Scene(e) => scene_error(py, e, false),
-            StartError::Backend(e) => BackendError::new_err(e.to_string()),
-        })?;
+    /// The Python object of a started simulation, with `auto`'s notice as a RuntimeWarning.
+    fn started(py: Python<'_>, (sim, selector): (Simulation, sph_gpu::BackendSelector)) -> PyResult<Self> {
         if let Some(notice) = selector.notice() {
             let message = std::ffi::CString::new(notice).unwrap_or_default();
             PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyRuntimeWarning>(), &message, 1)?;
         }
         let backend = sim.info().backend;
         Ok(Self { inner: Mutex::new(sim), backend })
+    }
+}
+
+#[pymethods]
+impl PySimulation {
+    #[new]
+    #[pyo3(signature = (scene, backend = "cpu"))]
+    fn new(py: Python<'_>, scene: &Bound<'_, PyAny>, backend: &str) -> PyResult<Self> {
+        let choice = backend_choice(backend)?;
+        let scene = scene_argument(py, scene)?.scene;
+        let started = py.detach(|| sph_gpu::start(scene, choice)).map_err(|e| start_error(py, e))?;
+        Self::started(py, started)
+    }
+
+    /// The simulation a checkpoint holds (written by `save_checkpoint` or `sphrs run
+    /// --checkpoint-every`), continued on `backend`: on the CPU it steps bit for bit as the run
+    /// that wrote it would have. Raises CheckpointError for a file that is not a checkpoint,
+    /// of another format, damaged, or whose scene no longer builds to the state it holds.
+    #[staticmethod]
+    #[pyo3(signature = (path, backend = "cpu"))]
+    fn from_checkpoint(py: Python<'_>, path: PathBuf, backend: &str) -> PyResult<Self> {
+        let choice = backend_choice(backend)?;
+        let checkpoint = py.detach(|| Checkpoint::read(&path)).map_err(|e| CheckpointError::new_err(e.to_string()))?;
+        let started = py.detach(|| sph_gpu::resume(checkpoint, choice)).map_err(|e| start_error(py, e))?;
+        Self::started(py, started)
+    }
+
+    /// Writes the complete state (particles, clock, emitters, bubbles, pops) to `path`
+    /// atomically, for `Simulation.from_checkpoint`. Raises OSError when it cannot be written.
+    fn save_checkpoint(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        let checkpoint = self.lock(py)?.checkpoint();
+        py.detach(|| checkpoint.write(&path))
+            .map_err(|e| PyOSError::new_err(format!("cannot write {}: {e}", path.display())))
     }
 
     /// Advances `n` steps (Algorithm 1) with the GIL released and returns the last step's

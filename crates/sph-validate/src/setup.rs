@@ -6,7 +6,7 @@
 use crate::args::simulation_extra;
 use sph_core::glam::{DMat3, DVec3, Vec3};
 use sph_core::scene::{SceneSource, load::SourceFormat};
-use sph_core::{BackendChoice, Simulation, StartError};
+use sph_core::{BackendChoice, Simulation};
 
 /// How a driver runs: the reduced sizes CI checks or the full tables', and the backend that
 /// steps every simulation it builds. The drivers read and write particles only through
@@ -128,8 +128,7 @@ phases = ["water", "water"]
 pub fn start(scene: sph_core::Scene, backend: BackendChoice) -> Simulation {
     match sph_gpu::start(scene, backend) {
         Ok((sim, _)) => sim,
-        Err(StartError::Scene(e)) => panic!("validation scene: {e}"),
-        Err(StartError::Backend(e)) => panic!("validation backend: {e}"),
+        Err(e) => panic!("validation scene or backend: {e}"),
     }
 }
 

@@ -121,6 +121,14 @@ pub trait Backend: Send {
     /// The boundary particles into `out`, in ascending id order.
     fn read_boundary(&self, out: &mut BoundaryParticles);
 
+    /// Every particle array, fluid and boundary, in the order the backend's next step starts
+    /// from: a backend built from these arrays (a resumed checkpoint) steps exactly as this one
+    /// would. By default, id order.
+    fn read_state(&self, fluid: &mut FluidParticles, boundary: &mut BoundaryParticles) {
+        self.read_fluid(fluid);
+        self.read_boundary(boundary);
+    }
+
     /// The last step's accelerations into `out`, in ascending fluid id order.
     fn read_accelerations(&self, out: &mut Accelerations);
 

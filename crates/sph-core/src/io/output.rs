@@ -32,7 +32,7 @@ impl RunDirectory {
     /// The run files under `dir` (none when it does not exist).
     pub fn scan(dir: &Path) -> Self {
         let mut files = Vec::new();
-        for top in ["stats.jsonl", "scene.json", "frames.pvd", "preview.mp4"] {
+        for top in ["stats.jsonl", "scene.json", "frames.pvd", "preview.mp4", crate::checkpoint::FILE_NAME] {
             let path = dir.join(top);
             if path.is_file() {
                 files.push(path);
@@ -90,6 +90,59 @@ impl FrameWriter {
         let stats_path = dir.join("stats.jsonl");
         let stats = File::create(&stats_path).map_err(|e| io_error(&stats_path, e))?;
         Ok(Self { dir, formats: formats.to_vec(), pvd: vtk::PvdWriter::new(), stats: BufWriter::new(stats) })
+    }
+
+    /// Continues the output of a run in `dir` that is resumed at frame `frame`: the stats log
+    /// keeps its first `frame` records, the series its frames 0 to `frame`, and frame files
+    /// after `frame` (written after the checkpoint, before the run stopped) are removed, so the
+    /// directory holds one run, as if it had never stopped.
+    pub fn resume(dir: impl Into<PathBuf>, formats: &[FrameFormat], frame: u64) -> Result<Self, SimulationError> {
+        let dir = dir.into();
+        let stats_path = dir.join("stats.jsonl");
+        let bad_log = |message: String| SimulationError::Io { path: stats_path.display().to_string(), message };
+        let text = super::read_bounded(&stats_path, super::MAX_INPUT_BYTES).map_err(bad_log)?;
+        let text = String::from_utf8_lossy(&text);
+        let kept: Vec<&str> = text.lines().take(frame as usize).collect();
+        let mut pvd = vtk::PvdWriter::new();
+        let series = formats.contains(&FrameFormat::Vtk);
+        if series {
+            pvd.push(0.0, "frames/frame_00000.vtp");
+        }
+        for (k, line) in kept.iter().enumerate() {
+            let record: serde_json::Value = serde_json::from_str(line)
+                .map_err(|e| bad_log(format!("line {} is not a frame record: {e}", k + 1)))?;
+            let (index, time) = (record["frame"].as_u64(), record["time"].as_f64());
+            let (Some(index), Some(time)) = (index, time) else {
+                return Err(bad_log(format!("line {} has no frame index and time", k + 1)));
+            };
+            if index != k as u64 + 1 {
+                return Err(bad_log(format!("line {} is frame {index}, not frame {}", k + 1, k + 1)));
+            }
+            if series {
+                pvd.push(time, format!("frames/frame_{index:05}.vtp"));
+            }
+        }
+        if kept.len() as u64 != frame {
+            let message = format!("it holds {} frame records, the checkpoint is at frame {frame}", kept.len());
+            return Err(bad_log(message));
+        }
+        let log: String = kept.iter().flat_map(|l| [*l, "\n"]).collect();
+        write_atomically(&stats_path, |p| std::fs::write(p, &log)).map_err(|e| io_error(&stats_path, e))?;
+        let frames = dir.join("frames");
+        for entry in std::fs::read_dir(&frames).map_err(|e| io_error(&frames, e))?.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let index =
+                name.strip_prefix("frame_").and_then(|n| n.split('.').next()).and_then(|n| n.parse::<u64>().ok());
+            if index.is_some_and(|k| k > frame) {
+                std::fs::remove_file(entry.path()).map_err(|e| io_error(&entry.path(), e))?;
+            }
+        }
+        let stats = std::fs::OpenOptions::new().append(true).open(&stats_path).map_err(|e| io_error(&stats_path, e))?;
+        if series {
+            let path = dir.join("frames.pvd");
+            write_atomically(&path, |p| pvd.write(p)).map_err(|e| io_error(&path, e))?;
+        }
+        Ok(Self { dir, formats: formats.to_vec(), pvd, stats: BufWriter::new(stats) })
     }
 
     /// The output directory.

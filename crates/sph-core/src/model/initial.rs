@@ -324,7 +324,7 @@ fn build_emitters(
 }
 
 /// Reserves every fluid array for `capacity` particles, so emitting never reallocates.
-fn reserve_fluid(fluid: &mut FluidParticles, capacity: usize) {
+pub(crate) fn reserve_fluid(fluid: &mut FluidParticles, capacity: usize) {
     let extra = capacity.saturating_sub(fluid.len());
     fluid.position.reserve_exact(extra);
     fluid.velocity.reserve_exact(extra);

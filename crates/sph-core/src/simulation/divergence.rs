@@ -27,8 +27,8 @@ pub const GUARD_MIN: u32 = 20;
 /// What the watch saw in the steps so far.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct DivergenceWatch {
-    unconverged_run: u32,
-    guarded_run: u32,
+    pub(crate) unconverged_run: u32,
+    pub(crate) guarded_run: u32,
 }
 
 /// Which sign tripped the watch, with its figure.

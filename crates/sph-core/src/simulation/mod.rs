@@ -13,6 +13,7 @@ use crate::backend::{
     Accelerations, Backend, BackendChoice, BackendError, BackendFactory, Clock, NewParticle, Removal, VectorField,
 };
 use crate::bubbles::Bubble;
+use crate::checkpoint::{BubbleProgress, Checkpoint, CheckpointError, EmitterProgress, HostState, WRITTEN_BY};
 use crate::emitter::Emitter;
 use crate::error::{SceneError, SimulationError};
 use crate::io::{KIND_BOUNDARY, KIND_FLUID, Snapshot};
@@ -35,6 +36,9 @@ pub enum StartError {
     /// The backend cannot run it.
     #[error(transparent)]
     Backend(#[from] BackendError),
+    /// The checkpoint cannot resume it.
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
 }
 
 /// Host copies of the backend's fields in id order, read on first use after each change.
@@ -84,6 +88,7 @@ impl Simulation {
         Self::with_backend(scene, BackendChoice::Cpu).map_err(|e| match e {
             StartError::Scene(e) => e,
             StartError::Backend(e) => unreachable!("the CPU backend always starts: {e}"),
+            StartError::Checkpoint(e) => unreachable!("no checkpoint is read: {e}"),
         })
     }
 
@@ -130,6 +135,119 @@ impl Simulation {
         sim.backend.detect_surface(&mut sim.bubbles);
         sim.overfull_bubble_error()?;
         Ok(sim)
+    }
+
+    /// Continues the run `checkpoint` holds on the backend `choice` names.
+    pub fn resume(checkpoint: Checkpoint, choice: BackendChoice) -> Result<Self, StartError> {
+        Self::resume_from(checkpoint, &mut |model, particles| choice.build(model, particles))
+    }
+
+    /// Continues the run `checkpoint` holds on the backend `make` returns. The scene is built
+    /// again (tables, colliders, motions) and must build to the state the checkpoint holds;
+    /// the particles, the clock and the emitters', bubbles' and pops' progress are the
+    /// checkpoint's. On the backend that wrote it, the run goes on bit for bit as it would have.
+    pub fn resume_from(checkpoint: Checkpoint, make: &mut BackendFactory<'_>) -> Result<Self, StartError> {
+        let (model, initial) = Model::build(&checkpoint.scene)?;
+        let InitialState {
+            mut particles,
+            mut emitters,
+            mut bubbles,
+            body_names,
+            removed_overlapping,
+            capacity_note,
+            ..
+        } = initial;
+        let host = &checkpoint.host;
+        let counts = [
+            ("emitters", emitters.len(), host.emitters.len()),
+            ("bubbles", bubbles.len(), host.bubbles.len()),
+            ("boundary particles", particles.boundary.len(), checkpoint.boundary.len()),
+        ];
+        if let Some((what, now, held)) = counts.into_iter().find(|(_, now, held)| now != held) {
+            let hint = if what == "boundary particles" { " (a mesh file it samples has changed?)" } else { "" };
+            let message = format!("its scene now builds {now} {what}, the checkpoint holds {held}{hint}");
+            return Err(checkpoint.mismatch(message).into());
+        }
+        let capacity = model.capacity;
+        let beyond = |id: u32| id as usize >= capacity;
+        let moving = particles.motions.iter().any(Option::is_some);
+        let problem = if host.next_id as usize > capacity || checkpoint.fluid.id.iter().any(|&id| beyond(id)) {
+            Some(format!("it holds fluid ids beyond the scene's capacity of {capacity}"))
+        } else if host.pending_pops.iter().any(|&(_, k)| k >= bubbles.len()) {
+            Some("it holds a pop of a bubble the scene does not have".to_owned())
+        } else if moving == checkpoint.boundary.rest_position.is_empty() {
+            Some("its solids move where the scene's do not, or the other way round".to_owned())
+        } else {
+            None
+        };
+        if let Some(message) = problem {
+            return Err(checkpoint.mismatch(message).into());
+        }
+        let Checkpoint { scene, host, fluid, boundary, .. } = checkpoint;
+        particles.fluid = fluid;
+        crate::model::initial::reserve_fluid(&mut particles.fluid, capacity);
+        particles.boundary = boundary;
+        for (e, progress) in emitters.iter_mut().zip(&host.emitters) {
+            progress.restore(e);
+        }
+        for (b, progress) in bubbles.iter_mut().zip(&host.bubbles) {
+            progress.restore(b);
+        }
+        let backend = make(&model, particles)?;
+        let new_particles = Vec::with_capacity(emitters.iter().map(Emitter::layer_size).sum::<usize>() * 4);
+        // No detection here: the surface flags and films are the checkpoint's.
+        Ok(Self {
+            scene,
+            model,
+            backend,
+            time: host.time,
+            steps: host.steps,
+            frame: host.frame,
+            last: host.last,
+            watch: host.watch,
+            bubbles,
+            pending_pops: host.pending_pops,
+            emitters,
+            next_id: host.next_id,
+            new_particles,
+            body_names,
+            removed_overlapping,
+            capacity_note,
+            host: HostCopies::default(),
+        })
+    }
+
+    /// The complete state now, between two steps (for [`Simulation::resume`]).
+    pub fn checkpoint(&self) -> Checkpoint {
+        let (mut fluid, mut boundary) = (FluidParticles::default(), BoundaryParticles::default());
+        self.backend.read_state(&mut fluid, &mut boundary);
+        let host = HostState {
+            time: self.time,
+            steps: self.steps,
+            frame: self.frame,
+            next_id: self.next_id,
+            watch: self.watch,
+            last: self.last,
+            emitters: self.emitters.iter().map(EmitterProgress::of).collect(),
+            bubbles: self.bubbles.iter().map(BubbleProgress::of).collect(),
+            pending_pops: self.pending_pops.clone(),
+        };
+        Checkpoint {
+            origin: "(in memory)".to_owned(),
+            written_by: WRITTEN_BY.to_owned(),
+            backend: self.backend.name().to_owned(),
+            scene: self.scene.clone(),
+            host,
+            fluid,
+            boundary,
+        }
+    }
+
+    /// Writes [`Simulation::checkpoint`] to `path`, atomically.
+    pub fn save_checkpoint(&self, path: &std::path::Path) -> Result<(), SimulationError> {
+        self.checkpoint()
+            .write(path)
+            .map_err(|e| SimulationError::Io { path: path.display().to_string(), message: e.to_string() })
     }
 
     /// The error for a bubble whose film its surface particles cannot hold.

@@ -85,11 +85,14 @@ impl CpuBackend {
         let capacity = model.capacity;
         let g = &model.grid;
         let grid = UniformGrid::new(g.lo, g.hi, g.reach, g.cells_per_radius);
+        let mut boundary = boundary;
         let mut boundary_cells = CellSort::default();
-        // The samples come sorted, so this is the identity order; it fills the cell ranges.
-        boundary_cells.sort(&grid, &boundary.position);
         let mut permute_scratch = PermuteScratch::default();
         permute_scratch.reserve(capacity);
+        // Fresh samples and a checkpoint of this backend come sorted (the identity order);
+        // another backend's checkpoint comes in id order.
+        boundary_cells.sort(&grid, &boundary.position);
+        boundary.permute(&boundary_cells.order, &mut permute_scratch);
         let settings = PcisphSettings {
             max_density_error: model.solver.max_density_error,
             min_iterations: model.solver.min_iterations,
@@ -469,6 +472,13 @@ impl Backend for CpuBackend {
         } else {
             by_rank(&b.rest_position, &ranks, &mut out.rest_position);
         }
+    }
+
+    /// Array order: the next step's cell sort keeps the order of particles within a cell, so
+    /// the sums over neighbours, and with them every bit of the result, depend on it.
+    fn read_state(&self, fluid: &mut FluidParticles, boundary: &mut BoundaryParticles) {
+        fluid.clone_from(&self.fluid);
+        boundary.clone_from(&self.boundary);
     }
 
     fn read_accelerations(&self, out: &mut Accelerations) {

@@ -155,8 +155,11 @@ pub fn resume_run(dir: &Path, scene: Option<Scene>, options: &RunOptions) -> Res
     }
     let path = dir.join(checkpoint::FILE_NAME);
     if !path.exists() {
-        let hint =
-            if dir.is_dir() { "the run wrote none (run it with --checkpoint-every N)" } else { "no such directory" };
+        let hint = if dir.is_dir() {
+            "the run in it was not run with --checkpoint-every N; rerun it with --overwrite"
+        } else {
+            "no such directory"
+        };
         return Err(Failure::input(format!("no checkpoint to resume: {} does not exist ({hint})", path.display())));
     }
     let checkpoint = Checkpoint::read(&path).map_err(|e| Failure::input(e.to_string()))?;
@@ -227,7 +230,7 @@ impl Output {
 }
 
 /// Steps `sim` from its frame to `frames`, writing each frame, a checkpoint every
-/// `--checkpoint-every` frames (and at the end), and stopping with a checkpoint after the
+/// `--checkpoint-every` frames (and at the start and the end), and stopping with a checkpoint after the
 /// frame a SIGINT/SIGTERM arrives in.
 fn drive(mut sim: Simulation, mut out: Output, frames: u64, options: &RunOptions) -> Result<RunSummary, Failure> {
     let first = sim.frame();
@@ -241,6 +244,11 @@ fn drive(mut sim: Simulation, mut out: Output, frames: u64, options: &RunOptions
             .expect("valid template"),
     );
     bar.set_position(first);
+    // A checkpoint of the initial state, so that a run stopped before its first interval
+    // resumes too.
+    if options.checkpoint_every.is_some() && first == 0 {
+        out.checkpoint(&sim)?;
+    }
     let mut stepping = 0.0;
     while sim.frame() < frames {
         let started = std::time::Instant::now();

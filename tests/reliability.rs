@@ -211,3 +211,128 @@ fn a_run_that_cannot_fit_in_memory_is_refused_at_load() {
         assert!(err.contains("available") || err.contains("above the limit"), "{err}");
     }
 }
+
+const EVERYTHING: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/everything.toml");
+
+/// Every frame file of `a` is in `b` with the same bytes, and `b` has no others; the series
+/// index too.
+fn assert_same_frames(a: &Path, b: &Path) -> usize {
+    let names = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d.join("frames"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    let (ours, theirs) = (names(a), names(b));
+    assert_eq!(ours, theirs, "the same frame files");
+    for name in &ours {
+        let (x, y) =
+            (std::fs::read(a.join("frames").join(name)).unwrap(), std::fs::read(b.join("frames").join(name)).unwrap());
+        assert!(x == y, "{name} differs");
+    }
+    assert_eq!(std::fs::read(a.join("frames.pvd")).unwrap(), std::fs::read(b.join("frames.pvd")).unwrap());
+    ours.len()
+}
+
+/// Runs tests/data/everything.toml into `out` with a checkpoint every 2 frames, waits for
+/// frame `frame` to appear, and sends `signal` (`KILL`, `TERM`, `INT`); returns its output.
+fn run_and_signal(out: &Path, frame: u32, signal: &str) -> std::process::Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_sphrs"))
+        .args(["run", EVERYTHING, "--quiet", "--checkpoint-every", "2", "--out"])
+        .arg(out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let marker = out.join(format!("frames/frame_{frame:05}.ply"));
+    let started = std::time::Instant::now();
+    while !marker.exists() {
+        assert!(started.elapsed().as_secs() < 300, "frame {frame} never appeared");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let status = Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    child.wait_with_output().unwrap()
+}
+
+/// A run killed with SIGKILL at a random frame and resumed with `--resume` ends with every
+/// frame, and the series, byte for byte those of an uninterrupted run (from a checkpoint of an
+/// even frame, or of the initial state when the kill came before the one of frame 2).
+#[test]
+fn a_run_killed_at_any_frame_resumes_bit_for_bit() {
+    let reference = temp_dir("uninterrupted");
+    let done = sphrs(&["run", EVERYTHING, "--quiet", "--out", reference.to_str().unwrap()]);
+    assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
+    let seed = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().subsec_nanos();
+    for frame in [1 + seed % 8, 1 + (seed / 8) % 8] {
+        let out = temp_dir(&format!("killed-{frame}"));
+        let killed = run_and_signal(&out, frame, "KILL");
+        assert!(!killed.status.success(), "the run was killed");
+        let resumed = sphrs(&["run", "--resume", out.to_str().unwrap(), "--quiet"]);
+        let log = String::from_utf8_lossy(&resumed.stderr);
+        assert!(resumed.status.success(), "resume after a kill at frame {frame}: {log}");
+        let n = assert_same_frames(&reference, &out);
+        println!("killed once frame {frame} was written, resumed: {n} frame files identical to the uninterrupted run");
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+    std::fs::remove_dir_all(&reference).unwrap();
+}
+
+/// SIGTERM (and SIGINT alike) finishes the frame, writes a checkpoint, exits 130 with the
+/// command that resumes; the resumed run ends as the uninterrupted one.
+#[test]
+fn a_terminated_run_writes_a_checkpoint_and_says_how_to_resume() {
+    let reference = temp_dir("uninterrupted-term");
+    let done = sphrs(&["run", EVERYTHING, "--quiet", "--out", reference.to_str().unwrap()]);
+    assert!(done.status.success());
+    for signal in ["TERM", "INT"] {
+        let out = temp_dir(&format!("signal-{signal}"));
+        let stopped = run_and_signal(&out, 3, signal);
+        let log = String::from_utf8_lossy(&stopped.stderr);
+        println!("SIG{signal}: {log}");
+        assert_eq!(stopped.status.code(), Some(130), "{log}");
+        assert!(log.contains("checkpoint") && log.contains(&format!("sphrs run --resume {}", out.display())), "{log}");
+        let resumed = sphrs(&["run", "--resume", out.to_str().unwrap(), "--quiet"]);
+        assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
+        assert_same_frames(&reference, &out);
+        std::fs::remove_dir_all(&out).unwrap();
+    }
+    std::fs::remove_dir_all(&reference).unwrap();
+}
+
+/// What `--resume` refuses, each with the reason: no checkpoint, another scene, --set without
+/// the scene it changes, --out, --overwrite, --preview; and a fresh run into a directory with
+/// a checkpoint points at --resume.
+#[test]
+fn resume_refuses_what_it_cannot_continue() {
+    let out = temp_dir("resume-refusals");
+    let dir = out.to_str().unwrap();
+    let first = sphrs(&["run", EVERYTHING, "--quiet", "--frames", "2", "--checkpoint-every", "1", "--out", dir]);
+    assert!(first.status.success());
+    let refused = |args: &[&str], expect: &[&str]| {
+        let o = sphrs(args);
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        println!("{}: {e}", args.join(" "));
+        assert_eq!(o.status.code(), Some(2), "{e}");
+        for x in expect {
+            assert!(e.contains(x), "{x:?} not in {e}");
+        }
+    };
+    refused(&["run", "--resume", "/nonexistent/run"], &["no checkpoint to resume", "checkpoint.sphrs"]);
+    refused(
+        &["run", EVERYTHING, "--resume", dir, "--set", "simulation.xsph=0.2"],
+        &["another scene", "`simulation.xsph` is 0.1 in the checkpoint's scene and 0.2"],
+    );
+    refused(&["run", "--resume", dir, "--set", "simulation.xsph=0.2"], &["--set needs the scene file"]);
+    refused(&["run", "--resume", dir, "--out", "/tmp/x"], &["--out cannot be given"]);
+    refused(&["run", "--resume", dir, "--overwrite"], &["--overwrite"]);
+    refused(&["run", "--resume", dir, "--preview"], &["sphrs render"]);
+    refused(&["run", EVERYTHING, "--out", dir], &["--overwrite", "--resume"]);
+    // The same scene file given with --resume is accepted, and a run at its end has nothing to do.
+    let same = sphrs(&["run", EVERYTHING, "--resume", dir, "--frames", "3", "--checkpoint-every", "1", "--quiet"]);
+    assert!(same.status.success(), "{}", String::from_utf8_lossy(&same.stderr));
+    let done = sphrs(&["run", "--resume", dir, "--frames", "3"]);
+    assert!(done.status.success() && String::from_utf8_lossy(&done.stderr).contains("nothing to do"));
+    std::fs::remove_dir_all(&out).unwrap();
+}

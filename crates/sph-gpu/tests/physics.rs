@@ -1,7 +1,7 @@
 //! Whole runs on the GPU backend meeting the CPU's physics checks, through the validation
 //! drivers of sph-validate (the same code that validates the CPU backend): the interaction
 //! force conserving momentum, two runs giving identical frames, the dam-break front following
-//! the CPU run's, the 90° drop at the CPU's angle, and (on demand, `-- --ignored`, long on a
+//! the CPU run's, the 90° drop at the CPU's angle, a checkpoint resuming on either backend, and (on demand, `-- --ignored`, long on a
 //! software adapter) the hydrostatic tank's slope and cube → sphere.
 //!
 //! Without an adapter the tests say so and pass, unless `SPHRS_REQUIRE_GPU=1` (as in CI).
@@ -189,4 +189,44 @@ fn a_90_degree_drop_on_the_gpu_settles_at_the_cpus_angle() {
         c.measured, c.hysteresis, g.measured, g.hysteresis
     );
     assert!((g.measured - c.measured).abs() <= 3.0, "gpu {:.1}° vs cpu {:.1}°", g.measured, c.measured);
+}
+
+/// A GPU run checkpointed and resumed on the GPU goes on as the uninterrupted run (to rounding:
+/// the checkpoint holds the particles in id order, the device's sort then orders each cell
+/// anew), and the same checkpoint resumes on the CPU.
+#[test]
+fn a_gpu_checkpoint_resumes_on_either_backend() {
+    if !gpu_available() {
+        return;
+    }
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/dam_break.toml");
+    let overrides = ["simulation.particle_spacing=0.15", "simulation.duration=0.2"].map(|s| s.parse().unwrap());
+    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).unwrap();
+    let dx = scene.simulation.particle_spacing;
+    let mut sim = sph_validate::start(scene, BackendChoice::Gpu);
+    for _ in 0..2 {
+        sim.advance_frame().unwrap();
+    }
+    let checkpoint = sph_core::checkpoint::Checkpoint::decode(&sim.checkpoint().encode(), "gpu").unwrap();
+    assert_eq!(checkpoint.backend(), "gpu");
+    let frames = sim.frame_count();
+    let finish = |sim: &mut sph_core::Simulation| {
+        while sim.frame() < frames {
+            sim.advance_frame().unwrap();
+        }
+        sim.fluid().position.clone()
+    };
+    let reference = finish(&mut sim);
+    for choice in [BackendChoice::Gpu, BackendChoice::Cpu] {
+        let (mut resumed, _) = sph_gpu::resume(checkpoint.clone(), choice).unwrap();
+        assert_eq!(resumed.backend().name(), choice.name());
+        let x = finish(&mut resumed);
+        let worst = x.iter().zip(&reference).map(|(a, b)| (*a - *b).length()).fold(0.0f32, f32::max);
+        println!(
+            "resumed on the {choice} after frame 2: worst position difference {:.2e} Δx after {} more frames",
+            worst / dx,
+            frames - 2
+        );
+        assert!(worst < 0.02 * dx, "resumed on the {choice}: {worst} m off");
+    }
 }

@@ -23,6 +23,7 @@ use crate::bubbles::Bubble;
 use crate::emitter::Emitter;
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::scene::Scene;
+use crate::simulation::Removed;
 use crate::simulation::divergence::DivergenceWatch;
 use codec::{DecodeError, Decoder, Encoder, checksum};
 use std::path::Path;
@@ -98,6 +99,7 @@ pub(crate) struct HostState {
     pub emitters: Vec<EmitterProgress>,
     pub bubbles: Vec<BubbleProgress>,
     pub pending_pops: Vec<(f64, usize)>,
+    pub removed: Removed,
 }
 
 /// What an emitter has done so far.
@@ -369,6 +371,8 @@ fn encode_host(e: &mut Encoder, h: &HostState) {
         e.put(time);
         e.put(k as u64);
     }
+    e.put(h.removed.popped);
+    e.put(h.removed.left_domain);
 }
 
 fn decode_host(d: &mut Decoder<'_>) -> Result<HostState, DecodeError> {
@@ -416,7 +420,8 @@ fn decode_host(d: &mut Decoder<'_>) -> Result<HostState, DecodeError> {
     let pending_pops = (0..n)
         .map(|_| Ok((d.get::<f64>("pop")?, d.get::<u64>("pop")? as usize)))
         .collect::<Result<_, DecodeError>>()?;
-    Ok(HostState { time, steps, frame, next_id, watch, last, emitters, bubbles, pending_pops })
+    let removed = Removed { popped: d.get("removal counts")?, left_domain: d.get("removal counts")? };
+    Ok(HostState { time, steps, frame, next_id, watch, last, emitters, bubbles, pending_pops, removed })
 }
 
 fn encode_fluid(e: &mut Encoder, f: &FluidParticles) {

@@ -69,8 +69,19 @@ pub struct Simulation {
     new_particles: Vec<NewParticle>,
     body_names: Vec<String>,
     removed_overlapping: usize,
+    removed: Removed,
     capacity_note: Option<String>,
     host: HostCopies,
+}
+
+/// Fluid particles that left a run after it started, by cause (for mass bookkeeping: the fluid
+/// count is the initial count plus the emitted minus these).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Removed {
+    /// With their popped bubbles.
+    pub popped: u64,
+    /// Outside `simulation.domain`.
+    pub left_domain: u64,
 }
 
 impl Simulation {
@@ -129,6 +140,7 @@ impl Simulation {
             new_particles,
             body_names,
             removed_overlapping,
+            removed: Removed::default(),
             capacity_note,
             host: HostCopies::default(),
         };
@@ -212,6 +224,7 @@ impl Simulation {
             new_particles,
             body_names,
             removed_overlapping,
+            removed: host.removed,
             capacity_note,
             host: HostCopies::default(),
         })
@@ -231,6 +244,7 @@ impl Simulation {
             emitters: self.emitters.iter().map(EmitterProgress::of).collect(),
             bubbles: self.bubbles.iter().map(BubbleProgress::of).collect(),
             pending_pops: self.pending_pops.clone(),
+            removed: self.removed,
         };
         Checkpoint {
             origin: "(in memory)".to_owned(),
@@ -289,6 +303,7 @@ impl Simulation {
     fn pop(&mut self, k: usize) -> usize {
         self.host = HostCopies::default();
         let removed = self.backend.remove_fluid(Removal::Body(self.bubbles[k].body));
+        self.removed.popped += removed as u64;
         let bubble = &mut self.bubbles[k];
         bubble.popped = true;
         bubble.surface_count = 0;
@@ -331,6 +346,11 @@ impl Simulation {
     /// The emitters, with what they have emitted.
     pub fn emitters(&self) -> &[Emitter] {
         &self.emitters
+    }
+
+    /// Fluid particles removed since the start, by cause.
+    pub fn removed(&self) -> Removed {
+        self.removed
     }
 
     /// The bubbles, with their film bookkeeping as of the last detection.
@@ -525,6 +545,7 @@ impl Simulation {
         let clock = Clock { step: self.steps, time: self.time };
         self.last = self.backend.step(dt, clock, &mut self.bubbles)?;
         self.last.times.neighbours_ms += moving_ms;
+        self.removed.left_domain += self.last.left_domain as u64;
         let tolerance = self.model.solver.max_density_error;
         if let Some(divergence) = self.watch.check(&self.last, self.backend.fluid_len(), tolerance) {
             return Err(divergence.error(clock, dt, self.fluid(), &self.model));

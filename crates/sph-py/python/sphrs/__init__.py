@@ -14,7 +14,8 @@ Build or load a scene, step it, and read particle data as numpy arrays::
 Submodules: :mod:`sphrs.wetting` (contact angle <-> coefficients),
 :mod:`sphrs.calibration` (surface tension <-> coefficient), :mod:`sphrs.surface`
 (the surface detectors on any point set). Errors: :class:`SphError` and its subclasses
-:class:`SceneError`, :class:`SimulationError`, :class:`BackendError`; bad arguments raise
+:class:`SceneError`, :class:`SimulationError`, :class:`BackendError`, :class:`CheckpointError`;
+bad arguments raise
 ``ValueError``/``TypeError``. See docs/python.md.
 """
 
@@ -22,6 +23,7 @@ from . import calibration, surface, wetting
 from ._sphrs import (
     BACKENDS,
     BackendError,
+    CheckpointError,
     Scene,
     SceneError,
     Simulation,
@@ -33,6 +35,7 @@ from ._sphrs import (
 __all__ = [
     "BACKENDS",
     "BackendError",
+    "CheckpointError",
     "Scene",
     "SceneError",
     "Simulation",

@@ -40,6 +40,10 @@ class SimulationError(SphError):
 class BackendError(SphError):
     """A backend this build of sphrs does not have."""
 
+class CheckpointError(SphError):
+    """A checkpoint that is not one, of another format, damaged, or whose scene no longer builds
+    to the state it holds."""
+
 @final
 class Scene:
     """A validated scene (docs/scene-format.md). Immutable; overrides make a new one.
@@ -94,6 +98,12 @@ class Simulation:
         """Builds the particles of ``scene`` on ``backend``: "cpu", "gpu" (BackendError without
         an adapter or for a scene feature the GPU backend lacks) or "auto" (the GPU when it can,
         else the CPU with a RuntimeWarning saying why)."""
+    @staticmethod
+    def from_checkpoint(path: _Path, backend: str = "cpu") -> Simulation:
+        """The run a checkpoint holds, continued on ``backend`` (bit for bit on the CPU);
+        CheckpointError for a file that cannot resume."""
+    def save_checkpoint(self, path: _Path) -> None:
+        """Writes the complete state to ``path`` atomically (OSError when it cannot)."""
     def step(self, n: int = 1) -> dict[str, Any]:
         """Advances ``n`` steps with the GIL released; returns the last step's figures."""
     def advance_frames(self, n: int = 1) -> list[dict[str, Any]]:

@@ -237,8 +237,8 @@ fn assert_same_frames(a: &Path, b: &Path) -> usize {
 }
 
 /// Runs tests/data/everything.toml into `out` with a checkpoint every 2 frames, waits for
-/// frame `frame` to appear, and sends `signal` (`KILL`, `TERM`, `INT`); returns its output.
-fn run_and_signal(out: &Path, frame: u32, signal: &str) -> std::process::Output {
+/// frame `frame` to appear, and sends `signal`; returns its output.
+fn run_and_signal(out: &Path, frame: u32, signal: libc::c_int) -> std::process::Output {
     let child = Command::new(env!("CARGO_BIN_EXE_sphrs"))
         .args(["run", EVERYTHING, "--quiet", "--checkpoint-every", "2", "--out"])
         .arg(out)
@@ -251,8 +251,8 @@ fn run_and_signal(out: &Path, frame: u32, signal: &str) -> std::process::Output 
         assert!(started.elapsed().as_secs() < 300, "frame {frame} never appeared");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let status = Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
-    assert!(status.success());
+    // SAFETY: kill(2) with the pid of a child this test owns and has not waited for yet.
+    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0, "the signal was sent");
     child.wait_with_output().unwrap()
 }
 
@@ -267,7 +267,7 @@ fn a_run_killed_at_any_frame_resumes_bit_for_bit() {
     let seed = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().subsec_nanos();
     for frame in [1 + seed % 8, 1 + (seed / 8) % 8] {
         let out = temp_dir(&format!("killed-{frame}"));
-        let killed = run_and_signal(&out, frame, "KILL");
+        let killed = run_and_signal(&out, frame, libc::SIGKILL);
         assert!(!killed.status.success(), "the run was killed");
         let resumed = sphrs(&["run", "--resume", out.to_str().unwrap(), "--quiet"]);
         let log = String::from_utf8_lossy(&resumed.stderr);
@@ -286,11 +286,11 @@ fn a_terminated_run_writes_a_checkpoint_and_says_how_to_resume() {
     let reference = temp_dir("uninterrupted-term");
     let done = sphrs(&["run", EVERYTHING, "--quiet", "--out", reference.to_str().unwrap()]);
     assert!(done.status.success());
-    for signal in ["TERM", "INT"] {
-        let out = temp_dir(&format!("signal-{signal}"));
+    for (name, signal) in [("TERM", libc::SIGTERM), ("INT", libc::SIGINT)] {
+        let out = temp_dir(&format!("signal-{name}"));
         let stopped = run_and_signal(&out, 3, signal);
         let log = String::from_utf8_lossy(&stopped.stderr);
-        println!("SIG{signal}: {log}");
+        println!("SIG{name}: {log}");
         assert_eq!(stopped.status.code(), Some(130), "{log}");
         assert!(log.contains("checkpoint") && log.contains(&format!("sphrs run --resume {}", out.display())), "{log}");
         let resumed = sphrs(&["run", "--resume", out.to_str().unwrap(), "--quiet"]);

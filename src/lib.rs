@@ -19,6 +19,8 @@ pub mod failure;
 pub mod render;
 pub mod runner;
 pub mod signals;
+pub mod surfaces;
 
 pub use sph_core::*;
 pub use sph_gpu as gpu;
+pub use sph_mesh as mesh;

@@ -4,6 +4,7 @@
 use crate::failure::Failure;
 use crate::render::preview::PreviewSummary;
 use crate::render::{self, Preview, preview};
+use crate::surfaces::{MeshOutput, SurfaceWriter};
 use indicatif::{ProgressBar, ProgressStyle};
 use sph_core::Simulation;
 use sph_core::checkpoint::{self, Checkpoint};
@@ -31,6 +32,8 @@ pub struct RunOptions {
     pub overwrite: bool,
     /// Write a checkpoint every this many frames (and after the last), to resume from.
     pub checkpoint_every: Option<u64>,
+    /// Also write each frame's liquid surfaces to DIR/meshes/.
+    pub mesh: Option<MeshOutput>,
 }
 
 /// What a finished run produced.
@@ -102,8 +105,12 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
         .map_err(|e| Failure::io(format!("cannot write {}: {e}", scene_copy.display())))?;
     let mut preview =
         if options.preview { Some(start_preview(&sim, &out, frames).map_err(Failure::input)?) } else { None };
+    let surfaces = options.mesh.map(|m| m.writer(&out, sim.scene())).transpose().map_err(Failure::input)?;
     let snap = sim.snapshot(output.include_boundary);
     writer.write_frame(0, &snap)?;
+    if let Some(s) = &surfaces {
+        s.write_frame(0, &snap).map_err(Failure::io)?;
+    }
     if let Some(p) = &mut preview {
         preview_frame(p, &sim, 0, snap, output.include_boundary)
             .map_err(|e| Failure::io(format!("{e}\n(frame 0 is in {})", out.display())))?;
@@ -132,7 +139,12 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
             info.removed_overlapping
         );
     }
-    drive(sim, Output { dir: out, writer, preview, include_boundary: output.include_boundary }, frames, options)
+    drive(
+        sim,
+        Output { dir: out, writer, preview, surfaces, include_boundary: output.include_boundary },
+        frames,
+        options,
+    )
 }
 
 /// Continues the run in `dir` from its checkpoint (`sphrs run --resume DIR`) to `--frames` or
@@ -200,6 +212,7 @@ pub fn resume_run(dir: &Path, scene: Option<Scene>, options: &RunOptions) -> Res
         return Ok(RunSummary { out: dir.to_owned(), frames: 0, steps: sim.steps(), seconds: 0.0, preview: None });
     }
     let writer = FrameWriter::resume(dir, &formats, frame)?;
+    let surfaces = options.mesh.map(|m| m.writer(dir, sim.scene())).transpose().map_err(Failure::input)?;
     if !options.quiet {
         eprintln!(
             "{}: resuming at frame {frame} (t = {time:.4} s, step {}) from {}, {} frames to go",
@@ -209,7 +222,7 @@ pub fn resume_run(dir: &Path, scene: Option<Scene>, options: &RunOptions) -> Res
             frames - frame
         );
     }
-    drive(sim, Output { dir: dir.to_owned(), writer, preview: None, include_boundary }, frames, options)
+    drive(sim, Output { dir: dir.to_owned(), writer, preview: None, surfaces, include_boundary }, frames, options)
 }
 
 /// Where a run's frames go.
@@ -217,6 +230,7 @@ struct Output {
     dir: PathBuf,
     writer: FrameWriter,
     preview: Option<Preview>,
+    surfaces: Option<SurfaceWriter>,
     include_boundary: bool,
 }
 
@@ -267,6 +281,9 @@ fn drive(mut sim: Simulation, mut out: Output, frames: u64, options: &RunOptions
         };
         let snap = sim.snapshot(out.include_boundary);
         out.writer.write_frame(stats.frame, &snap)?;
+        if let Some(s) = &out.surfaces {
+            s.write_frame(stats.frame, &snap).map_err(Failure::io)?;
+        }
         out.writer.write_stats(&stats)?;
         if let Some(p) = &mut out.preview
             && let Err(e) = preview_frame(p, &sim, stats.frame, snap, out.include_boundary)

@@ -12,6 +12,7 @@ macro_rules! outln {
 
 mod bench;
 mod info;
+mod mesh;
 mod render;
 mod run;
 mod surface;
@@ -44,6 +45,8 @@ enum Command {
     Surface(surface::SurfaceArgs),
     /// Time the stepping of a scene.
     Bench(bench::BenchArgs),
+    /// Reconstruct the liquid surfaces of an earlier run's frames: one closed mesh per phase and frame.
+    Mesh(mesh::MeshArgs),
     /// Render the frames of an earlier run to preview PNGs, a contact sheet and (with ffmpeg) an MP4.
     Render(render::RenderArgs),
 }
@@ -134,5 +137,6 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
         Command::Surface(a) => surface::surface(a).map_err(Failure::input),
         Command::Bench(a) => bench::bench(a),
         Command::Render(a) => render::render(a).map_err(Failure::other),
+        Command::Mesh(a) => mesh::mesh(a),
     }
 }

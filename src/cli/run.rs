@@ -36,6 +36,12 @@ pub struct RunArgs {
     /// too), so that `--resume DIR` can continue the run.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     checkpoint_every: Option<u64>,
+    /// Also reconstruct each frame's liquid surfaces into DIR/meshes/ (one closed mesh per phase;
+    /// the --mesh-* options as for `sphrs mesh`).
+    #[arg(long)]
+    mesh: bool,
+    #[command(flatten)]
+    mesh_options: super::mesh::MeshOptions,
     /// Continue the run in DIR from its checkpoint, bit for bit as if it had not stopped (on the
     /// backend that wrote it); frames after the checkpoint are replaced.
     #[arg(long, value_name = "DIR")]
@@ -51,6 +57,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         backend: args.options.backend,
         overwrite: args.overwrite,
         checkpoint_every: args.checkpoint_every,
+        mesh: args.mesh.then(|| args.mesh_options.output()),
     };
     let scene = match &args.scene {
         Some(path) => Some(args.options.load(path).map_err(Failure::input)?),

@@ -43,9 +43,10 @@ impl RunDirectory {
                 (name.starts_with("frame_") && (name.ends_with(".ply") || name.ends_with(".vtp")))
                     || name == "frames.pvd"
             }
+            "meshes" => name.starts_with("frame_") && (name.ends_with(".ply") || name.ends_with(".obj")),
             _ => name.starts_with("frame_") && name.ends_with(".png") || name == "contact_sheet.png",
         };
-        for sub in ["frames", "preview"] {
+        for sub in ["frames", "preview", "meshes"] {
             let Ok(entries) = std::fs::read_dir(dir.join(sub)) else { continue };
             for entry in entries.flatten() {
                 let name = entry.file_name().to_string_lossy().into_owned();
@@ -128,14 +129,10 @@ impl FrameWriter {
         }
         let log: String = kept.iter().flat_map(|l| [*l, "\n"]).collect();
         write_atomically(&stats_path, |p| std::fs::write(p, &log)).map_err(|e| io_error(&stats_path, e))?;
-        let frames = dir.join("frames");
-        for entry in std::fs::read_dir(&frames).map_err(|e| io_error(&frames, e))?.flatten() {
-            let name = entry.file_name().to_string_lossy().into_owned();
-            let index =
-                name.strip_prefix("frame_").and_then(|n| n.split('.').next()).and_then(|n| n.parse::<u64>().ok());
-            if index.is_some_and(|k| k > frame) {
-                std::fs::remove_file(entry.path()).map_err(|e| io_error(&entry.path(), e))?;
-            }
+        // Frames and their surfaces (`frame_NNNNN.ply`, `frame_NNNNN_water.obj`).
+        let later = Self::scan_later(&dir, frame);
+        for path in later {
+            std::fs::remove_file(&path).map_err(|e| io_error(&path, e))?;
         }
         let stats = std::fs::OpenOptions::new().append(true).open(&stats_path).map_err(|e| io_error(&stats_path, e))?;
         if series {
@@ -143,6 +140,20 @@ impl FrameWriter {
             write_atomically(&path, |p| pvd.write(p)).map_err(|e| io_error(&path, e))?;
         }
         Ok(Self { dir, formats: formats.to_vec(), pvd, stats: BufWriter::new(stats) })
+    }
+
+    /// The files of frames after `frame` in a run directory's `frames/` and `meshes/`.
+    fn scan_later(dir: &Path, frame: u64) -> Vec<PathBuf> {
+        let index =
+            |name: &str| name.strip_prefix("frame_")?.split(|c: char| !c.is_ascii_digit()).next()?.parse::<u64>().ok();
+        RunDirectory::scan(dir)
+            .files
+            .into_iter()
+            .filter(|p| {
+                let sub = p.parent().and_then(Path::file_name).is_some_and(|s| s == "frames" || s == "meshes");
+                sub && p.file_name().and_then(|n| n.to_str()).and_then(index).is_some_and(|k| k > frame)
+            })
+            .collect()
     }
 
     /// The output directory.

@@ -103,8 +103,11 @@ pub fn run_scene(scene: Scene, options: &RunOptions) -> Result<RunSummary, Failu
     let json = serde_json::to_string_pretty(sim.scene()).expect("a scene serializes");
     write_atomically(&scene_copy, |p| std::fs::write(p, json + "\n"))
         .map_err(|e| Failure::io(format!("cannot write {}: {e}", scene_copy.display())))?;
-    let mut preview =
-        if options.preview { Some(start_preview(&sim, &out, frames).map_err(Failure::input)?) } else { None };
+    let mut preview = if options.preview {
+        Some(start_preview(&sim, &out, frames, options.mesh.as_ref()).map_err(Failure::input)?)
+    } else {
+        None
+    };
     let surfaces = options.mesh.map(|m| m.writer(&out, sim.scene())).transpose().map_err(Failure::input)?;
     let snap = sim.snapshot(output.include_boundary);
     writer.write_frame(0, &snap)?;
@@ -358,10 +361,13 @@ pub fn report_preview(summary: &PreviewSummary, dir: &Path, quiet: bool) {
     eprintln!("video: {}", summary.video);
 }
 
-/// The previews of this run, with the scene's `[camera]` (or the automatic one).
-fn start_preview(sim: &Simulation, out: &Path, frames: u64) -> Result<Preview, String> {
-    let settings = sim.scene().camera.clone().unwrap_or_default();
-    let (camera, style) = render::setup(Some(sim.scene()), &settings, None).map_err(|e| e.to_string())?;
+/// The previews of this run, with the scene's `[camera]` (or the automatic one); with `mesh`,
+/// the fluid drawn as its surfaces.
+fn start_preview(sim: &Simulation, out: &Path, frames: u64, mesh: Option<&MeshOutput>) -> Result<Preview, String> {
+    let scene = sim.scene();
+    let settings = scene.camera.clone().unwrap_or_default();
+    let (camera, mut style) = render::setup(Some(scene), &settings, None).map_err(|e| e.to_string())?;
+    style.surfaces = mesh.map(|m| render::SurfaceStyle::of_scene(scene, m.settings(scene.simulation.particle_spacing)));
     Preview::create(out, camera, style, frames as usize + 1).map_err(|e| e.to_string())
 }
 

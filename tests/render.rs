@@ -48,7 +48,7 @@ fn head_on(width: u32, height: u32) -> Camera {
 fn style(by: ColourBy) -> Style {
     let colouring =
         Colouring { by, range: None, phase_colours: vec![[0.8, 0.1, 0.1], [0.1, 0.3, 0.9], [0.5, 0.5, 0.5]] };
-    Style { colouring, show_boundary: true, radius: R }
+    Style { colouring, show_boundary: true, radius: R, surfaces: None }
 }
 
 fn with_threads<T: Send>(n: usize, f: impl FnOnce() -> T + Send) -> T {
@@ -434,4 +434,50 @@ fn sphrs_render_bad_input_fails_with_a_message() {
         assert!(!o.status.success() && err.contains(expected) && !err.contains("panicked"), "{err}");
     }
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// A lattice ball of fluid (Δx = 0.1 m, radius 0.6 m) drawn as its surface: the disc it covers
+/// is the projected sphere of the particles' volume within a few percent, the image is the
+/// same at 1 and 2 threads, and drawn as a film the ball lets the wall behind it through.
+#[test]
+fn a_ball_drawn_as_its_surface_covers_its_disc_and_a_film_shows_what_is_behind() {
+    let dx = 0.1f32;
+    let mut s = Snapshot::default();
+    for k in 0..13 * 13 * 13 {
+        let p = [(k % 13) as f32 - 6.0, ((k / 13) % 13) as f32 - 6.0, (k / 169) as f32 - 6.0].map(|c| c * dx);
+        if p.iter().map(|c| c * c).sum::<f32>() <= 0.36 {
+            push(&mut s, p, [0.0; 3], 0, KIND_FLUID);
+        }
+    }
+    let n = s.len();
+    let camera = head_on(320, 320);
+    let settings = sph_mesh::MeshSettings::new(dx);
+    let surfaces = render::SurfaceStyle { settings, film_phases: vec![] };
+    let opaque = Style { surfaces: Some(surfaces.clone()), ..style(ColourBy::Phase) };
+    let (one, two) = (
+        with_threads(1, || render::render(&s, &camera, &opaque).unwrap()),
+        with_threads(2, || render::render(&s, &camera, &opaque).unwrap()),
+    );
+    assert_eq!(one.hash(), two.hash(), "the same image at 1 and 2 threads");
+    // The sphere of the particles' volume N·Δx³, projected.
+    let radius = (3.0 * n as f64 * (dx as f64).powi(3) / (4.0 * std::f64::consts::PI)).cbrt();
+    let expected = projected_area(camera.focal() as f64, radius, EYE_Z as f64, 0.0);
+    let ratio = one.covered_pixels as f64 / expected;
+    println!(
+        "ball of {n} particles as a surface: {} pixels covered, {ratio:.3} × the projected sphere",
+        one.covered_pixels
+    );
+    assert!((ratio - 1.0).abs() < 0.06, "{ratio}");
+    // A wall of boundary spheres behind the ball: hidden by the opaque surface, seen through the film.
+    for k in 0..400 {
+        let p = [((k % 20) as f32 - 9.5) * 0.2, ((k / 20) as f32 - 9.5) * 0.2, -1.5];
+        push(&mut s, p, [0.0; 3], 2, KIND_BOUNDARY);
+    }
+    let centre = |style: &Style| render::render(&s, &camera, style).unwrap().image.get_pixel(160, 160).0;
+    let film =
+        Style { surfaces: Some(render::SurfaceStyle { film_phases: vec![0], ..surfaces }), ..style(ColourBy::Phase) };
+    let (solid, seen_through) = (centre(&opaque), centre(&film));
+    println!("centre pixel: opaque surface {solid:?}, film over the grey wall {seen_through:?}");
+    assert!(solid[0] > 2 * solid[2], "the red surface hides the wall");
+    assert!(seen_through[2] > solid[2] && seen_through[1] > solid[1], "the grey wall shows through the film");
 }

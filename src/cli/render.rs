@@ -23,6 +23,12 @@ pub struct RenderArgs {
     /// No per-frame lines.
     #[arg(long)]
     quiet: bool,
+    /// Draw the fluid as its reconstructed liquid surfaces (one per phase, bubble films
+    /// translucent) instead of particle spheres; the --mesh-* options set the reconstruction.
+    #[arg(long)]
+    mesh: bool,
+    #[command(flatten)]
+    mesh_options: super::mesh::MeshOptions,
 }
 
 /// Command-line changes to the scene's `[camera]`.
@@ -112,7 +118,17 @@ pub fn render(args: RenderArgs) -> Result<(), String> {
     args.view.apply(&mut settings);
     let picked: Vec<&(u64, PathBuf)> = frames.iter().step_by(args.every as usize).collect();
     let first = preview::read_frame(&picked[0].1).map_err(|e| e.to_string())?;
-    let (camera, style) = render::setup(scene.as_ref(), &settings, Some(&first)).map_err(|e| e.to_string())?;
+    let (camera, mut style) = render::setup(scene.as_ref(), &settings, Some(&first)).map_err(|e| e.to_string())?;
+    if args.mesh {
+        let Some(scene) = &scene else {
+            return Err(format!(
+                "--mesh needs the run's scene (its spacing and phases): give --scene, or keep scene.json in {}",
+                args.dir.display()
+            ));
+        };
+        let settings = args.mesh_options.output().settings(scene.simulation.particle_spacing);
+        style.surfaces = Some(render::SurfaceStyle::of_scene(scene, settings));
+    }
     if scene.is_none() && !args.quiet {
         eprintln!(
             "no scene (give --scene, or keep the run's scene.json in {}): automatic camera on the particles, \

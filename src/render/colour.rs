@@ -93,7 +93,7 @@ impl Colouring {
     }
 
     /// The linear colour of a particle of `phase` (boundary or not) by phase alone.
-    fn phase_colour(&self, phase: u32, boundary: bool) -> [f32; 3] {
+    pub fn phase_colour(&self, phase: u32, boundary: bool) -> [f32; 3] {
         match self.phase_colours.get(phase as usize) {
             Some(c) => *c,
             None if boundary => FALLBACK_BOUNDARY,

@@ -5,6 +5,8 @@
 //! - [`camera`]: the pinhole camera from a scene's `[camera]`, or framed automatically.
 //! - [`colour`]: sRGB, the viridis map, phase and attribute colours.
 //! - [`splat`]: the tiled, ray-traced sphere rasteriser (identical output at any thread count).
+//! - [`surface`]: liquid surfaces (meshes reconstructed per phase) instead of fluid spheres,
+//!   bubble films translucent.
 //! - [`sheet`] and [`font`]: the contact sheet and its 5×7 digit labels.
 //! - [`video`]: the ffmpeg command.
 //! - [`preview`]: a run directory's `preview/` folder, frame by frame (`sphrs render`,
@@ -26,6 +28,7 @@ pub mod font;
 pub mod preview;
 pub mod sheet;
 pub mod splat;
+pub mod surface;
 pub mod video;
 
 pub use camera::Camera;
@@ -100,6 +103,31 @@ pub struct Style {
     pub show_boundary: bool,
     /// Sphere radius in m: half the particle spacing, so that a lattice of spheres touches.
     pub radius: f32,
+    /// Draw the fluid as its reconstructed surfaces instead of spheres.
+    pub surfaces: Option<SurfaceStyle>,
+}
+
+/// How the fluid is drawn as surfaces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurfaceStyle {
+    /// The reconstruction.
+    pub settings: sph_mesh::MeshSettings,
+    /// Phases drawn as translucent films: the gas of bubbles, whose surface is the film.
+    pub film_phases: Vec<u32>,
+}
+
+impl SurfaceStyle {
+    /// Surfaces at the scene's spacing with `settings`; the scene's bubble gases (and the
+    /// gas of film-forming emitters) are films.
+    pub fn of_scene(scene: &Scene, settings: sph_mesh::MeshSettings) -> Self {
+        let index = |name: &str| scene.phases.iter().position(|p| p.name == name).map(|k| k as u32);
+        let bubbles = scene.bubbles.iter().filter_map(|b| index(&b.gas_phase));
+        let streams = scene.emitters.iter().filter(|e| e.film_phase.is_some()).filter_map(|e| index(&e.phase));
+        let mut film_phases: Vec<u32> = bubbles.chain(streams).collect();
+        film_phases.sort_unstable();
+        film_phases.dedup();
+        Self { settings, film_phases }
+    }
 }
 
 /// One rendered frame.
@@ -136,7 +164,10 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 pub fn render(snap: &Snapshot, camera: &Camera, style: &Style) -> Result<Rendered, RenderError> {
     snap.checked_len().map_err(|e| RenderError::Camera(format!("malformed frame: {e}")))?;
     let colours = style.colouring.colours(snap);
-    let drawn = |i: usize| style.show_boundary || snap.kind[i] != KIND_BOUNDARY;
+    let spheres_for_fluid = style.surfaces.is_none();
+    let drawn = |i: usize| {
+        if snap.kind[i] == KIND_BOUNDARY { style.show_boundary } else { spheres_for_fluid }
+    };
     let candidates = (0..snap.len()).filter(|&i| drawn(i)).count();
     // Projection is per particle and order-preserving (collect keeps indices in order).
     let splats: Vec<splat::Splat> = (0..snap.len())
@@ -150,7 +181,26 @@ pub fn render(snap: &Snapshot, camera: &Camera, style: &Style) -> Result<Rendere
             Some(splat::Splat { centre, colour: colours[i], boundary: snap.kind[i] == KIND_BOUNDARY, rect })
         })
         .collect();
-    let raster = splat::rasterise(camera, &splats, style.radius);
+    let mut raster = splat::rasterise(camera, &splats, style.radius);
+    let mut in_view = splats.len();
+    if let Some(surfaces) = &style.surfaces {
+        let meshes = sph_mesh::reconstruct(snap, &surfaces.settings).map_err(|e| RenderError::Camera(e.to_string()))?;
+        let layers: Vec<surface::SurfaceLayer<'_>> = meshes
+            .iter()
+            .map(|s| surface::SurfaceLayer {
+                mesh: &s.mesh,
+                colour: style.colouring.phase_colour(s.phase, false),
+                film: surfaces.film_phases.contains(&s.phase),
+            })
+            .collect();
+        in_view += meshes.iter().map(|s| s.particles).sum::<usize>();
+        let drawn = surface::rasterise_surfaces(camera, &layers);
+        let background = colour::BACKGROUND_SRGB.map(|c| colour::srgb_to_linear(c as f32 / 255.0));
+        for p in 0..raster.pixels.len() {
+            let behind = raster.pixels[p].map(|c| (raster.depth[p], c));
+            raster.pixels[p] = drawn.composite(p, behind, background);
+        }
+    }
     let covered = raster.covered();
     if covered == 0 {
         return Err(RenderError::SeesNothing {
@@ -170,7 +220,7 @@ pub fn render(snap: &Snapshot, camera: &Camera, style: &Style) -> Result<Rendere
         }
     }
     let image = RgbaImage::from_raw(camera.width(), camera.height(), bytes).expect("one RGBA quad per pixel");
-    Ok(Rendered { image, covered_pixels: covered, particles_in_view: splats.len() })
+    Ok(Rendered { image, covered_pixels: covered, particles_in_view: in_view })
 }
 
 /// Axis-aligned bounds of the particles drawn (boundary ones when `with_boundary`), ignoring
@@ -244,7 +294,7 @@ pub fn setup(
         spacing.filter(|d| d.is_finite() && *d > 0.0).unwrap_or(0.01 * (bounds.1 - bounds.0).length().max(1e-3));
     let camera = Camera::from_settings(settings, bounds)?;
     let colouring = Colouring::new(settings.colour_by, settings.colour_range, scene);
-    Ok((camera, Style { colouring, show_boundary: settings.show_boundary, radius: 0.5 * spacing }))
+    Ok((camera, Style { colouring, show_boundary: settings.show_boundary, radius: 0.5 * spacing, surfaces: None }))
 }
 
 #[cfg(test)]

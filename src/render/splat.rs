@@ -42,6 +42,8 @@ pub struct Splat {
 pub struct Raster {
     /// Linear RGB per pixel, row-major; `None` where no particle was hit.
     pub pixels: Vec<Option<[f32; 3]>>,
+    /// Camera depth of each pixel's hit (∞ where none), for compositing surfaces.
+    pub depth: Vec<f32>,
 }
 
 impl Raster {
@@ -50,6 +52,9 @@ impl Raster {
         self.pixels.iter().filter(|p| p.is_some()).count()
     }
 }
+
+/// A shaded pixel: linear RGB and camera depth.
+type Shaded = ([f32; 3], f32);
 
 /// The winning hit of one pixel: splat index and depth.
 #[derive(Clone, Copy)]
@@ -72,20 +77,24 @@ pub fn rasterise(camera: &Camera, splats: &[Splat], radius: f32) -> Raster {
             }
         }
     }
-    let tiles: Vec<Vec<Option<[f32; 3]>>> = (0..tx * ty)
+    let tiles: Vec<Vec<Option<Shaded>>> = (0..tx * ty)
         .into_par_iter()
         .map(|t| shade_tile(camera, splats, radius, &bins[t as usize], (t % tx) * TILE, (t / tx) * TILE))
         .collect();
     let mut pixels = vec![None; (w * h) as usize];
+    let mut depth = vec![f32::INFINITY; (w * h) as usize];
     for (t, tile) in tiles.iter().enumerate() {
         let (x0, y0) = ((t as u32 % tx) * TILE, (t as u32 / tx) * TILE);
         let tw = TILE.min(w - x0) as usize;
         for (row, line) in tile.chunks(tw).enumerate() {
             let at = (y0 as usize + row) * w as usize + x0 as usize;
-            pixels[at..at + tw].copy_from_slice(line);
+            for (k, hit) in line.iter().enumerate() {
+                pixels[at + k] = hit.map(|h| h.0);
+                depth[at + k] = hit.map_or(f32::INFINITY, |h| h.1);
+            }
         }
     }
-    Raster { pixels }
+    Raster { pixels, depth }
 }
 
 /// Ray `d` (z = 1) against the sphere at `c`: the near hit's depth, or `None` for a miss.
@@ -101,9 +110,9 @@ fn hit_depth(d: Vec3, c: Vec3, r: f32) -> Option<f32> {
     Some((d.dot(c) - disc.sqrt()) / a)
 }
 
-/// Shades one tile from its particles, returning its pixels row-major (tile width × height,
-/// clipped at the image edge).
-fn shade_tile(camera: &Camera, splats: &[Splat], r: f32, bin: &[u32], x0: u32, y0: u32) -> Vec<Option<[f32; 3]>> {
+/// Shades one tile from its particles, returning its pixels (colour and depth) row-major (tile
+/// width × height, clipped at the image edge).
+fn shade_tile(camera: &Camera, splats: &[Splat], r: f32, bin: &[u32], x0: u32, y0: u32) -> Vec<Option<Shaded>> {
     let x1 = (x0 + TILE).min(camera.width());
     let y1 = (y0 + TILE).min(camera.height());
     let tw = (x1 - x0) as usize;
@@ -143,7 +152,7 @@ fn shade_tile(camera: &Camera, splats: &[Splat], r: f32, bin: &[u32], x0: u32, y
             // The hit point is depth·d (d has z = 1); its offset from the centre is the normal.
             let normal = ((winner.depth * camera.pixel_ray(i, j) - s.centre) / r).normalize_or_zero();
             let light = AMBIENT + (1.0 - AMBIENT) * normal.dot(LIGHT).max(0.0);
-            Some(s.colour.map(|c| c * light))
+            Some((s.colour.map(|c| c * light), winner.depth))
         })
         .collect()
 }

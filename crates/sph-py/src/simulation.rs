@@ -165,6 +165,25 @@ impl PySimulation {
     }
 }
 
+/// The particles of `snap` where `keep`.
+fn keep_only(snap: Snapshot, keep: &[bool]) -> Snapshot {
+    fn pick<T: Copy>(v: &[T], keep: &[bool]) -> Vec<T> {
+        v.iter().zip(keep).filter(|(_, k)| **k).map(|(x, _)| *x).collect()
+    }
+    Snapshot {
+        time: snap.time,
+        position: pick(&snap.position, keep),
+        velocity: pick(&snap.velocity, keep),
+        density: pick(&snap.density, keep),
+        pressure: pick(&snap.pressure, keep),
+        id: pick(&snap.id, keep),
+        phase: pick(&snap.phase, keep),
+        kind: pick(&snap.kind, keep),
+        surface: pick(&snap.surface, keep),
+        film: pick(&snap.film, keep),
+    }
+}
+
 /// The backend a Python `backend=` names.
 fn backend_choice(backend: &str) -> PyResult<BackendChoice> {
     backend
@@ -456,6 +475,52 @@ impl PySimulation {
     #[pyo3(signature = (path, include_boundary = None))]
     fn export_vtk(&self, py: Python<'_>, path: PathBuf, include_boundary: Option<bool>) -> PyResult<()> {
         self.export(py, path, include_boundary, sph_core::io::vtk::write_vtp)
+    }
+
+    /// Reconstructs the liquid surface of the fluid now (of one phase with `phase`, else of all
+    /// fluid particles together) as `sphrs mesh` does, and writes it to `path` as PLY or OBJ
+    /// (by the extension). Returns `{"vertices", "triangles", "volume", "particles"}`.
+    #[pyo3(signature = (path, phase = None))]
+    fn export_surface<'py>(&self, py: Python<'py>, path: PathBuf, phase: Option<&str>) -> PyResult<Bound<'py, PyDict>> {
+        let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        let format = sph_mesh::MeshFormat::parse(&extension.to_ascii_lowercase())
+            .ok_or_else(|| value_error(format!("{}: give a .ply or .obj path", path.display())))?;
+        let (mut snap, dx) = {
+            let sim = self.lock(py)?;
+            let names: Vec<&str> = sim.phases().iter().map(|p| p.name.as_str()).collect();
+            let snap = sim.snapshot(false);
+            let snap = match phase {
+                None => Snapshot { phase: vec![0; snap.len()], ..snap },
+                Some(name) => {
+                    let Some(k) = names.iter().position(|n| *n == name) else {
+                        return Err(value_error(format!("no phase {name:?}: the scene's phases are {names:?}")));
+                    };
+                    let keep: Vec<bool> = snap.phase.iter().map(|&p| p == k as u32).collect();
+                    if !keep.contains(&true) {
+                        return Err(value_error(format!("phase {name:?} has no fluid particles now")));
+                    }
+                    keep_only(snap, &keep)
+                }
+            };
+            (snap, sim.scene().simulation.particle_spacing)
+        };
+        snap.phase.fill(0);
+        let particles = snap.len();
+        let settings = sph_mesh::MeshSettings::new(dx);
+        let mesh = py
+            .detach(|| sph_mesh::reconstruct(&snap, &settings))
+            .map_err(|e| value_error(e.to_string()))?
+            .pop()
+            .map(|s| s.mesh)
+            .unwrap_or_default();
+        py.detach(|| sph_mesh::export::write(&path, &mesh, format))
+            .map_err(|e| PyOSError::new_err(format!("cannot write {}: {e}", path.display())))?;
+        let d = PyDict::new(py);
+        d.set_item("vertices", mesh.vertices.len())?;
+        d.set_item("triangles", mesh.triangles.len())?;
+        d.set_item("volume", mesh.volume())?;
+        d.set_item("particles", particles)?;
+        Ok(d)
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {

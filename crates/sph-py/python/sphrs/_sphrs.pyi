@@ -186,6 +186,9 @@ class Simulation:
         """Writes the current state as binary PLY."""
     def export_vtk(self, path: _Path, include_boundary: bool | None = None) -> None:
         """Writes the current state as VTK XML PolyData (``.vtp``)."""
+    def export_surface(self, path: _Path, phase: str | None = None) -> dict[str, Any]:
+        """Reconstructs the liquid surface (one phase's, or all fluid's) and writes it as PLY or
+        OBJ by the extension; returns vertex and triangle counts, volume and particle count."""
 
 @final
 class ContactAngle:

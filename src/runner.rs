@@ -386,7 +386,7 @@ fn preview_frame(
 }
 
 /// The command line of a paper-scene example: `cargo run --release --example NAME -- [--full]
-/// [--set KEY=VALUE]... [--out DIR] [--frames N] [--no-preview] [--quiet]`.
+/// [--set KEY=VALUE]... [--out DIR] [--frames N] [--no-preview] [--mesh] [--quiet]`.
 ///
 /// The example runs `scenes/NAME.toml` with the `reduced` overrides (a resolution that
 /// finishes in minutes on two cores) unless `--full` is given (the scene as written, at the
@@ -405,7 +405,8 @@ pub fn example_main(name: &str, reduced: &[&str]) -> std::process::ExitCode {
 fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), Failure> {
     let usage = format!(
         "usage: cargo run --release --example {name} -- [--full] [--set KEY=VALUE]... [--out DIR] [--frames N] \
-         [--no-preview] [--quiet]\n  default: the reduced size ({}); --full: scenes/{name}.toml as written",
+         [--no-preview] [--mesh] [--quiet]\n  default: the reduced size ({}); --full: scenes/{name}.toml as written; \
+         --mesh: liquid surfaces in DIR/meshes and in the previews",
         reduced.join(", ")
     );
     // An example owns its output directory: a rerun replaces its earlier frames.
@@ -424,6 +425,7 @@ fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), Failur
                     Some(v.parse().map_err(|_| Failure::input(format!("--frames takes a whole number, got `{v}`")))?);
             }
             "--no-preview" => options.preview = false,
+            "--mesh" => options.mesh = Some(MeshOutput::default()),
             "--quiet" => options.quiet = true,
             "-h" | "--help" => {
                 println!("{usage}");

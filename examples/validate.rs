@@ -8,6 +8,7 @@
 //!   cargo run --release --example validate -- contact       # contact-angle sweep = the calibration
 //!   cargo run --release --example validate -- contact --angles 40,50,55,60,80,100,120,140  # ask θ, get θ?
 //!   cargo run --release --example validate -- surface       # surface detectors compared
+//!   cargo run --release --example validate -- drip [--spacing 0.003]  # the dripping tap's drops against Tate's law (8 s)
 //!   cargo run --release --example validate -- all
 //!
 //!   cargo run --release --example validate -- plot crates/sph-core/src/calibration/contact_angle.csv
@@ -35,7 +36,7 @@
 use sph_core::BackendChoice;
 use sph_core::calibration::contact_angle;
 use sph_validate::args::text_argument;
-use sph_validate::{Options, contact, cube, laplace, oscillation, plot, surface_shapes};
+use sph_validate::{Options, contact, cube, drip, laplace, oscillation, plot, surface_shapes};
 use std::path::Path;
 
 /// The full ratio sweep is the measured wetting calibration that sph-core ships.
@@ -59,7 +60,7 @@ fn main() {
     };
     let options = Options { quick, backend };
     let what = args.first().filter(|a| !a.starts_with("--")).map(String::as_str).unwrap_or("all");
-    let known = ["cube", "laplace", "oscillation", "contact", "surface", "all", "plot"];
+    let known = ["cube", "laplace", "oscillation", "contact", "surface", "drip", "all", "plot"];
     if what == "plot" {
         let csv = args.get(1).map(String::as_str).unwrap_or(SWEEP_CSV);
         if let Err(e) = plot_sweep(Path::new(csv)) {
@@ -82,6 +83,17 @@ fn main() {
     }
     if what == "oscillation" || what == "all" {
         oscillation::oscillation(options);
+    }
+    if what == "drip" || what == "all" {
+        // `--quick`: the reduced run of tests/paper_scenes.rs.
+        // `--spacing DX` runs the tap at another resolution.
+        let spacing = text_argument("--spacing").map(|s| format!("simulation.particle_spacing={s}"));
+        let (mut overrides, duration): (Vec<&str>, f64) =
+            if quick { (vec!["simulation.particle_spacing=0.005"], 4.0) } else { (vec![], 8.0) };
+        if let Some(s) = &spacing {
+            overrides = vec![s.as_str()];
+        }
+        println!("{}", drip::dripping_tap(options, &overrides, duration).table());
     }
     if what == "surface" || what == "all" {
         println!("{}", surface_shapes::detection_table(quick));

@@ -134,61 +134,23 @@ fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
     assert!(white_area > 3.0 * yolk_area, "the white does not spread wider than the yolk");
 }
 
+/// The tap drips drops of one size at a steady rate (sph_validate::drip, `cargo run --release
+/// --example validate -- drip`), and prints their mass against Tate's law with the Harkins–Brown
+/// correction. That comparison does not meet the 15 % asked for: the drops weigh 1.15–1.55 × the
+/// prediction, depending on which rim radius the wetting water hangs from (docs/validation.md,
+/// "Dripping tap"), so it is printed, not asserted.
 #[test]
-fn the_tap_drips_at_a_steady_rate() {
-    let mut sim = load("dripping_tap", &["simulation.duration=8.0"]);
-    let dx = sim.scene().simulation.particle_spacing;
-    let link = 1.5 * dx as f64;
-    let mut seen_in_drops: HashSet<u32> = HashSet::new();
-    let mut detachments: Vec<(f64, usize)> = Vec::new();
-    for _ in 0..sim.frame_count() {
-        sim.advance_frame().unwrap_or_else(|e| panic!("dripping_tap: {e}"));
-        let fluid = fluid_by_id(&sim);
-        let points: Vec<Vec3> = fluid.iter().map(|p| p.1).collect();
-        let labels = analysis::component_labels(&points, link);
-        // The component still in the nozzle (above its mouth at y = 0) is the hanging water.
-        let attached: HashSet<u32> =
-            points.iter().zip(&labels).filter(|(x, _)| x.y > -0.5 * dx).map(|(_, &l)| l).collect();
-        let mut drops: std::collections::HashMap<u32, Vec<u32>> = Default::default();
-        for (k, &l) in labels.iter().enumerate() {
-            if !attached.contains(&l) {
-                drops.entry(l).or_default().push(fluid[k].0);
-            }
-        }
-        for members in drops.values() {
-            // A drop is new when none of its particles was in a drop before; lone particles
-            // shed by a pinch are not drops.
-            if members.len() >= 30 && !members.iter().any(|id| seen_in_drops.contains(id)) {
-                detachments.push((sim.time(), members.len()));
-            }
-            seen_in_drops.extend(members);
-        }
-    }
-    let times: Vec<f64> = detachments.iter().map(|d| d.0).collect();
+fn the_tap_drips_drops_of_one_size_at_a_steady_rate() {
+    let report = sph_validate::drip::dripping_tap(sph_validate::Options::default(), &[], 8.0);
+    println!("{}", report.table());
+    let times: Vec<f64> = report.drops.iter().map(|d| d.time).collect();
     let gaps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
     let mean = gaps.iter().sum::<f64>() / gaps.len().max(1) as f64;
     let sd = (gaps.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / gaps.len().max(1) as f64).sqrt();
-    println!(
-        "tap: {} drops at t = {times:.2?} s (sizes {:?}); interval {mean:.3} ± {sd:.3} s",
-        times.len(),
-        detachments.iter().map(|d| d.1).collect::<Vec<_>>()
-    );
-    // Tate's law: a pendant drop falls when its weight m·g passes 2πrγ, r the nozzle's radius
-    // (real drops are ~0.6 of it, the Harkins–Brown factor).
-    let sph_core::scene::Shape::Cylinder { radius, .. } = sim.scene().solids[0].shape else { panic!("a tube") };
-    let water = sim.info().phases.iter().find(|p| p.name == "water").cloned().expect("water");
-    let gamma = water.surface_tension.expect("a water–water coefficient");
-    let tate = 2.0 * std::f64::consts::PI * radius as f64 * gamma / 9.81;
-    let drop_mass =
-        detachments.iter().map(|d| d.1 as f64).sum::<f64>() / detachments.len().max(1) as f64 * water.mass as f64;
-    println!(
-        "tap: mean drop {:.2} g = {:.2} × Tate's 2πrγ/g = {:.2} g (r = {radius} m, γ = {gamma:.3} N/m)",
-        1e3 * drop_mass,
-        drop_mass / tate,
-        1e3 * tate
-    );
-    assert!(detachments.len() >= 4, "the tap must drip: {} drops", detachments.len());
-    assert!(sd < 0.5 * mean, "drops must come at a steady rate: interval {mean:.3} ± {sd:.3} s");
+    println!("interval {mean:.3} ± {sd:.3} s; drop masses within {:.1} % of their mean", report.spread() * 100.0);
+    assert!(report.drops.len() >= 4, "the tap must drip: {} drops", report.drops.len());
+    assert!(sd < 0.2 * mean, "drops must come at a steady rate: interval {mean:.3} ± {sd:.3} s");
+    assert!(report.spread() < 0.1, "drops of one size: {:.1} %", report.spread() * 100.0);
 }
 
 #[test]

@@ -6,7 +6,6 @@ use sph_core::Simulation;
 use sph_core::geometry::sdf::Sdf;
 use sph_core::glam::Vec3;
 use sph_core::scene::Override;
-use sph_validate::analysis;
 use std::collections::HashSet;
 
 fn scene_path(name: &str) -> String {

@@ -1,5 +1,5 @@
 //! Command-line interface: `sphrs run`, `sphrs info`, `sphrs wetting`, `sphrs surface`, `sphrs bench`,
-//! `sphrs render`.
+//! `sphrs render`, `sphrs mesh`, `sphrs soak`.
 
 /// `println!` for the commands' output: a closed pipe (`sphrs info … | head -1`) ends the
 /// process quietly with success, any other write error (`> /dev/full`) ends it with exit code 4
@@ -15,6 +15,7 @@ mod info;
 mod mesh;
 mod render;
 mod run;
+mod soak;
 mod surface;
 mod wetting;
 
@@ -49,6 +50,9 @@ enum Command {
     Mesh(mesh::MeshArgs),
     /// Render the frames of an earlier run to preview PNGs, a contact sheet and (with ffmpeg) an MP4.
     Render(render::RenderArgs),
+    /// Run every shipped scene past its end (2× its duration, reduced size) and check each frame
+    /// for NaN, fluid outside its container and lost or extra particles.
+    Soak(soak::SoakArgs),
 }
 
 /// A scene file and `--set` overrides, shared by every subcommand.
@@ -138,5 +142,6 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
         Command::Bench(a) => bench::bench(a),
         Command::Render(a) => render::render(a).map_err(Failure::other),
         Command::Mesh(a) => mesh::mesh(a),
+        Command::Soak(a) => soak::soak(a),
     }
 }

@@ -2,6 +2,6 @@
 //! bubbles (scenes/blowing_bubbles.toml). `cargo run --release --example blowing_bubbles`.
 
 fn main() -> std::process::ExitCode {
-    // The paper's size (0–7k particles) is already two-core work: the scene as written.
-    sphrs::runner::example_main("blowing_bubbles", &[])
+    // The reduced size and why: sphrs::paper::PAPER_SCENES.
+    sphrs::runner::example_main("blowing_bubbles")
 }

@@ -3,6 +3,6 @@
 //! cherry_sauce [-- --full]`.
 
 fn main() -> std::process::ExitCode {
-    // Δx = 8 mm: about 2.5× fewer particles than the paper's 10k–40k.
-    sphrs::runner::example_main("cherry_sauce", &["simulation.particle_spacing=0.008"])
+    // The reduced size and why: sphrs::paper::PAPER_SCENES.
+    sphrs::runner::example_main("cherry_sauce")
 }

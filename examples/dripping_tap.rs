@@ -2,7 +2,6 @@
 //! `cargo run --release --example dripping_tap`.
 
 fn main() -> std::process::ExitCode {
-    // The paper's size is already small (0–7k particles: only the water in the nozzle and in
-    // flight is simulated), so the default run is the scene as written.
-    sphrs::runner::example_main("dripping_tap", &[])
+    // The reduced size and why: sphrs::paper::PAPER_SCENES.
+    sphrs::runner::example_main("dripping_tap")
 }

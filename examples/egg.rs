@@ -2,7 +2,6 @@
 //! (scenes/egg.toml). `cargo run --release --example egg [-- --full]`.
 
 fn main() -> std::process::ExitCode {
-    // Δx = 2.5 mm (twice the paper-size spacing): ~3.3k fluid and ~33k boundary particles, a
-    // few minutes on two cores.
-    sphrs::runner::example_main("egg", &["simulation.particle_spacing=0.0025"])
+    // The reduced size and why: sphrs::paper::PAPER_SCENES.
+    sphrs::runner::example_main("egg")
 }

@@ -2,6 +2,6 @@
 //! (scenes/water_crown.toml). `cargo run --release --example water_crown [-- --full]`.
 
 fn main() -> std::process::ExitCode {
-    // Δx = 9 mm: about a third of the paper's particle count, minutes on two cores.
-    sphrs::runner::example_main("water_crown", &["simulation.particle_spacing=0.009"])
+    // The reduced size and why: sphrs::paper::PAPER_SCENES.
+    sphrs::runner::example_main("water_crown")
 }

@@ -2,6 +2,6 @@
 //! (scenes/wetting.toml). `cargo run --release --example wetting`.
 
 fn main() -> std::process::ExitCode {
-    // 11k fluid + 15k boundary particles, near the paper's 9k: the scene as written.
-    sphrs::runner::example_main("wetting", &[])
+    // The reduced size and why: sphrs::paper::PAPER_SCENES.
+    sphrs::runner::example_main("wetting")
 }

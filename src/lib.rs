@@ -16,6 +16,7 @@
 //! ```
 
 pub mod failure;
+pub mod paper;
 pub mod render;
 pub mod runner;
 pub mod signals;

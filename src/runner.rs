@@ -388,11 +388,13 @@ fn preview_frame(
 /// The command line of a paper-scene example: `cargo run --release --example NAME -- [--full]
 /// [--set KEY=VALUE]... [--out DIR] [--frames N] [--no-preview] [--mesh] [--quiet]`.
 ///
-/// The example runs `scenes/NAME.toml` with the `reduced` overrides (a resolution that
-/// finishes in minutes on two cores) unless `--full` is given (the scene as written, at the
+/// The example runs `scenes/NAME.toml` with its reduced overrides from
+/// [`crate::paper::PAPER_SCENES`] (a resolution that finishes in minutes on two cores) unless
+/// `--full` is given (the scene as written, at the
 /// paper's particle count), writes frames and previews under out/NAME/ and prints the
 /// measured cost per frame.
-pub fn example_main(name: &str, reduced: &[&str]) -> std::process::ExitCode {
+pub fn example_main(name: &str) -> std::process::ExitCode {
+    let reduced = crate::paper::paper_scene(name).map_or(&[][..], |s| s.reduced);
     match example(name, reduced, std::env::args().skip(1).collect()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {

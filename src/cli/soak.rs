@@ -4,8 +4,8 @@
 //! Each scene of `scenes/` runs at a reduced size for `--duration-factor` (default 2) times its
 //! `simulation.duration`, so that whatever builds up slowly — drift, energy creeping in, a
 //! wall that leaks one particle a second — has time to show. The paper scenes run at the
-//! reduced size of their example (`cargo run --example NAME`), the others at a spacing that
-//! gives a few thousand particles ([`SOAK_SIZES`]). After every frame (and at frame 0) the soak
+//! reduced size of their example (`cargo run --example NAME`, [`sphrs::paper::PAPER_SCENES`]),
+//! the others at a spacing that gives a few thousand particles ([`SOAK_SIZES`]). After every frame (and at frame 0) the soak
 //! checks:
 //!
 //! 1. **finite state**: no fluid position or velocity is NaN or infinite;
@@ -57,30 +57,24 @@ pub struct SoakArgs {
     json: bool,
 }
 
-/// The size each shipped scene is soaked at, as `--set` overrides. The paper scenes' entries
-/// are the reduced sizes their examples pass to `sphrs::runner::example_main` in
-/// examples/NAME.rs (a unit test below reads those files and keeps the two in step); the
-/// others are chosen for a few thousand fluid particles and at most ~2–3 minutes of a 2×
-/// soak on two cores.
+/// The size each shipped scene that is not a paper scene is soaked at, as `--set` overrides:
+/// a few thousand fluid particles and at most ~2–3 minutes of a 2× soak on two cores. The
+/// paper scenes soak at their examples' reduced size ([`sphrs::paper::PAPER_SCENES`]).
 const SOAK_SIZES: &[(&str, &[&str])] = &[
-    ("blowing_bubbles", &[]),                                    // examples/blowing_bubbles.rs
-    ("cherry_sauce", &["simulation.particle_spacing=0.008"]),    // examples/cherry_sauce.rs
     ("cube_to_sphere", &["simulation.particle_spacing=0.0125"]), // 4.1k fluid (16³)
     ("dam_break", &["simulation.particle_spacing=0.1"]),         // 5.7k fluid, 17k boundary
-    ("dripping_tap", &[]),                                       // examples/dripping_tap.rs
-    ("egg", &["simulation.particle_spacing=0.0025"]),            // examples/egg.rs
     ("hydrostatic_tank", &["simulation.particle_spacing=0.03"]), // 3.3k fluid, 4.8k boundary
-    ("popping_bubbles", &[]),                                    // examples/popping_bubbles.rs
     ("surface_layers", &["simulation.particle_spacing=0.0125"]), // 5.9k fluid
     ("two_fluids", &["simulation.particle_spacing=0.0003"]),     // 2.7k fluid, 8k boundary
-    ("water_crown", &["simulation.particle_spacing=0.009"]),     // examples/water_crown.rs
-    ("wetting", &[]),                                            // examples/wetting.rs
 ];
 
-/// The paper scenes, whose sizes come from their examples.
-#[cfg(test)]
-const EXAMPLES: &[&str] =
-    &["blowing_bubbles", "cherry_sauce", "dripping_tap", "egg", "popping_bubbles", "water_crown", "wetting"];
+/// The soak size of a shipped scene, if it has one.
+fn soak_size(name: &str) -> Option<&'static [&'static str]> {
+    match sphrs::paper::paper_scene(name) {
+        Some(scene) => Some(scene.reduced),
+        None => SOAK_SIZES.iter().find(|(n, _)| *n == name).map(|(_, size)| *size),
+    }
+}
 
 /// One scene to soak.
 struct Case {
@@ -344,8 +338,8 @@ fn cases(args: &SoakArgs) -> Result<Vec<Case>, Failure> {
             selected
         };
         for (name, path) in selected {
-            let size = match SOAK_SIZES.iter().find(|(n, _)| n == name) {
-                Some((_, size)) => size.iter().map(|s| s.to_string()).collect(),
+            let size = match soak_size(name) {
+                Some(size) => size.iter().map(|s| s.to_string()).collect(),
                 None => {
                     eprintln!("warning: {name} has no soak size in src/cli/soak.rs: it is soaked as written");
                     Vec::new()
@@ -617,25 +611,7 @@ mod tests {
     fn every_shipped_scene_has_a_soak_size() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
         let names: Vec<String> = shipped_scenes(&dir).unwrap().into_iter().map(|(n, _)| n).collect();
-        let sized: Vec<&str> = SOAK_SIZES.iter().map(|(n, _)| *n).collect();
-        assert_eq!(names, sized, "SOAK_SIZES lists scenes/*.toml, sorted");
-    }
-
-    /// The string literals of `example_main("NAME", &[…])` in examples/NAME.rs.
-    fn example_overrides(name: &str) -> Vec<String> {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(format!("{name}.rs"));
-        let text = std::fs::read_to_string(&path).unwrap();
-        let call = format!("example_main(\"{name}\", &[");
-        let start = text.find(&call).unwrap_or_else(|| panic!("{} calls {call}…", path.display())) + call.len();
-        let list = &text[start..start + text[start..].find(']').unwrap()];
-        list.split('"').skip(1).step_by(2).map(str::to_owned).collect()
-    }
-
-    #[test]
-    fn the_paper_scenes_soak_at_their_examples_size() {
-        for name in EXAMPLES {
-            let (_, size) = SOAK_SIZES.iter().find(|(n, _)| n == name).unwrap();
-            assert_eq!(example_overrides(name), *size, "examples/{name}.rs and SOAK_SIZES differ");
-        }
+        let missing: Vec<&String> = names.iter().filter(|n| soak_size(n).is_none()).collect();
+        assert!(missing.is_empty(), "scenes without a soak size: {missing:?}");
     }
 }

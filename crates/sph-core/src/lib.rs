@@ -19,7 +19,6 @@
 pub mod backend;
 pub mod bubbles;
 pub mod calibration;
-pub mod checkpoint;
 pub mod emitter;
 pub mod error;
 pub mod geometry;
@@ -43,4 +42,5 @@ pub use backend::{Backend, BackendChoice, BackendError};
 pub use error::{SceneError, SimulationError};
 pub use model::Model;
 pub use scene::Scene;
+pub use simulation::checkpoint;
 pub use simulation::{BodyStats, FrameStats, Simulation, SimulationInfo, StartError, StepStats};

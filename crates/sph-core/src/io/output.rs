@@ -10,6 +10,9 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// The file name of a run directory's checkpoint (`sph_core::checkpoint`).
+pub const CHECKPOINT_FILE: &str = "checkpoint.sphrs";
+
 /// A frame file format.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -32,7 +35,7 @@ impl RunDirectory {
     /// The run files under `dir` (none when it does not exist).
     pub fn scan(dir: &Path) -> Self {
         let mut files = Vec::new();
-        for top in ["stats.jsonl", "scene.json", "frames.pvd", "preview.mp4", crate::checkpoint::FILE_NAME] {
+        for top in ["stats.jsonl", "scene.json", "frames.pvd", "preview.mp4", CHECKPOINT_FILE] {
             let path = dir.join(top);
             if path.is_file() {
                 files.push(path);

@@ -1,7 +1,9 @@
 //! The host loop of a run: the clock and Δt, emitters, bubbles, pops, frames and the user's
 //! reads and writes, over a [`Backend`] that owns the particles and steps them (Algorithm 1).
-//! [`info`] says what a scene resolves to; [`stats`] holds the figures a run reports.
+//! [`info`] says what a scene resolves to; [`stats`] holds the figures a run reports;
+//! [`checkpoint`] saves the whole run to a file and resumes it (`sph_core::checkpoint`).
 
+pub mod checkpoint;
 pub mod divergence;
 pub mod info;
 pub mod stats;

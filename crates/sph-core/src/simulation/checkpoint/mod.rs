@@ -18,13 +18,13 @@
 
 pub mod codec;
 
+use super::Removed;
+use super::divergence::DivergenceWatch;
 use crate::backend::StepStats;
 use crate::bubbles::Bubble;
 use crate::emitter::Emitter;
 use crate::particles::{BoundaryParticles, FluidParticles};
 use crate::scene::Scene;
-use crate::simulation::Removed;
-use crate::simulation::divergence::DivergenceWatch;
 use codec::{DecodeError, Decoder, Encoder, checksum};
 use std::path::Path;
 
@@ -33,7 +33,7 @@ pub const MAGIC: &[u8; 8] = b"SPHRSCKP";
 /// The layout this build writes and reads.
 pub const FORMAT_VERSION: u32 = 1;
 /// A run directory's checkpoint (`sphrs run --checkpoint-every`, `--resume`).
-pub const FILE_NAME: &str = "checkpoint.sphrs";
+pub const FILE_NAME: &str = crate::io::output::CHECKPOINT_FILE;
 /// The largest checkpoint read (bytes): about 200 million particles.
 pub const MAX_CHECKPOINT_BYTES: u64 = 16 << 30;
 /// The sphrs version that writes checkpoints.

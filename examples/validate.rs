@@ -9,6 +9,7 @@
 //!   cargo run --release --example validate -- contact --angles 40,50,55,60,80,100,120,140  # ask θ, get θ?
 //!   cargo run --release --example validate -- surface       # surface detectors compared
 //!   cargo run --release --example validate -- drip [--spacing 0.003]  # the dripping tap's drops against Tate's law (8 s)
+//!   cargo run --release --example validate -- foam          # popping bubbles' films and junctions against Plateau's laws
 //!   cargo run --release --example validate -- all
 //!
 //!   cargo run --release --example validate -- plot crates/sph-core/src/calibration/contact_angle.csv
@@ -36,7 +37,7 @@
 use sph_core::BackendChoice;
 use sph_core::calibration::contact_angle;
 use sph_validate::args::text_argument;
-use sph_validate::{Options, contact, cube, drip, laplace, oscillation, plot, surface_shapes};
+use sph_validate::{Options, contact, cube, drip, foam, laplace, oscillation, plot, surface_shapes};
 use std::path::Path;
 
 /// The full ratio sweep is the measured wetting calibration that sph-core ships.
@@ -60,7 +61,7 @@ fn main() {
     };
     let options = Options { quick, backend };
     let what = args.first().filter(|a| !a.starts_with("--")).map(String::as_str).unwrap_or("all");
-    let known = ["cube", "laplace", "oscillation", "contact", "surface", "drip", "all", "plot"];
+    let known = ["cube", "laplace", "oscillation", "contact", "surface", "drip", "foam", "all", "plot"];
     if what == "plot" {
         let csv = args.get(1).map(String::as_str).unwrap_or(SWEEP_CSV);
         if let Err(e) = plot_sweep(Path::new(csv)) {
@@ -94,6 +95,12 @@ fn main() {
             overrides = vec![s.as_str()];
         }
         println!("{}", drip::dripping_tap(options, &overrides, duration).table());
+    }
+    if what == "foam" || what == "all" {
+        // Before the pop at 2 s, just after it, and settled (the scene as written: 4 bubbles of
+        // radius 0.06 m at Δx = 0.01 m).
+        let figures = foam::popping_bubbles(options, &[], &[1.9, 2.5, 4.0]);
+        println!("{}", foam::tables(&figures, 0.06, 0.01));
     }
     if what == "surface" || what == "all" {
         println!("{}", surface_shapes::detection_table(quick));

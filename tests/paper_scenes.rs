@@ -310,3 +310,32 @@ fn a_closed_obj_fills_a_fluid_volume() {
     assert!((n / ideal - 1.0).abs() < 0.03);
     assert!(far < 0.05);
 }
+
+/// Popping bubbles obey Plateau's laws before and after the pop (sph_validate::foam; `cargo
+/// run --release --example validate -- foam` at the scene's own times): the four bubbles share
+/// six flat films meeting in four junctions, the three left after the pop share three, and
+/// every junction's films meet at 120° ± 5° inside each bubble, every film flat (fitted sphere
+/// radius over 5 bubble radii).
+#[test]
+fn popping_bubbles_meet_at_plateaus_angles_with_flat_walls() {
+    let figures =
+        sph_validate::foam::popping_bubbles(sph_validate::Options::default(), &["pop[0].time=1.0"], &[0.9, 2.0]);
+    println!("{}", sph_validate::foam::tables(&figures, 0.06, 0.01));
+    let counts: Vec<(usize, usize)> = figures.iter().map(|(_, f, j)| (f.len(), j.len())).collect();
+    assert_eq!(counts, [(6, 4), (3, 1)], "films and junctions before and after the pop");
+    for (t, films, junctions) in &figures {
+        for f in films {
+            assert!(
+                f.curvature_radius > 5.0 * 0.06,
+                "t = {t}: film {:?} curved, radius {:.3} m",
+                f.between,
+                f.curvature_radius
+            );
+        }
+        for j in junctions {
+            for a in j.angles_deg {
+                assert!((a - 120.0).abs() < 5.0, "t = {t}: junction {:?} at {:?}", j.bubbles, j.angles_deg);
+            }
+        }
+    }
+}

@@ -13,7 +13,8 @@
 //!   (contact angles and the wetting sweep);
 //! - the solver drivers: [`hydrostatic`] (the settled tank's pressure slope and support) and
 //!   [`dam_break`] (the surge front against time);
-//! - the scene checks: [`drip`] (the dripping tap's drop mass against Tate's law);
+//! - the scene checks: [`drip`] (the dripping tap's drop mass against Tate's law), [`foam`]
+//!   (a bubble cluster's films and junctions against Plateau's laws);
 //! - [`surface_shapes`]: lattice shapes with a ground truth for the surface detectors (§4.3)
 //!   and their comparison table;
 //! - [`plot`]: the contact-angle figure, docs/contact_angle.png.
@@ -28,6 +29,7 @@ pub mod contact;
 pub mod cube;
 pub mod dam_break;
 pub mod drip;
+pub mod foam;
 pub mod hydrostatic;
 pub mod laplace;
 pub mod oscillation;

@@ -55,10 +55,10 @@ fn smallest_eigenvector(m: DMat3) -> DVec3 {
             let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
             let t = if theta == 0.0 { 1.0 } else { t };
             let (c, s) = (1.0 / (t * t + 1.0).sqrt(), t / (t * t + 1.0).sqrt());
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            for column in &mut a {
+                let (akp, akq) = (column[p], column[q]);
+                column[p] = c * akp - s * akq;
+                column[q] = s * akp + c * akq;
             }
             for k in 0..3 {
                 let (apk, aqk) = (a[p][k], a[q][k]);

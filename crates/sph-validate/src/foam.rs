@@ -60,11 +60,9 @@ fn smallest_eigenvector(m: DMat3) -> DVec3 {
                 column[p] = c * akp - s * akq;
                 column[q] = s * akp + c * akq;
             }
-            for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
-            }
+            let (column_p, column_q) = (a[p], a[q]);
+            a[p] = std::array::from_fn(|k| c * column_p[k] - s * column_q[k]);
+            a[q] = std::array::from_fn(|k| s * column_p[k] + c * column_q[k]);
             for row in &mut v {
                 let (vp, vq) = (row[p], row[q]);
                 row[p] = c * vp - s * vq;

@@ -217,7 +217,7 @@ mod tests {
                 for k in -5..=5 {
                     let p = Vec3::new(i as f32 * dx, j as f32 * dx, k as f32 * dx);
                     let r = (p.x * p.x + p.y * p.y).sqrt();
-                    if r > 0.1 || r < 1e-6 {
+                    if !(1e-6..=0.1).contains(&r) {
                         continue;
                     }
                     let angle = p.y.atan2(p.x).to_degrees().rem_euclid(360.0);

@@ -47,8 +47,8 @@ pub const PAPER_SCENES: &[PaperScene] = &[
     },
     PaperScene {
         name: "cherry_sauce",
-        reduced: &["simulation.particle_spacing=0.008"],
-        size_note: "Δx = 8 mm: about 2.5× fewer particles than the paper's 10k–40k",
+        reduced: &[],
+        size_note: "the scene as written (Δx = 5.9 mm, the paper's): coarser, the sauce sprays off the ball",
         action: 2.0,
         table1: Table1 { particles: "10k–40k", steps_per_frame: 1, ms_per_frame: 14.6 },
     },

@@ -135,10 +135,10 @@ fn wetting_and_info_print_the_interaction_table() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("discrete ratio 1.0485"), "{text}");
     // Each phase's ν, and for a solid whether its wall slips (docs/scene-format.md).
-    assert!(text.contains("wall friction ν = 0 (free slip)"), "{text}");
-    let o = sphrs(&["info", scene, "--set", "phase[2].viscosity=1e-5"]);
-    let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("wall friction ν = 1e-5 m²/s"), "{text}");
+    let o = sphrs(&["info", scene, "--set", "phase[2].viscosity=0"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("wall friction ν = 0 (free slip)"), "{text}");
     let o = sphrs(&["wetting", scene, "--set", "simulation.wetting_relation=paper"]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("`paper` (*) is the relation"), "{text}");

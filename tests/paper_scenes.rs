@@ -1,5 +1,5 @@
 //! The paper's scenes end to end (issue 6): every shipped scene starts at a reduced size, the
-//! egg cracks and its white spreads wider than its yolk, the tap drips at a steady rate, and a
+//! egg cracks and its white runs out into a puddle round its yolk, the tap drips at a steady rate, and a
 //! closed OBJ container holds a poured fluid.
 
 use sph_core::Simulation;
@@ -74,17 +74,14 @@ fn every_shipped_scene_starts_at_a_reduced_size() {
 }
 
 #[test]
-fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
-    let dx = 0.003f32;
-    let mut sim = load("egg", &["simulation.particle_spacing=0.003", "simulation.duration=1.5"]);
+fn the_egg_cracks_and_the_white_runs_out_round_the_yolk() {
+    // The example's size: at 3 mm the yolk (4 particles in radius) tears on landing.
+    let dx = 0.0025f32;
+    let mut sim = load("egg", &["simulation.particle_spacing=0.0025"]);
     let scene = sim.scene().clone();
-    let white = sim.phases().index_of("white").expect("white") as u16;
-    let yolk = sim.phases().index_of("yolk").expect("yolk") as u16;
     let shell = Sdf::of(&scene.solids[0].shape).expect("an ellipsoid shell");
     let crack_opens = scene.solids[0].keyframes[0].time as f64;
     let plate_half = 0.15 - 2.0 * dx;
-    let sph_core::scene::Shape::Ellipsoid { centre, radii } = scene.solids[0].shape else { panic!("an ellipsoid") };
-    let egg_bottom = centre[1] - radii[1];
     let mut below: HashSet<u32> = HashSet::new();
     let mut last_above: std::collections::HashMap<u32, bool> = Default::default();
     let mut outside_before_crack = 0;
@@ -105,32 +102,39 @@ fn the_egg_cracks_and_the_white_spreads_wider_than_the_yolk() {
             last_above.insert(id, above);
         }
     }
-    let fluid = fluid_by_id(&sim);
-    let on_plate = |phase: u16| -> Vec<Vec3> {
-        fluid.iter().filter(|p| p.2 == phase && p.1.y < 4.0 * dx && p.1.y > -dx).map(|p| p.1).collect()
-    };
-    let left_shell = fluid.iter().filter(|p| p.1.y < egg_bottom).count() as f64 / fluid.len() as f64;
-    // Footprint: the area of the plate's Δx cells the phase covers.
-    let footprint = |pts: &[Vec3]| {
-        let cells: HashSet<(i32, i32)> =
-            pts.iter().map(|p| ((p.x / dx).floor() as i32, (p.z / dx).floor() as i32)).collect();
-        cells.len() as f64 * (dx * dx) as f64
-    };
-    let (white_area, yolk_area) = (footprint(&on_plate(white)), footprint(&on_plate(yolk)));
-    let yolk_total = fluid.iter().filter(|p| p.2 == yolk).count();
+    let egg = sph_validate::egg::measure(&sim);
     println!(
-        "egg at Δx = {dx}: {:.1} % of the fluid below the egg's bottom at t = {:.2} s (the rest wets the shell); footprint white {white_area:.4} m², \
-         yolk {yolk_area:.4} m² ({} yolk particles on the plate of {yolk_total}); {outside_before_crack} outside \
-         the shell before the crack, {} through the plate",
-        100.0 * left_shell,
+        "egg at Δx = {dx}, t = {:.2} s: {outside_before_crack} outside the shell before the crack, {} through the plate; {egg:#?}",
         sim.time(),
-        on_plate(yolk).len(),
         below.len()
     );
     assert_eq!(outside_before_crack, 0, "fluid passed through the closed shell");
     assert!(below.is_empty(), "fluid passed through the plate: ids {:?}", below.iter().take(5).collect::<Vec<_>>());
-    assert!(left_shell > 0.5, "the fluid did not leave the shell");
-    assert!(white_area > 3.0 * yolk_area, "the white does not spread wider than the yolk");
+    // The figure (sph_validate::egg; docs/validation.md, "Cracking an egg").
+    assert!(egg.white_on_shells < 0.05, "the shells did not drain");
+    assert!(egg.two_thick > 0.5, "the white is a sheet one particle thick");
+    assert!(egg.sheet_connected > 0.85, "the white is not one sheet");
+    assert!(egg.ring_coverage > 0.9, "the white does not touch the yolk all round");
+    assert!(egg.yolk_connected > 0.95, "the yolk broke up");
+    assert!(egg.yolk_cap.height > 4.0 * egg.spacing, "the yolk is not a dome");
+}
+
+/// Cherry sauce coats its ball as one film and leaves its underside as one stream
+/// (sph_validate::sauce; docs/validation.md, "Cherry sauce on a ball"), at the scene's own
+/// Δx = 5.9 mm for 2 s of its 5.
+#[test]
+fn cherry_sauce_coats_its_ball_and_runs_off_its_underside() {
+    let figures =
+        sph_validate::sauce::cherry_sauce(sph_validate::Options::default(), &["simulation.duration=2.0"], &[1.0, 2.0]);
+    println!("{}", sph_validate::sauce::table(&figures));
+    for f in &figures {
+        assert!(f.wetted > 0.9, "the sauce did not run round the ball: {f:?}");
+        assert!(f.coverage > 0.85, "the sauce dots the ball, it does not coat it: {f:?}");
+        assert!(f.isolated < 0.02, "the sauce sprays: {f:?}");
+        assert!(f.below > 100 && f.isolated_below < 0.02, "no stream from the underside: {f:?}");
+    }
+    let last = figures.last().expect("two times");
+    assert!(last.drips.len() < 100, "the sauce leaves the ball in pieces, not as a stream: {last:?}");
 }
 
 /// The tap drips drops of one size at a steady rate (sph_validate::drip, `cargo run --release

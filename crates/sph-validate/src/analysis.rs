@@ -328,6 +328,37 @@ pub fn component_labels(points: &[Vec3], link: f64) -> Vec<u32> {
     (0..n as u32).map(|i| sets.find(i)).collect()
 }
 
+/// For each of `points`, whether a point of `others` lies closer than `distance` (strictly):
+/// which fluid particles touch another phase or a solid. All false when `others` is empty.
+pub fn near(points: &[Vec3], others: &[Vec3], distance: f64) -> Vec<bool> {
+    if others.is_empty() || distance.is_nan() || distance <= 0.0 {
+        return vec![false; points.len()];
+    }
+    let pts = to_dvec(others);
+    let (lo, hi) = bounds(&pts);
+    let grid = HashGrid::new(&pts, lo, distance.max((hi - lo).max_element() / KEY_RANGE));
+    let d2 = distance * distance;
+    points
+        .par_iter()
+        .map(|p| {
+            let p = p.as_dvec3();
+            let k = grid.key(p);
+            // Cells of `distance`: every closer point lies in the 27 cells about p.
+            let mut found = false;
+            for ring in 0..=1 {
+                for_ring(ring, |o| {
+                    found = found
+                        || grid
+                            .items_at((k.0 + o.0, k.1 + o.1, k.2 + o.2))
+                            .iter()
+                            .any(|&j| p.distance_squared(pts[j as usize]) < d2);
+                });
+            }
+            found
+        })
+        .collect()
+}
+
 /// Number of points outside the largest component at link length `link` (ejected particles and
 /// filaments; used with 2Δx). 0 for an empty set.
 pub fn outside_main_body(points: &[Vec3], link: f64) -> usize {
@@ -937,6 +968,23 @@ fn symmetric_eigenvalues(m: [[f64; 3]; 3]) -> [f64; 3] {
 mod tests {
     use super::*;
     use sph_core::rng;
+
+    #[test]
+    fn near_finds_the_points_within_reach_of_another_set() {
+        let others: Vec<Vec3> = (0..20).map(|i| Vec3::new(i as f32 * 0.1, 0.0, 0.0)).collect();
+        let points = [
+            Vec3::new(0.55, 0.09, 0.0),
+            Vec3::new(0.55, 0.11, 0.0),
+            Vec3::new(-0.5, 0.0, 0.0),
+            Vec3::new(1.9, 0.0, 0.099),
+        ];
+        // Against a brute-force scan.
+        let brute: Vec<bool> = points.iter().map(|p| others.iter().any(|q| p.distance(*q) < 0.1)).collect();
+        assert_eq!(near(&points, &others, 0.1), brute);
+        assert_eq!(brute, [false, false, false, true]);
+        assert_eq!(near(&points, &others, 0.12), [true, false, false, true]);
+        assert_eq!(near(&points, &[], 1.0), [false; 4]);
+    }
 
     #[test]
     fn radial_distribution_counts_the_shells_of_a_cubic_lattice() {

@@ -45,6 +45,13 @@ pub fn text_argument(flag: &str) -> Option<String> {
     args.get(at + 1).cloned()
 }
 
+/// Every value after a `--set` on the example's command line (`--set 'interaction[1].c=-2e4'`),
+/// as scene overrides for the scene checks.
+pub fn set_arguments() -> Vec<String> {
+    let args: Vec<String> = std::env::args().collect();
+    args.windows(2).filter(|pair| pair[0] == "--set").map(|pair| pair[1].clone()).collect()
+}
+
 /// The first number after `flag` (`--k 1.4`).
 pub(crate) fn scalar_argument(flag: &str) -> Option<f32> {
     list_argument(flag).and_then(|v| v.first().copied())

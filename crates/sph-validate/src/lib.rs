@@ -13,7 +13,9 @@
 //!   (contact angles and the wetting sweep);
 //! - the solver drivers: [`hydrostatic`] (the settled tank's pressure slope and support) and
 //!   [`dam_break`] (the surge front against time);
-//! - the scene checks: [`drip`] (the dripping tap's drop mass against Tate's law), [`foam`]
+//! - the scene checks: [`drip`] (the dripping tap's drop mass against Tate's law), [`egg`]
+//!   (where the cracked egg's white and yolk come to rest), [`sauce`] (whether cherry sauce
+//!   coats its ball and drips), [`foam`]
 //!   (a bubble cluster's films and junctions against Plateau's laws);
 //! - [`surface_shapes`]: lattice shapes with a ground truth for the surface detectors (§4.3)
 //!   and their comparison table;
@@ -29,11 +31,13 @@ pub mod contact;
 pub mod cube;
 pub mod dam_break;
 pub mod drip;
+pub mod egg;
 pub mod foam;
 pub mod hydrostatic;
 pub mod laplace;
 pub mod oscillation;
 pub mod plot;
+pub mod sauce;
 mod setup;
 pub mod surface_shapes;
 

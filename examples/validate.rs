@@ -11,12 +11,13 @@
 //!   cargo run --release --example validate -- drip [--spacing 0.003]  # the dripping tap's drops against Tate's law (8 s)
 //!   cargo run --release --example validate -- egg [--spacing 0.0025]  # where the cracked egg's white and yolk come to rest
 //!   cargo run --release --example validate -- sauce [--spacing 0.007]  # cherry sauce's film on its ball and its drips
+//!   cargo run --release --example validate -- crown [--spacing 0.009] [--for 0.25]  # the water crown's wall and radius
 //!   cargo run --release --example validate -- foam          # popping bubbles' films and junctions against Plateau's laws
 //!   cargo run --release --example validate -- all
 //!
 //!   cargo run --release --example validate -- plot crates/sph-core/src/calibration/contact_angle.csv
 //!
-//! `egg` and `sauce` take `--set KEY=VALUE` (repeated) as `sphrs run` does, to measure a changed scene.
+//! `egg`, `sauce` and `crown` take `--set KEY=VALUE` (repeated) as `sphrs run` does, to measure a changed scene.
 //!
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
 //! `--backend NAME` steps every run on that backend (default `cpu`; `--help` lists them);
@@ -41,7 +42,7 @@
 use sph_core::BackendChoice;
 use sph_core::calibration::contact_angle;
 use sph_validate::args::{set_arguments, text_argument};
-use sph_validate::{Options, contact, cube, drip, egg, foam, laplace, oscillation, plot, sauce, surface_shapes};
+use sph_validate::{Options, contact, crown, cube, drip, egg, foam, laplace, oscillation, plot, sauce, surface_shapes};
 use std::path::Path;
 
 /// The full ratio sweep is the measured wetting calibration that sph-core ships.
@@ -65,7 +66,20 @@ fn main() {
     };
     let options = Options { quick, backend };
     let what = args.first().filter(|a| !a.starts_with("--")).map(String::as_str).unwrap_or("all");
-    let known = ["cube", "laplace", "oscillation", "contact", "surface", "drip", "egg", "sauce", "foam", "all", "plot"];
+    let known = [
+        "cube",
+        "laplace",
+        "oscillation",
+        "contact",
+        "surface",
+        "drip",
+        "egg",
+        "sauce",
+        "crown",
+        "foam",
+        "all",
+        "plot",
+    ];
     if what == "plot" {
         let csv = args.get(1).map(String::as_str).unwrap_or(SWEEP_CSV);
         if let Err(e) = plot_sweep(Path::new(csv)) {
@@ -116,6 +130,16 @@ fn main() {
         sets.extend(set_arguments());
         let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
         println!("{}", sauce::table(&sauce::cherry_sauce(options, &sets, &[1.0, 2.0, 3.0, 4.0, 5.0])));
+    }
+    if what == "crown" || what == "all" {
+        // The scene as written (Δx = 5.9 mm, the example's size) unless `--spacing DX`; 0.25 s
+        // from the contact, or `--for T`.
+        let mut sets: Vec<String> =
+            text_argument("--spacing").map(|s| format!("simulation.particle_spacing={s}")).into_iter().collect();
+        sets.extend(set_arguments());
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let span = text_argument("--for").map_or(0.25, |t| t.parse().expect("--for T (seconds)"));
+        println!("{}", crown::water_crown(options, &sets, span).table());
     }
     if what == "foam" || what == "all" {
         // Before the pop at 2 s, just after it, and settled (the scene as written: 4 bubbles of

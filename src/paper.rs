@@ -40,8 +40,8 @@ pub const PAPER_SCENES: &[PaperScene] = &[
     },
     PaperScene {
         name: "water_crown",
-        reduced: &["simulation.particle_spacing=0.009"],
-        size_note: "Δx = 9 mm: ~33k fluid particles",
+        reduced: &["simulation.duration=0.5"],
+        size_note: "the scene's own Δx = 5.9 mm (~250k particles; coarser, the crown wall does not rise a drop diameter), its first 0.5 s",
         action: 0.05,
         table1: Table1 { particles: "232k", steps_per_frame: 2, ms_per_frame: 52.0 },
     },

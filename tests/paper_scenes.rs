@@ -137,6 +137,29 @@ fn cherry_sauce_coats_its_ball_and_runs_off_its_underside() {
     assert!(last.drips.len() < 100, "the sauce leaves the ball in pieces, not as a stream: {last:?}");
 }
 
+/// The water crown rises as a wall all round the crater, one drop diameter above the pool, its
+/// rim shedding droplets, and its base radius grows as Yarin & Weiss's √t law says
+/// (sph_validate::crown; docs/validation.md, "Water crown"): the scene as written, to the
+/// crown's highest, 0.17 s after the contact.
+#[test]
+fn the_water_crown_rises_a_drop_diameter_and_spreads_as_the_square_root_of_time() {
+    let report = sph_validate::crown::water_crown(sph_validate::Options::default(), &[], 0.17);
+    println!("{}", report.table());
+    let rising: Vec<_> = report.frames.iter().filter(|f| f.since_contact >= 0.05).collect();
+    assert!(rising.iter().all(|f| sph_validate::crown::CrownReport::is_wall(f)), "the crown is not a wall all round");
+    let highest = rising.iter().map(|f| f.height).fold(0.0, f64::max);
+    assert!(
+        highest >= report.diameter,
+        "the crown rose {highest} m, less than the drop's diameter {}",
+        report.diameter
+    );
+    assert!(rising.iter().all(|f| f.droplets > 50), "the rim does not break into droplets");
+    for f in report.frames.iter().filter(|f| f.since_contact >= sph_validate::crown::RADIUS_FROM) {
+        let ratio = f.base_radius / report.yarin_weiss(f.since_contact);
+        assert!((0.75..1.1).contains(&ratio), "base radius {ratio:.2} × Yarin–Weiss at {:.3} s", f.since_contact);
+    }
+}
+
 /// The tap drips drops of one size at a steady rate (sph_validate::drip, `cargo run --release
 /// --example validate -- drip`), and prints their mass against Tate's law with the Harkins–Brown
 /// correction. That comparison does not meet the 15 % asked for: the drops weigh 1.15–1.55 × the

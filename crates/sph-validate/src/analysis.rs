@@ -359,6 +359,48 @@ pub fn near(points: &[Vec3], others: &[Vec3], distance: f64) -> Vec<bool> {
         .collect()
 }
 
+/// For each point, how many other points lie closer than `distance` (strictly): a particle in a
+/// sheet has several, one in a chain two, a lone one none.
+pub fn neighbour_counts(points: &[Vec3], distance: f64) -> Vec<usize> {
+    if points.is_empty() || distance.is_nan() || distance <= 0.0 {
+        return vec![0; points.len()];
+    }
+    let pts = to_dvec(points);
+    let (lo, hi) = bounds(&pts);
+    let grid = HashGrid::new(&pts, lo, distance.max((hi - lo).max_element() / KEY_RANGE));
+    let d2 = distance * distance;
+    (0..pts.len())
+        .into_par_iter()
+        .map(|i| {
+            let (p, k) = (pts[i], grid.key(pts[i]));
+            let mut count = 0;
+            for ring in 0..=1 {
+                for_ring(ring, |o| {
+                    count += grid
+                        .items_at((k.0 + o.0, k.1 + o.1, k.2 + o.2))
+                        .iter()
+                        .filter(|&&j| j as usize != i && p.distance_squared(pts[j as usize]) < d2)
+                        .count();
+                });
+            }
+            count
+        })
+        .collect()
+}
+
+/// For each point, whether it belongs to the largest connected component (links as in
+/// [`component_sizes`]; of equal ones, the one holding the earliest point).
+pub fn in_largest_component(points: &[Vec3], link: f64) -> Vec<bool> {
+    let labels = component_labels(points, link);
+    let mut count = vec![0usize; points.len()];
+    for &l in &labels {
+        count[l as usize] += 1;
+    }
+    let Some(&largest) = count.iter().max() else { return Vec::new() };
+    let main = labels.iter().copied().find(|&l| count[l as usize] == largest);
+    labels.iter().map(|&l| Some(l) == main).collect()
+}
+
 /// Number of points outside the largest component at link length `link` (ejected particles and
 /// filaments; used with 2Δx). 0 for an empty set.
 pub fn outside_main_body(points: &[Vec3], link: f64) -> usize {
@@ -984,6 +1026,20 @@ mod tests {
         assert_eq!(brute, [false, false, false, true]);
         assert_eq!(near(&points, &others, 0.12), [true, false, false, true]);
         assert_eq!(near(&points, &[], 1.0), [false; 4]);
+    }
+
+    #[test]
+    fn neighbour_counts_tell_a_sheet_from_a_chain() {
+        // A 5×5 square sheet of spacing 1 and a chain of 5 beside it, far away.
+        let mut points: Vec<Vec3> = (0..25).map(|k| Vec3::new((k % 5) as f32, 0.0, (k / 5) as f32)).collect();
+        points.extend((0..5).map(|k| Vec3::new(100.0 + k as f32, 0.0, 0.0)));
+        let counts = neighbour_counts(&points, 1.5);
+        assert_eq!(counts[12], 8, "the sheet's centre has 4 edge and 4 diagonal neighbours");
+        assert_eq!(counts[0], 3, "a corner");
+        assert_eq!(&counts[25..], &[1, 2, 2, 2, 1], "the chain");
+        let brute: Vec<usize> =
+            points.iter().map(|p| points.iter().filter(|q| *q != p && p.distance(**q) < 1.5).count()).collect();
+        assert_eq!(counts, brute);
     }
 
     #[test]

@@ -14,7 +14,9 @@
 //!   y = 0 (the cap formula and the sphere fit above 2Δx).
 
 use crate::Options;
-use crate::analysis::{CapMeasure, component_labels, component_sizes, contact_angle, isolated_count, near};
+use crate::analysis::{
+    CapMeasure, component_labels, component_sizes, contact_angle, in_largest_component, isolated_count, near,
+};
 use sph_core::Simulation;
 use sph_core::calibration::wetting::{ThreePhase, WettingRelation, contact_angle_three_phase};
 use sph_core::glam::Vec3;
@@ -144,15 +146,8 @@ pub fn measure(sim: &Simulation) -> EggFigures {
     let thick = spans.values().filter(|(lo, hi)| (hi - lo) as f64 >= 0.75 * dx).count();
     let sheet_area = spans.len() as f64 * 4.0 * dx * dx;
 
-    let yolk_labels = component_labels(&yolk, 2.0 * dx);
-    let main_yolk: Vec<Vec3> = {
-        let mut count: HashMap<u32, usize> = HashMap::new();
-        for &l in &yolk_labels {
-            *count.entry(l).or_default() += 1;
-        }
-        let main = count.iter().max_by_key(|(_, c)| **c).map(|(l, _)| *l);
-        yolk.iter().zip(&yolk_labels).filter(|(_, l)| Some(**l) == main).map(|(p, _)| *p).collect()
-    };
+    let main_yolk: Vec<Vec3> =
+        yolk.iter().zip(in_largest_component(&yolk, 2.0 * dx)).filter(|(_, main)| *main).map(|(p, _)| *p).collect();
     let axis = crate::analysis::centroid(&main_yolk);
     let touched = near(&main_yolk, &sheet, 2.0 * dx);
     let sector = |p: &Vec3| {

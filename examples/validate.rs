@@ -12,12 +12,13 @@
 //!   cargo run --release --example validate -- egg [--spacing 0.0025]  # where the cracked egg's white and yolk come to rest
 //!   cargo run --release --example validate -- sauce [--spacing 0.007]  # cherry sauce's film on its ball and its drips
 //!   cargo run --release --example validate -- crown [--spacing 0.009] [--for 0.25]  # the water crown's wall and radius
+//!   cargo run --release --example validate -- blowing [--scene FILE]  # bubbles blown from the nozzle: pinch-offs, sizes, the stream's neck
 //!   cargo run --release --example validate -- foam          # popping bubbles' films and junctions against Plateau's laws
 //!   cargo run --release --example validate -- all
 //!
 //!   cargo run --release --example validate -- plot crates/sph-core/src/calibration/contact_angle.csv
 //!
-//! `egg`, `sauce` and `crown` take `--set KEY=VALUE` (repeated) as `sphrs run` does, to measure a changed scene.
+//! `egg`, `sauce`, `crown` and `blowing` take `--set KEY=VALUE` (repeated) as `sphrs run` does, to measure a changed scene.
 //!
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
 //! `--backend NAME` steps every run on that backend (default `cpu`; `--help` lists them);
@@ -42,7 +43,9 @@
 use sph_core::BackendChoice;
 use sph_core::calibration::contact_angle;
 use sph_validate::args::{set_arguments, text_argument};
-use sph_validate::{Options, contact, crown, cube, drip, egg, foam, laplace, oscillation, plot, sauce, surface_shapes};
+use sph_validate::{
+    Options, blowing, contact, crown, cube, drip, egg, foam, laplace, oscillation, plot, sauce, surface_shapes,
+};
 use std::path::Path;
 
 /// The full ratio sweep is the measured wetting calibration that sph-core ships.
@@ -76,6 +79,7 @@ fn main() {
         "egg",
         "sauce",
         "crown",
+        "blowing",
         "foam",
         "all",
         "plot",
@@ -140,6 +144,13 @@ fn main() {
         let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
         let span = text_argument("--for").map_or(0.25, |t| t.parse().expect("--for T (seconds)"));
         println!("{}", crown::water_crown(options, &sets, span).table());
+    }
+    if what == "blowing" || what == "all" {
+        // The scene as written, or `--scene FILE`; the stream's shape every 5th frame.
+        let sets = set_arguments();
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let scene = text_argument("--scene").unwrap_or_else(|| blowing::SCENE.into());
+        println!("{}", blowing::blowing_bubbles(options, &scene, &sets).table(5));
     }
     if what == "foam" || what == "all" {
         // Before the pop at 2 s, just after it, and settled (the scene as written: 4 bubbles of

@@ -1,24 +1,37 @@
 #!/usr/bin/env bash
-# Regenerates docs/gallery/*.png: runs every paper scene at its example's default (reduced)
-# size with previews, then renders one frame of each at 320×240 into docs/gallery/.
-#   bash scripts/gallery.sh [SCENE...]        (about 15 minutes on two cores for all)
+# Regenerates docs/gallery/: runs every paper scene at its example's default size (src/paper.rs
+# says which, and why), renders each frame of it from its reconstructed liquid surfaces at
+# 640×480 (`sphrs render --mesh`), and writes a strip of four frames, docs/gallery/NAME.jpg,
+# and the whole run as docs/gallery/NAME.mp4. Needs ffmpeg on PATH for both.
+#   bash scripts/gallery.sh [SCENE...]        (about 25 minutes on two cores for all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+command -v ffmpeg >/dev/null || { echo "scripts/gallery.sh: ffmpeg is needed for the strips and the MP4s (apt-get install ffmpeg)" >&2; exit 1; }
 cargo build --release --examples --bin sphrs
 mkdir -p docs/gallery
-# scene:frame shown (chosen where the scene's action is)
-shots=(egg:45 water_crown:12 cherry_sauce:150 dripping_tap:72 blowing_bubbles:60 wetting:30 popping_bubbles:60)
+# scene:the four frames of its strip (chosen where the scene's action is)
+shots=(
+  egg:9,24,45,90
+  water_crown:3,6,9,15
+  cherry_sauce:10,25,100,250
+  wetting:1,5,10,30
+  dripping_tap:58,62,65,67
+  blowing_bubbles:17,25,42,70
+  popping_bubbles:45,50,55,100
+)
 for shot in "${shots[@]}"; do
-  scene=${shot%%:*}; frame=${shot##*:}
+  scene=${shot%%:*}; frames=${shot##*:}
   if [ $# -gt 0 ] && [[ " $* " != *" $scene "* ]]; then continue; fi
-  out=out/$scene
-  if [ -f "examples/$scene.rs" ]; then
-    cargo run --release -q --example "$scene" -- --quiet --no-preview --out "$out"
-  else
-    ./target/release/sphrs run "scenes/$scene.toml" --quiet --overwrite --out "$out"
-  fi
-  ./target/release/sphrs render "$out" --width 320 --height 240 --quiet
-  printf -v name 'frame_%05d.png' "$frame"
-  cp "$out/preview/$name" "docs/gallery/$scene.png"
-  echo "docs/gallery/$scene.png: frame $frame of $out"
+  out=out/gallery/$scene
+  start=$SECONDS
+  cargo run --release -q --example "$scene" -- --quiet --no-preview --out "$out"
+  ./target/release/sphrs render "$out" --mesh --width 640 --height 480 --quiet
+  inputs=()
+  for f in ${frames//,/ }; do
+    printf -v name 'frame_%05d.png' "$f"
+    inputs+=(-i "$out/preview/$name")
+  done
+  ffmpeg -loglevel error -y "${inputs[@]}" -filter_complex hstack=inputs=4 -q:v 3 "docs/gallery/$scene.jpg"
+  cp "$out/preview.mp4" "docs/gallery/$scene.mp4"
+  echo "docs/gallery/$scene.jpg (frames $frames) and $scene.mp4 from $out: $((SECONDS - start)) s"
 done

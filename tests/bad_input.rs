@@ -350,3 +350,28 @@ fn a_fixed_step_above_the_capillary_step_is_warned_with_the_stable_one() {
     println!("{note}");
     assert!(note.contains("capillary step") && note.contains("simulation.substeps ≥"), "{note}");
 }
+
+/// A coefficient that single precision cannot hold (found by tests/fuzz.rs): a fluid so dense
+/// that its `surface_tension` resolves to a c that rounds to 0, and a contact angle relative to
+/// that cohesion, is refused at the entry with the figure, not a panic in the model's build.
+#[test]
+fn a_coefficient_single_precision_cannot_hold_is_refused_at_its_entry() {
+    let text = GOOD.replace("kind = \"fluid\"", "kind = \"fluid\"\nrest_density = 3.4e38")
+        + "\n[[interaction]]\nphases = [\"water\", \"water\"]\nsurface_tension = 0.07\n\
+           [[interaction]]\nphases = [\"water\", \"wall\"]\ncontact_angle_deg = 70.0\n";
+    let scene = SceneSource::from_text("dense.toml", SourceFormat::Toml, &text).load(&[]).map(|(s, _)| s);
+    let error = scene.and_then(|s| sph_core::Model::build(&s).map(|_| ())).expect_err("refused");
+    let msg = error.to_string();
+    println!("{msg}");
+    assert!(msg.contains("interaction[0]") && msg.contains("single precision"), "{msg}");
+}
+
+/// A spacing past single precision's reach (found by tests/fuzz.rs: 3.4e38 made h infinite and
+/// the lattice sum loop for ever) is refused with the range.
+#[test]
+fn a_spacing_beyond_single_precision_is_refused_not_looped_on() {
+    for spacing in ["3.4e38", "1e-9", "2000.0"] {
+        let msg = load_error(&GOOD.replace("particle_spacing = 0.05", &format!("particle_spacing = {spacing}")));
+        assert!(msg.contains("particle_spacing") && msg.contains("within [1e-6, 1000]"), "{msg}");
+    }
+}

@@ -3,7 +3,7 @@
 //! (mutated files). No input may panic or take long, and every rejected scene is a
 //! `SceneError` whose problems each have a location (a key or a line). CI runs
 //! `SPHRS_FUZZ_CASES` cases per target (default 2,000); set it higher for a longer run, and
-//! `SPHRS_FUZZ_SEED` to replay one.
+//! `SPHRS_FUZZ_SEED` to replay one. A case that hangs ends the run, naming it (a watchdog).
 
 use sph_core::Model;
 use sph_core::geometry::mesh::TriMesh;
@@ -11,7 +11,10 @@ use sph_core::io::ply::read_ply;
 use sph_core::rng::next_u64;
 use sph_core::scene::validate::budget::estimate_particles;
 use sph_core::scene::{Override, SceneSource, load::SourceFormat};
+use std::collections::HashMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::{Mutex, Once};
+use std::thread::ThreadId;
 use std::time::{Duration, Instant};
 
 fn cases() -> usize {
@@ -24,6 +27,45 @@ fn seed() -> u64 {
 
 /// The slowest one case may be: far above a loader's microseconds, far below a hang.
 const SLOWEST: Duration = Duration::from_secs(2);
+
+/// The case each test thread is running and since when, for [`watched`]'s watchdog.
+static RUNNING: Mutex<Option<HashMap<ThreadId, (Instant, String)>>> = Mutex::new(None);
+
+/// Runs `f` on the case `what` under a watchdog: a case that hangs never returns to the time
+/// check after it, so a thread watching every case ends the process, naming the case, once one
+/// has run 10 × [`SLOWEST`].
+fn watched<T>(what: &str, input: &str, f: impl FnOnce() -> T) -> T {
+    static WATCHDOG: Once = Once::new();
+    WATCHDOG.call_once(|| {
+        std::thread::spawn(|| {
+            loop {
+                std::thread::sleep(Duration::from_millis(200));
+                let running = RUNNING.lock().unwrap_or_else(|e| e.into_inner());
+                for (start, case) in running.iter().flat_map(|m| m.values()) {
+                    if start.elapsed() > 10 * SLOWEST {
+                        // Straight to the process's stderr: the test harness captures eprintln!.
+                        let line = format!("fuzz: hung for {:?} on {case}\n", start.elapsed());
+                        let _ = std::io::Write::write_all(&mut std::io::stderr(), line.as_bytes());
+                        std::process::exit(101);
+                    }
+                }
+            }
+        });
+    });
+    let me = std::thread::current().id();
+    let record = |entry: Option<(Instant, String)>| {
+        let mut running = RUNNING.lock().unwrap_or_else(|e| e.into_inner());
+        let map = running.get_or_insert_with(HashMap::new);
+        match entry {
+            Some(e) => map.insert(me, e),
+            None => map.remove(&me),
+        };
+    };
+    record(Some((Instant::now(), format!("{what}:\n{input}"))));
+    let out = f();
+    record(None);
+    out
+}
 
 struct Rng(u64);
 
@@ -127,8 +169,9 @@ const BUILD_BELOW: f64 = 20_000.0;
 /// or a location-less error.
 fn check_scene(text: &str, what: &str) -> bool {
     let start = Instant::now();
-    let result =
-        catch_unwind(AssertUnwindSafe(|| SceneSource::from_text("fuzz.toml", SourceFormat::Toml, text).load(&[])));
+    let result = watched(what, text, || {
+        catch_unwind(AssertUnwindSafe(|| SceneSource::from_text("fuzz.toml", SourceFormat::Toml, text).load(&[])))
+    });
     let elapsed = start.elapsed();
     let Ok(result) = result else { panic!("{what}: the loader panicked on:\n{text}") };
     assert!(elapsed < SLOWEST, "{what}: {elapsed:?} to load:\n{text}");
@@ -136,7 +179,7 @@ fn check_scene(text: &str, what: &str) -> bool {
         Ok((scene, _)) => {
             if estimate_particles(&scene) < BUILD_BELOW {
                 let start = Instant::now();
-                let built = catch_unwind(AssertUnwindSafe(|| Model::build(&scene).map(|_| ())));
+                let built = watched(what, text, || catch_unwind(AssertUnwindSafe(|| Model::build(&scene).map(|_| ()))));
                 let Ok(built) = built else { panic!("{what}: building the accepted scene panicked:\n{text}") };
                 assert!(start.elapsed() < SLOWEST, "{what}: {:?} to build:\n{text}", start.elapsed());
                 if let Err(e) = built {
@@ -217,9 +260,11 @@ fn the_set_parser_survives_random_key_paths_and_values() {
         if let Ok(o) = parsed_override {
             parsed += 1;
             let start = Instant::now();
-            let loaded = catch_unwind(AssertUnwindSafe(|| {
-                SceneSource::from_text("tank.toml", SourceFormat::Toml, tank.clone()).load(std::slice::from_ref(&o))
-            }));
+            let loaded = watched(&format!("case {case}"), &raw, || {
+                catch_unwind(AssertUnwindSafe(|| {
+                    SceneSource::from_text("tank.toml", SourceFormat::Toml, tank.clone()).load(std::slice::from_ref(&o))
+                }))
+            });
             assert!(loaded.is_ok(), "case {case}: loading with --set {raw} panicked");
             assert!(start.elapsed() < SLOWEST, "case {case}: --set {raw} took {:?}", start.elapsed());
         }
@@ -233,7 +278,8 @@ fn the_obj_and_ply_readers_survive_mutated_files() {
     let mut rng = Rng(seed() ^ 2);
     for case in 0..cases() {
         let text = mutate(&obj, &mut rng);
-        let outcome = catch_unwind(|| TriMesh::from_obj_str(&text, "fuzz.obj"));
+        let outcome =
+            watched(&format!("OBJ case {case}"), &text, || catch_unwind(|| TriMesh::from_obj_str(&text, "fuzz.obj")));
         assert!(outcome.is_ok(), "case {case}: the OBJ reader panicked");
     }
     // A frame as sphrs writes it, then flipped, cut and lied-about copies.
@@ -277,7 +323,7 @@ fn the_obj_and_ply_readers_survive_mutated_files() {
             _ => bytes.extend((0..rng.below(64)).map(|_| rng.below(256) as u8)),
         }
         let start = Instant::now();
-        let outcome = catch_unwind(|| read_ply(&bytes));
+        let outcome = watched(&format!("PLY case {case}"), "(binary)", || catch_unwind(|| read_ply(&bytes)));
         assert!(outcome.is_ok(), "case {case}: the PLY reader panicked");
         assert!(start.elapsed() < SLOWEST, "case {case}: the PLY reader took {:?}", start.elapsed());
     }

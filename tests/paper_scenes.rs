@@ -160,6 +160,29 @@ fn the_water_crown_rises_a_drop_diameter_and_spreads_as_the_square_root_of_time(
     }
 }
 
+/// A continuous stream of air blown through the nozzle inflates bubbles wider than the nozzle
+/// that neck and pinch off, one after another (sph_validate::blowing; docs/validation.md,
+/// "Blowing bubbles"): the scene as written, its first 3 s.
+#[test]
+fn a_continuous_stream_blows_bubbles_that_pinch_off_one_after_another() {
+    let report = sph_validate::blowing::blowing_bubbles(
+        sph_validate::Options::default(),
+        sph_validate::blowing::SCENE,
+        &["simulation.duration=3.0"],
+    );
+    println!("{}", report.table(5));
+    assert!(report.bubbles.len() >= 3, "{} pinch-offs in 3 s", report.bubbles.len());
+    for b in &report.bubbles {
+        assert!(b.radius > report.nozzle_radius, "a bubble of radius {} did not inflate past the nozzle's", b.radius);
+    }
+    assert!(report.spray <= report.bubbles.len(), "the stream sprays: {} small pieces", report.spray);
+    let necked = report
+        .stream
+        .iter()
+        .any(|f| f.neck_radius < 0.25 * report.nozzle_radius && f.head_radius > report.nozzle_radius);
+    assert!(necked, "no frame shows an inflated head behind a thin neck");
+}
+
 /// The tap drips drops of one size at a steady rate (sph_validate::drip, `cargo run --release
 /// --example validate -- drip`), and prints their mass against Tate's law with the Harkins–Brown
 /// correction. That comparison does not meet the 15 % asked for: the drops weigh 1.15–1.55 × the

@@ -15,7 +15,7 @@
 //!   [`dam_break`] (the surge front against time);
 //! - the scene checks: [`drip`] (the dripping tap's drop mass against Tate's law), [`egg`]
 //!   (where the cracked egg's white and yolk come to rest), [`sauce`] (whether cherry sauce
-//!   coats its ball and drips), [`crown`] (the water crown's wall against Yarin & Weiss), [`foam`]
+//!   coats its ball and drips), [`blowing`] (bubbles blown from a nozzle, counted), [`crown`] (the water crown's wall against Yarin & Weiss), [`foam`]
 //!   (a bubble cluster's films and junctions against Plateau's laws);
 //! - [`surface_shapes`]: lattice shapes with a ground truth for the surface detectors (§4.3)
 //!   and their comparison table;
@@ -27,6 +27,7 @@
 
 pub mod analysis;
 pub mod args;
+pub mod blowing;
 pub mod contact;
 pub mod crown;
 pub mod cube;

@@ -228,7 +228,7 @@ impl Model {
         let h = resolution.h;
         let phases = phase_table(scene, resolution.n0);
         let shape = sim.interaction_shape(h);
-        let coefficients = coefficient_table(scene, &phases, &shape);
+        let coefficients = coefficient_table(scene, &phases, &shape)?;
         let films = !scene.bubbles.is_empty() || scene.emitters.iter().any(|e| e.film_phase.is_some());
         let interaction = coefficients.involves_fluid(&phases).then(|| {
             let solid_shape = sim.solid_interaction_shape(h);
@@ -376,7 +376,11 @@ fn phase_table(scene: &Scene, rest_number_density: f32) -> PhaseTable {
 
 /// The coefficient table of `scene`'s `[[interaction]]` entries; `shape` is the fluid shape
 /// `surface_tension` entries are calibrated for.
-fn coefficient_table(scene: &Scene, phases: &PhaseTable, shape: &InteractionShape) -> CoefficientTable {
+fn coefficient_table(
+    scene: &Scene,
+    phases: &PhaseTable,
+    shape: &InteractionShape,
+) -> Result<CoefficientTable, SceneError> {
     let sim = &scene.simulation;
     let index = |name: &String| phases.index_of(name).expect("validated phase");
     let entries: Vec<PairEntry> = scene
@@ -403,7 +407,10 @@ fn coefficient_table(scene: &Scene, phases: &PhaseTable, shape: &InteractionShap
         relation: sim.effective_wetting_relation(),
         uncalibrated: contact_angle::CONDITIONS.check(&sim.interaction_setup()).err(),
     };
-    CoefficientTable::new(&entries, phases, &setup)
+    CoefficientTable::new(&entries, phases, &setup).map_err(|e| {
+        let origin = scene.name.clone().unwrap_or_default();
+        SceneError::single(origin, format!("interaction[{}]", e.index), None, e.message)
+    })
 }
 
 /// The detector `[simulation.surface]` selects, for spacing `dx` and support `h`.

@@ -84,6 +84,35 @@ pub struct CoefficientSetup<'a> {
     pub uncalibrated: Option<String>,
 }
 
+/// An `[[interaction]]` entry whose coefficient cannot be represented: `index` is its place
+/// among the entries (the scene's `interaction[index]`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{message}")]
+pub struct UnresolvedPair {
+    /// The entry's index.
+    pub index: usize,
+    /// What went wrong, and what would be valid.
+    pub message: String,
+}
+
+/// `c` as the f32 the table stores, or why it cannot be: a value that overflows, or one that
+/// was meant to be non-zero and underflows to 0 (a `surface_tension` at an extreme rest
+/// density or spacing), would silently change the physics.
+fn representable(index: usize, c: f64, given: PairValue) -> Result<f32, UnresolvedPair> {
+    let stored = c as f32;
+    let meant_nonzero = !matches!(given, PairValue::Coefficient(g) if g == 0.0);
+    if stored.is_finite() && (stored != 0.0 || !meant_nonzero) {
+        return Ok(stored);
+    }
+    Err(UnresolvedPair {
+        index,
+        message: format!(
+            "resolves to c = {c:e}, which single precision holds as {stored}: the rest densities, `particle_spacing` \
+             or `coefficient_spacing` are too extreme for this value (c scales as γ/(ρ0²R⁵))"
+        ),
+    })
+}
+
 /// c_ab for every ordered pair of phases (symmetric).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CoefficientTable {
@@ -98,7 +127,11 @@ impl CoefficientTable {
     /// Builds the table from `entries` (a validated scene's `[[interaction]]` entries with
     /// their phases resolved): given values first, surface tensions converted by the
     /// calibration of `setup`, then contact angles, which need the fluid's self-coefficient.
-    pub fn new(entries: &[PairEntry], phases: &PhaseTable, setup: &CoefficientSetup<'_>) -> Self {
+    pub fn new(
+        entries: &[PairEntry],
+        phases: &PhaseTable,
+        setup: &CoefficientSetup<'_>,
+    ) -> Result<Self, UnresolvedPair> {
         let n = phases.len();
         let mut table = Self {
             phases: n,
@@ -106,7 +139,7 @@ impl CoefficientTable {
             source: vec![CoefficientSource::Unset; n * n],
             uncalibrated: setup.uncalibrated.clone(),
         };
-        for entry in entries {
+        for (index, entry) in entries.iter().enumerate() {
             let (a, b) = (entry.a, entry.b);
             let (c, source) = match entry.value {
                 PairValue::Coefficient(c) => (c as f64 * setup.given_scale, CoefficientSource::Given),
@@ -123,18 +156,26 @@ impl CoefficientTable {
                 }
                 PairValue::ContactAngle(_) => continue,
             };
-            table.set(a, b, c as f32, source);
+            table.set(a, b, representable(index, c, entry.value)?, source);
         }
-        for entry in entries {
+        for (index, entry) in entries.iter().enumerate() {
             let PairValue::ContactAngle(theta) = entry.value else { continue };
             let (a, b) = (entry.a, entry.b);
             let fluid = if phases.get(a).kind == PhaseKind::Fluid { a } else { b };
             let c_fluid = table.get(fluid, fluid) as f64;
-            let c = solid_fluid_coefficient_for_angle(setup.relation, theta as f64, c_fluid)
-                .expect("validated: angle in range and the fluid has cohesion");
-            table.set(a, b, c as f32, CoefficientSource::ContactAngle(theta as f64, setup.relation));
+            // Validation makes sure the fluid has a cohesion entry; a value that underflowed to
+            // 0 in f32 (an extreme density or spacing) still leaves nothing to be relative to.
+            let c = solid_fluid_coefficient_for_angle(setup.relation, theta as f64, c_fluid).map_err(|e| {
+                UnresolvedPair { index, message: format!("the contact angle {theta}° cannot be resolved: {e}") }
+            })?;
+            table.set(
+                a,
+                b,
+                representable(index, c, entry.value)?,
+                CoefficientSource::ContactAngle(theta as f64, setup.relation),
+            );
         }
-        table
+        Ok(table)
     }
 
     fn set(&mut self, a: usize, b: usize, c: f32, source: CoefficientSource) {

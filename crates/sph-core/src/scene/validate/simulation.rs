@@ -6,15 +6,25 @@ use super::bounds::time_step_bounds;
 use super::{Issue, Segment, key, positive};
 use crate::scene::{InteractionModel, Scene, SimulationSettings, SolverSettings, SurfaceSettings, TimeStepMode};
 
+/// The particle spacings sphrs accepts (m): from a micrometre to a kilometre, so that the
+/// support, the kernels' normalisations (∝ 1/h³, gradients 1/h⁴) and the lattice sums stay
+/// within single precision.
+const MIN_SPACING: f32 = 1e-6;
+const MAX_SPACING: f32 = 1e3;
+
+fn spacing_in_range(dx: f32) -> bool {
+    dx.is_finite() && (MIN_SPACING..=MAX_SPACING).contains(&dx)
+}
+
 /// `[simulation]`'s own keys: positive lengths and times, ratios within the ranges the solver
 /// and the interaction forces were built for.
 pub(super) fn check_settings(sim: &SimulationSettings, issues: &mut Vec<Issue>) {
     let mut bad = |path: Vec<Segment>, message: String| issues.push(Issue { path, message });
     let at = |k: &str| vec![key("simulation"), key(k)];
-    if !positive(sim.particle_spacing) {
+    if !spacing_in_range(sim.particle_spacing) {
         bad(
             at("particle_spacing"),
-            format!("must be a positive length in m (e.g. 0.02), got {}", sim.particle_spacing),
+            format!("must be a positive length in m within [1e-6, 1000] (e.g. 0.02), got {}", sim.particle_spacing),
         );
     }
     if !(sim.support_ratio.is_finite() && (1.0..=5.0).contains(&sim.support_ratio)) {
@@ -26,8 +36,11 @@ pub(super) fn check_settings(sim: &SimulationSettings, issues: &mut Vec<Issue>) 
             ),
         );
     }
-    if sim.coefficient_spacing.is_some_and(|s| !positive(s)) {
-        bad(at("coefficient_spacing"), "must be a positive length in m (the spacing the c values were set at)".into());
+    if sim.coefficient_spacing.is_some_and(|s| !spacing_in_range(s)) {
+        bad(
+            at("coefficient_spacing"),
+            "must be a positive length in m within [1e-6, 1000] (the spacing the c values were set at)".into(),
+        );
     }
     if let Some(d) = &sim.domain
         && !(d.min.iter().chain(&d.max).all(|c| c.is_finite()) && (0..3).all(|a| d.min[a] < d.max[a]))

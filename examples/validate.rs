@@ -149,7 +149,7 @@ fn main() {
         // The scene as written, or `--scene FILE`; the stream's shape every 5th frame.
         let sets = set_arguments();
         let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
-        let scene = text_argument("--scene").unwrap_or_else(|| blowing::SCENE.into());
+        let scene = text_argument("--scene").unwrap_or_else(|| sph_validate::shipped_scene("blowing_bubbles"));
         println!("{}", blowing::blowing_bubbles(options, &scene, &sets).table(5));
     }
     if what == "foam" || what == "all" {

@@ -167,7 +167,7 @@ fn the_water_crown_rises_a_drop_diameter_and_spreads_as_the_square_root_of_time(
 fn a_continuous_stream_blows_bubbles_that_pinch_off_one_after_another() {
     let report = sph_validate::blowing::blowing_bubbles(
         sph_validate::Options::default(),
-        sph_validate::blowing::SCENE,
+        &sph_validate::shipped_scene("blowing_bubbles"),
         &["simulation.duration=3.0"],
     );
     println!("{}", report.table(5));

@@ -14,7 +14,7 @@
 use crate::Options;
 use crate::analysis::component_labels;
 use sph_core::glam::Vec3;
-use sph_core::scene::{Override, SceneSource, Shape};
+use sph_core::scene::Shape;
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write;
 
@@ -98,14 +98,11 @@ fn stream_shape(points: &[Vec3], mouth: f64, dx: f64, time: f64) -> Stream {
     Stream { time, head_radius, neck_radius, length }
 }
 
-/// scenes/blowing_bubbles.toml.
-pub const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/blowing_bubbles.toml");
-
-/// Runs the blowing-bubbles scene at `path` ([`SCENE`], or a variant of it) with `overrides`
+/// Runs the blowing-bubbles scene at `path` (`shipped_scene("blowing_bubbles")`, or a variant
+/// of it) with `overrides`
 /// and follows its bubbles.
 pub fn blowing_bubbles(options: Options, path: &str, overrides: &[&str]) -> BlowingReport {
-    let overrides: Vec<Override> = overrides.iter().map(|s| s.parse().expect("an override")).collect();
-    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = crate::load_scene(path, overrides);
     let (mouth, nozzle_radius) = match &scene.solids[0].shape {
         Shape::Cylinder { base, axis, radius, .. } => ((base[0] + axis[0]) as f64, *radius as f64),
         other => panic!("the nozzle is a cylinder along x, not {other:?}"),

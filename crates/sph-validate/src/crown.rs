@@ -19,7 +19,7 @@
 use crate::Options;
 use crate::analysis::{component_labels, in_largest_component, neighbour_counts};
 use sph_core::glam::Vec3;
-use sph_core::scene::{Override, SceneSource, Shape};
+use sph_core::scene::Shape;
 use std::collections::HashMap;
 use std::fmt::Write;
 
@@ -186,9 +186,7 @@ fn measure(fluid: &[Vec3], pool: f64, axis: Vec3, drop_radius: f64, dx: f64, sin
 /// Runs scenes/water_crown.toml with `overrides` until `since_contact` s after the drop
 /// touches the pool, measuring every frame.
 pub fn water_crown(options: Options, overrides: &[&str], since_contact: f64) -> CrownReport {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/water_crown.toml");
-    let overrides: Vec<Override> = overrides.iter().map(|s| s.parse().expect("an override")).collect();
-    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = crate::load_scene(&crate::shipped_scene("water_crown"), overrides);
     let pool = match &scene.fluids[0].shape {
         Shape::Box { max, .. } => max[1] as f64,
         other => panic!("the pool is a box, not {other:?}"),

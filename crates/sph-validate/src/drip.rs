@@ -18,7 +18,6 @@
 
 use crate::Options;
 use crate::analysis::component_labels;
-use sph_core::scene::{Override, SceneSource};
 use std::collections::HashSet;
 
 /// φ(x) of the Harkins–Brown correction (Lando & Oakley's quadratic).
@@ -121,9 +120,7 @@ impl DripReport {
 
 /// Runs scenes/dripping_tap.toml with `overrides` for `duration` s and measures each drop.
 pub fn dripping_tap(options: Options, overrides: &[&str], duration: f64) -> DripReport {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/dripping_tap.toml");
-    let overrides: Vec<Override> = overrides.iter().map(|s| s.parse().expect("an override")).collect();
-    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = crate::load_scene(&crate::shipped_scene("dripping_tap"), overrides);
     let tube = scene.solids.first().expect("the tap");
     let (radius, layers) = match &tube.shape {
         sph_core::geometry::shape::Shape::Cylinder { radius, base, .. } => {

@@ -20,7 +20,6 @@ use crate::analysis::{
 use sph_core::Simulation;
 use sph_core::calibration::wetting::{ThreePhase, WettingRelation, contact_angle_three_phase};
 use sph_core::glam::Vec3;
-use sph_core::scene::{Override, SceneSource};
 use std::collections::HashMap;
 use std::fmt::Write;
 
@@ -196,9 +195,7 @@ fn predicted_yolk_angle(sim: &Simulation, relation: WettingRelation) -> f64 {
 
 /// Runs scenes/egg.toml with `overrides` and measures it at each of `times` (s, ascending).
 pub fn cracked_egg(options: Options, overrides: &[&str], times: &[f64]) -> EggReport {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/egg.toml");
-    let overrides: Vec<Override> = overrides.iter().map(|s| s.parse().expect("an override")).collect();
-    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = crate::load_scene(&crate::shipped_scene("egg"), overrides);
     let mut sim = crate::start(scene, options.backend);
     let mut figures = Vec::new();
     for &t in times {

@@ -14,7 +14,6 @@
 use crate::Options;
 use crate::analysis::fit_sphere;
 use glam::{DMat3, DVec3, Vec3};
-use sph_core::scene::{Override, SceneSource};
 
 /// The film between two bubbles.
 #[derive(Clone, Debug, PartialEq)]
@@ -145,9 +144,7 @@ pub fn cluster(bubbles: &[(String, Vec<Vec3>)], link: f64) -> (Vec<Film>, Vec<Ju
 /// The cluster of scenes/popping_bubbles.toml (with `overrides`) at each of `times` (s): its
 /// films and junctions, with the bubble radius for scale.
 pub fn popping_bubbles(options: Options, overrides: &[&str], times: &[f64]) -> Vec<(f64, Vec<Film>, Vec<Junction>)> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/popping_bubbles.toml");
-    let overrides: Vec<Override> = overrides.iter().map(|s| s.parse().expect("an override")).collect();
-    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = crate::load_scene(&crate::shipped_scene("popping_bubbles"), overrides);
     let dx = scene.simulation.particle_spacing as f64;
     let mut sim = crate::start(scene, options.backend);
     let mut out = Vec::new();

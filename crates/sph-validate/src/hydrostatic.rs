@@ -6,7 +6,6 @@
 use crate::Options;
 use crate::analysis::linear_fit;
 use crate::setup::start;
-use sph_core::scene::{Override, SceneSource};
 
 /// What a settled tank measures.
 #[derive(Clone, Debug)]
@@ -32,13 +31,12 @@ pub struct TankFigures {
 /// Settles the tank for `settle_s` seconds with `kernel` (and `spacing`, if given) on the
 /// options' backend and measures it over the last second.
 pub fn hydrostatic_tank(options: Options, kernel: &str, settle_s: f32, spacing: Option<f32>) -> TankFigures {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/hydrostatic_tank.toml");
     let mut overrides = vec![format!("simulation.duration={settle_s}"), format!("simulation.kernel={kernel}")];
     if let Some(dx) = spacing {
         overrides.push(format!("simulation.particle_spacing={dx}"));
     }
-    let overrides: Vec<Override> = overrides.iter().map(|s| s.parse().expect("an override")).collect();
-    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).expect("the tank scene");
+    let overrides: Vec<&str> = overrides.iter().map(String::as_str).collect();
+    let scene = crate::load_scene(&crate::shipped_scene("hydrostatic_tank"), &overrides);
     let mut sim = start(scene, options.backend);
     let frames = sim.frame_count();
     let last_second = sim.scene().simulation.fps as u64;

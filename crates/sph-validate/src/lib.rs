@@ -43,4 +43,4 @@ pub mod sauce;
 mod setup;
 pub mod surface_shapes;
 
-pub use setup::{Options, start};
+pub use setup::{Options, load_scene, shipped_scene, start};

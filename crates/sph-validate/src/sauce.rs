@@ -15,7 +15,6 @@ use crate::Options;
 use crate::analysis::{component_labels, isolated_count, near};
 use sph_core::Simulation;
 use sph_core::glam::Vec3;
-use sph_core::scene::{Override, SceneSource};
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write;
 
@@ -91,9 +90,7 @@ fn ball_surface(sim: &Simulation, dx: f64) -> (Vec<Vec3>, f64) {
 /// Runs scenes/cherry_sauce.toml with `overrides` and measures it at each of `times` (s,
 /// ascending).
 pub fn cherry_sauce(options: Options, overrides: &[&str], times: &[f64]) -> Vec<SauceFigures> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cherry_sauce.toml");
-    let overrides: Vec<Override> = overrides.iter().map(|s| s.parse().expect("an override")).collect();
-    let (scene, _) = SceneSource::from_file(path).and_then(|s| s.load(&overrides)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = crate::load_scene(&crate::shipped_scene("cherry_sauce"), overrides);
     let mut sim = crate::start(scene, options.backend);
     let dx = sim.model().resolution.dx as f64;
     let (surface, bottom) = ball_surface(&sim, dx);

@@ -32,6 +32,23 @@ impl Options {
     }
 }
 
+/// The path of the shipped scene scenes/NAME.toml.
+pub fn shipped_scene(name: &str) -> String {
+    format!("{}/../../scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The scene file at `path` with `overrides` in `--set` form (`simulation.duration=2`). A scene
+/// a driver runs that does not load is a mistake in the driver or its caller, so this panics
+/// with the loader's message.
+pub fn load_scene(path: &str, overrides: &[&str]) -> sph_core::Scene {
+    let overrides: Vec<sph_core::scene::Override> =
+        overrides.iter().map(|s| s.parse().unwrap_or_else(|e| panic!("--set {s}: {e}"))).collect();
+    SceneSource::from_file(path)
+        .and_then(|s| s.load(&overrides))
+        .map(|(scene, _)| scene)
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
 /// One run of a single fluid "water" (ρ0 = 1000 kg/m³) with the given blocks.
 #[derive(Clone)]
 pub(crate) struct Setup<'a> {

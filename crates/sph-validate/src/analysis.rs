@@ -401,6 +401,36 @@ pub fn in_largest_component(points: &[Vec3], link: f64) -> Vec<bool> {
     labels.iter().map(|&l| Some(l) == main).collect()
 }
 
+/// Pieces that leave a body, each counted once: the drops off a tap, the drips off a ball, the
+/// bubbles off a nozzle. Ids already seen in an earlier piece mark a piece as counted.
+#[derive(Clone, Debug, Default)]
+pub struct Departures {
+    seen: std::collections::HashSet<u32>,
+}
+
+impl Departures {
+    /// Of the components (`labels` from [`component_labels`], `ids` the particles' ids) for which
+    /// `detached(label)` holds, the particle counts of those not counted before, in label order;
+    /// marks them counted.
+    pub fn new_pieces(&mut self, ids: &[u32], labels: &[u32], detached: impl Fn(u32) -> bool) -> Vec<usize> {
+        let mut pieces: std::collections::BTreeMap<u32, Vec<u32>> = Default::default();
+        for (&id, &l) in ids.iter().zip(labels) {
+            if detached(l) {
+                pieces.entry(l).or_default().push(id);
+            }
+        }
+        let mut counts = Vec::new();
+        for members in pieces.values() {
+            if members.iter().any(|id| self.seen.contains(id)) {
+                continue;
+            }
+            self.seen.extend(members.iter().copied());
+            counts.push(members.len());
+        }
+        counts
+    }
+}
+
 /// Number of points outside the largest component at link length `link` (ejected particles and
 /// filaments; used with 2Δx). 0 for an empty set.
 pub fn outside_main_body(points: &[Vec3], link: f64) -> usize {

@@ -12,10 +12,10 @@
 //! the nozzle has a head wider than the nozzle, and one about to pinch off a neck far narrower.
 
 use crate::Options;
-use crate::analysis::component_labels;
+use crate::analysis::{Departures, component_labels};
 use sph_core::glam::Vec3;
 use sph_core::scene::Shape;
-use std::collections::{BTreeMap, HashSet};
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// The fewest particles a detached piece needs to count as a bubble (smaller ones are spray).
@@ -109,7 +109,7 @@ pub fn blowing_bubbles(options: Options, path: &str, overrides: &[&str]) -> Blow
     };
     let dx = scene.simulation.particle_spacing as f64;
     let mut sim = crate::start(scene, options.backend);
-    let mut seen: HashSet<u32> = HashSet::new();
+    let mut departures = Departures::default();
     let mut report = BlowingReport { bubbles: Vec::new(), spray: 0, stream: Vec::new(), nozzle_radius };
     for _ in 0..sim.frame_count() {
         sim.advance_frame().unwrap_or_else(|e| panic!("blowing bubbles: {e}"));
@@ -119,24 +119,13 @@ pub fn blowing_bubbles(options: Options, path: &str, overrides: &[&str]) -> Blow
         for (p, &l) in fluid.position.iter().zip(&labels) {
             attached[l as usize] |= (p.x as f64) < mouth;
         }
-        let mut pieces: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
-        let mut stream = Vec::new();
-        for (k, &l) in labels.iter().enumerate() {
-            if attached[l as usize] {
-                stream.push(fluid.position[k]);
-            } else {
-                pieces.entry(l).or_default().push(fluid.id[k]);
-            }
-        }
+        let stream: Vec<Vec3> =
+            fluid.position.iter().zip(&labels).filter(|(_, l)| attached[**l as usize]).map(|(p, _)| *p).collect();
         report.stream.push(stream_shape(&stream, mouth, dx, sim.time()));
-        for ids in pieces.values() {
-            if ids.iter().any(|id| seen.contains(id)) {
-                continue;
-            }
-            seen.extend(ids.iter().copied());
-            if ids.len() >= MIN_BUBBLE {
-                let radius = (ids.len() as f64 * dx.powi(3) * 3.0 / (4.0 * std::f64::consts::PI)).cbrt();
-                report.bubbles.push(Pinch { time: sim.time(), particles: ids.len(), radius });
+        for n in departures.new_pieces(&fluid.id, &labels, |l| !attached[l as usize]) {
+            if n >= MIN_BUBBLE {
+                let radius = (n as f64 * dx.powi(3) * 3.0 / (4.0 * std::f64::consts::PI)).cbrt();
+                report.bubbles.push(Pinch { time: sim.time(), particles: n, radius });
             } else {
                 report.spray += 1;
             }

@@ -17,8 +17,7 @@
 //! rim, plus half a spacing (a particle's own extent).
 
 use crate::Options;
-use crate::analysis::component_labels;
-use std::collections::HashSet;
+use crate::analysis::{Departures, component_labels};
 
 /// φ(x) of the Harkins–Brown correction (Lando & Oakley's quadratic).
 pub fn harkins_brown_phi(x: f64) -> f64 {
@@ -139,7 +138,7 @@ pub fn dripping_tap(options: Options, overrides: &[&str], duration: f64) -> Drip
     // The boundary layers sit at r + (k + ½)Δx; the wetted surface is half a spacing beyond the
     // outermost.
     let rim_radius = radius + layers * dx;
-    let mut seen: HashSet<u32> = HashSet::new();
+    let mut departures = Departures::default();
     let mut hanging = 0.0f64;
     let mut pieces: Vec<Drop> = Vec::new();
     while sim.time() < duration - 1e-9 {
@@ -156,19 +155,9 @@ pub fn dripping_tap(options: Options, overrides: &[&str], duration: f64) -> Drip
                 hanging = hanging.max(((x.x * x.x + x.z * x.z) as f64).sqrt() + 0.5 * dx);
             }
         }
-        let mut members: std::collections::BTreeMap<u32, Vec<u32>> = Default::default();
-        for (k, &l) in labels.iter().enumerate() {
-            // Detached: wholly below the rim (the pendant drop holds the water in the tube).
-            if (top[l as usize] as f64) < -dx {
-                members.entry(l).or_default().push(fluid.id[k]);
-            }
-        }
-        for ids in members.values() {
-            if ids.iter().any(|id| seen.contains(id)) {
-                continue;
-            }
-            seen.extend(ids.iter().copied());
-            pieces.push(Drop { time: sim.time(), particles: ids.len(), mass: ids.len() as f64 * mass });
+        // Detached: wholly below the rim (the pendant drop holds the water in the tube).
+        for n in departures.new_pieces(&fluid.id, &labels, |l| (top[l as usize] as f64) < -dx) {
+            pieces.push(Drop { time: sim.time(), particles: n, mass: n as f64 * mass });
         }
     }
     let largest = pieces.iter().map(|d| d.particles).max().unwrap_or(0);

@@ -12,10 +12,9 @@
 //!   that is isolated (a spray is all isolated particles, a drip none).
 
 use crate::Options;
-use crate::analysis::{component_labels, isolated_count, near};
+use crate::analysis::{Departures, component_labels, isolated_count, near};
 use sph_core::Simulation;
 use sph_core::glam::Vec3;
-use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write;
 
 /// The sauce at one time.
@@ -95,7 +94,7 @@ pub fn cherry_sauce(options: Options, overrides: &[&str], times: &[f64]) -> Vec<
     let dx = sim.model().resolution.dx as f64;
     let (surface, bottom) = ball_surface(&sim, dx);
     let mut wetted = vec![false; surface.len()];
-    let mut dripped: HashSet<u32> = HashSet::new();
+    let mut dripped = Departures::default();
     let mut drips = Vec::new();
     let mut figures = Vec::new();
     for &t in times {
@@ -110,18 +109,7 @@ pub fn cherry_sauce(options: Options, overrides: &[&str], times: &[f64]) -> Vec<
             for (p, &l) in fluid.position.iter().zip(&labels) {
                 top[l as usize] = top[l as usize].max(p.y as f64);
             }
-            let mut pieces: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
-            for (k, &l) in labels.iter().enumerate() {
-                if top[l as usize] < bottom - dx {
-                    pieces.entry(l).or_default().push(fluid.id[k]);
-                }
-            }
-            for ids in pieces.values() {
-                if ids.iter().all(|id| !dripped.contains(id)) {
-                    dripped.extend(ids.iter().copied());
-                    drips.push(ids.len());
-                }
-            }
+            drips.extend(dripped.new_pieces(&fluid.id, &labels, |l| top[l as usize] < bottom - dx));
             if sim.time() >= t - 1e-9 {
                 let below: Vec<Vec3> = fluid.position.iter().filter(|p| (p.y as f64) < bottom).copied().collect();
                 let share = |part: usize, whole: usize| if whole == 0 { 0.0 } else { part as f64 / whole as f64 };

@@ -5,7 +5,7 @@
 use sph_core::Simulation;
 use sph_core::scene::Override;
 use sph_validate::Options;
-use sph_validate::hydrostatic::hydrostatic_tank;
+use sph_validate::hydrostatic::hydrostatic_tank_with;
 
 fn set(s: &str) -> Override {
     s.parse().unwrap()
@@ -16,8 +16,12 @@ fn set(s: &str) -> Override {
 /// 1e-2·sqrt(g·depth). Also checks that the walls' pressure force carries the water's weight
 /// within 1 % (docs/validation.md).
 fn check_tank(kernel: &str) {
-    let t = hydrostatic_tank(Options::default(), kernel, 6.0, None);
-    println!("hydrostatic tank ({kernel} kernels) after 6 s: {t}");
+    check_tank_with(kernel, &[]);
+}
+
+fn check_tank_with(kernel: &str, overrides: &[&str]) {
+    let t = hydrostatic_tank_with(Options::default(), kernel, 6.0, None, overrides);
+    println!("hydrostatic tank ({kernel} kernels, {overrides:?}) after 6 s: {t}");
     assert!(t.fitted > 200);
     assert!((t.slope_ratio - 1.0).abs() < 0.03, "pressure slope {:.4}·ρ0·g", t.slope_ratio);
     assert!(t.worst_mean_error <= t.max_density_error_threshold);
@@ -34,6 +38,11 @@ fn hydrostatic_tank_with_cubic_spline_kernels() {
 #[test]
 fn hydrostatic_tank_with_poly6_spiky_kernels() {
     check_tank("poly6_spiky");
+}
+
+#[test]
+fn hydrostatic_tank_with_smooth_walls() {
+    check_tank_with("cubic", &["simulation.boundary=smooth"]);
 }
 
 /// Long settling (16 s): prints the largest speed of each second and the rms speed for both

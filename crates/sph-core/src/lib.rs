@@ -34,6 +34,7 @@ pub mod rng;
 pub mod scene;
 pub mod simulation;
 pub mod surface;
+pub mod wall;
 
 /// The vector types of the public API.
 pub use glam;

@@ -18,6 +18,10 @@ pub fn check(model: &Model, particles: &ParticleState, ctx: &GpuContext) -> Resu
         (model.surface.detect_each_step, "surface detection in every step (simulation.surface.every_step)".to_owned()),
         (model.domain.is_some(), "a domain that removes fluid leaving it (simulation.domain)".to_owned()),
         (
+            !particles.walls.is_empty(),
+            format!("smooth walls (simulation.boundary = \"smooth\", {} solids)", particles.walls.len()),
+        ),
+        (
             model.phases.len() > MAX_PHASES,
             format!("more than {MAX_PHASES} phases (the scene has {})", model.phases.len()),
         ),

@@ -10,7 +10,7 @@ const KERNEL: &str = "cubic";
 
 /// Extra `[simulation]` lines for every run, from the command line of the example
 /// (`--kernel poly6_spiky` → `kernel = "poly6_spiky"`, `--xsph 0.2` → `xsph = 0.2`,
-/// `--dpd-weights A,B` → `dpd = { a = A, b = B }`, `--solver "max_density_error = 0.001"` →
+/// `--dpd-weights A,B` → `dpd = { a = A, b = B }`, `--boundary smooth` → `boundary = "smooth"`, `--solver "max_density_error = 0.001"` →
 /// `solver = { max_density_error = 0.001 }`).
 pub(crate) fn simulation_extra() -> String {
     let args: Vec<String> = std::env::args().collect();
@@ -22,6 +22,7 @@ pub(crate) fn simulation_extra() -> String {
         match pair[0].as_str() {
             "--kernel" => extra += &format!("kernel = \"{}\"\n", pair[1]),
             "--xsph" => extra += &format!("xsph = {}\n", pair[1]),
+            "--boundary" => extra += &format!("boundary = \"{}\"\n", pair[1]),
             "--solver" => extra += &format!("solver = {{ {} }}\n", pair[1]),
             "--dpd-weights" => {
                 let (a, b) = pair[1].split_once(',').expect("--dpd-weights A,B");

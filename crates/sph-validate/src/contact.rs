@@ -80,7 +80,8 @@ pub const STRONG_ADHESION_RATIO: f32 = 0.85;
 /// standard|strong|auto` the
 /// [`Agitation`] [auto: [`Agitation::for_ratio`]], whose parts `--agitate K` (kicks of K·Δx
 /// per frame; 0: none, and the lines pin), `--agitate-time S`, `--duration S` and `--wall-nu
-/// N` override; `--seed N` the kicks' generator [1]. `quick`: the angle 90° only.
+/// N` override; `--nu N` the drop's kinematic viscosity [2e-3 m²/s]; `--seed N` the kicks'
+/// generator [1]. `quick`: the angle 90° only.
 pub fn contact_angles(options: Options) -> (Vec<ContactRow>, Vec<ContactRun>) {
     contact_angles_of(options, None)
 }
@@ -258,7 +259,7 @@ impl Plate {
             y = ((-sphere_radius * cos / dx - 0.5).round() + 0.5) * dx,
         );
         Setup {
-            viscosity: 2e-3,
+            viscosity: scalar_argument("--nu").unwrap_or(2e-3),
             ..Setup::zero_gravity(backend, dx, agitation.duration, format!("c = {c_fluid}"), body)
         }
     }

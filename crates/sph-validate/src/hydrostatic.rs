@@ -31,11 +31,23 @@ pub struct TankFigures {
 /// Settles the tank for `settle_s` seconds with `kernel` (and `spacing`, if given) on the
 /// options' backend and measures it over the last second.
 pub fn hydrostatic_tank(options: Options, kernel: &str, settle_s: f32, spacing: Option<f32>) -> TankFigures {
+    hydrostatic_tank_with(options, kernel, settle_s, spacing, &[])
+}
+
+/// [`hydrostatic_tank`] with further `--set` overrides (`simulation.boundary=smooth`).
+pub fn hydrostatic_tank_with(
+    options: Options,
+    kernel: &str,
+    settle_s: f32,
+    spacing: Option<f32>,
+    extra: &[&str],
+) -> TankFigures {
     let mut overrides = vec![format!("simulation.duration={settle_s}"), format!("simulation.kernel={kernel}")];
     if let Some(dx) = spacing {
         overrides.push(format!("simulation.particle_spacing={dx}"));
     }
-    let overrides: Vec<&str> = overrides.iter().map(String::as_str).collect();
+    let mut overrides: Vec<&str> = overrides.iter().map(String::as_str).collect();
+    overrides.extend_from_slice(extra);
     let scene = crate::load_scene(&crate::shipped_scene("hydrostatic_tank"), &overrides);
     let mut sim = start(scene, options.backend);
     let frames = sim.frame_count();

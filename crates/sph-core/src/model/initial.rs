@@ -16,6 +16,7 @@ use crate::kinematics::Motion;
 use crate::neighbours::grid::{CellSort, UniformGrid};
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
 use crate::scene::Scene;
+use crate::wall::{BoundaryMethod, WallSolid};
 use glam::Vec3;
 
 /// What a backend takes over: the particles and the solids that move or guard.
@@ -27,6 +28,9 @@ pub struct ParticleState {
     pub boundary: BoundaryParticles,
     /// Each solid's keyframed motion (None = static).
     pub motions: Vec<Option<Motion>>,
+    /// The solids that act as smooth walls (`simulation.boundary = "smooth"`) instead of
+    /// boundary particles.
+    pub walls: Vec<WallSolid>,
     /// The wall guard's colliders (empty when the guard is off).
     pub colliders: Vec<Collider>,
 }
@@ -69,10 +73,11 @@ impl InitialState {
         let fluid_meshes: Vec<_> =
             scene.fluids.iter().enumerate().map(|(i, f)| load_mesh(&f.shape, "fluid", i)).collect::<Result<_, _>>()?;
 
+        let walls = smooth_walls(scene, model);
         let (mut boundary, boundary_cells, motions) =
-            sample_boundary(scene, model, &grid, &solid_meshes, model.resolution.kernels());
+            sample_boundary(scene, model, &grid, &solid_meshes, model.resolution.kernels(), &walls);
         let colliders: Vec<Collider> = scene.solids.iter().filter_map(|s| Collider::of(&s.surface())).collect();
-        let solids = Solids { scene, meshes: &solid_meshes, colliders: &colliders, grid: &grid };
+        let solids = Solids { scene, meshes: &solid_meshes, colliders: &colliders, grid: &grid, walls: &walls };
         let (mut fluid, removed_overlapping) =
             fill_volumes(scene, model, &fluid_meshes, &solids, &boundary, &boundary_cells);
         let mut body_names: Vec<String> =
@@ -122,7 +127,13 @@ impl InitialState {
         pops.sort_by(|a, b| a.0.total_cmp(&b.0));
         let colliders = if model.wall_guard { colliders } else { Vec::new() };
         Ok(Self {
-            particles: ParticleState { fluid, boundary, motions, colliders },
+            particles: ParticleState {
+                fluid,
+                boundary,
+                motions,
+                colliders,
+                walls: walls.into_iter().flatten().collect(),
+            },
             emitters,
             bubbles,
             pops,
@@ -140,6 +151,23 @@ struct Solids<'a> {
     meshes: &'a [Option<LoadedMesh>],
     colliders: &'a [Collider],
     grid: &'a UniformGrid,
+    /// Per solid, its smooth wall (None: boundary particles).
+    walls: &'a [Option<WallSolid>],
+}
+
+/// Per solid, its smooth wall where the scene asks for smooth walls and the solid allows one.
+fn smooth_walls(scene: &Scene, model: &Model) -> Vec<Option<WallSolid>> {
+    scene
+        .solids
+        .iter()
+        .map(|solid| {
+            if model.boundary != BoundaryMethod::Smooth {
+                return None;
+            }
+            let phase = model.phases.index_of(&solid.phase).expect("validated phase") as u16;
+            WallSolid::of(&solid.surface(), phase, model.resolution.dx)
+        })
+        .collect()
 }
 
 /// Boundary particles in their rest pose, sorted by cell, with their volumes; the cell sort;
@@ -150,12 +178,15 @@ fn sample_boundary(
     grid: &UniformGrid,
     meshes: &[Option<LoadedMesh>],
     kernels: KernelPair,
+    walls: &[Option<WallSolid>],
 ) -> (BoundaryParticles, CellSort, Vec<Option<Motion>>) {
     let dx = model.resolution.dx;
     let mut boundary = BoundaryParticles::default();
     let mut motions = Vec::with_capacity(scene.solids.len());
     for (i, solid) in scene.solids.iter().enumerate() {
-        sample_solid(&solid.surface(), dx, meshes[i].as_ref(), &mut boundary.position);
+        if walls[i].is_none() {
+            sample_solid(&solid.surface(), dx, meshes[i].as_ref(), &mut boundary.position);
+        }
         let phase = model.phases.index_of(&solid.phase).expect("validated phase") as u16;
         boundary.phase.resize(boundary.position.len(), phase);
         boundary.solid.resize(boundary.position.len(), i as u16);
@@ -214,6 +245,14 @@ fn fill_volumes(
             inside && solids.scene.solids[i].keeps(x)
         })
     };
+    // Behind a smooth wall's surface, within its thickness.
+    let inside_wall = |x: Vec3| {
+        solids.walls.iter().flatten().any(|w| {
+            let mut inside = false;
+            w.geometry.touches(x, w.thickness, 0.0, |t| inside |= t.coverage >= 0.5);
+            inside
+        })
+    };
     for (f, spec) in scene.fluids.iter().enumerate() {
         let mut positions = Vec::new();
         let seed = scene.simulation.seed.wrapping_add(f as u64);
@@ -229,7 +268,7 @@ fn fill_volumes(
                 overlaps |= (x - boundary.position[b]).length_squared() < min_gap2;
             });
             // Inside a solid (behind its surface) is as wrong as on top of its particles.
-            overlaps |= solids.colliders.iter().any(|c| c.is_behind(x)) || inside_obstacle(x);
+            overlaps |= solids.colliders.iter().any(|c| c.is_behind(x)) || inside_obstacle(x) || inside_wall(x);
             let covered = later.iter().zip(later_meshes).any(|(g, mesh)| g.shape.contains(x, mesh.as_ref()));
             if covered {
                 continue;

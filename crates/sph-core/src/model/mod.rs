@@ -204,6 +204,8 @@ pub struct Model {
     pub xsph: f32,
     /// Whether the wall guard puts crossing particles back.
     pub wall_guard: bool,
+    /// How solids act on the fluid.
+    pub boundary: crate::wall::BoundaryMethod,
     /// Fluid leaving this box is removed.
     pub domain: Option<(Vec3, Vec3)>,
     /// The grid.
@@ -291,6 +293,7 @@ impl Model {
             gravity: Vec3::from(sim.gravity),
             xsph: sim.xsph,
             wall_guard: sim.wall_guard,
+            boundary: sim.boundary,
             domain: sim.domain.as_ref().map(|d| (Vec3::from(d.min), Vec3::from(d.max))),
             grid,
             surface: SurfaceParams {

@@ -123,6 +123,10 @@ pub struct SimulationSettings {
     /// Put fluid particles that crossed a solid's surface back on it (see `collide`).
     #[serde(default = "default_true")]
     pub wall_guard: bool,
+    /// How solids act on the fluid: layers of boundary particles, or smooth walls from their
+    /// signed distance ([`crate::wall`]).
+    #[serde(default)]
+    pub boundary: crate::wall::BoundaryMethod,
     /// Seed for jittered placements.
     #[serde(default = "default_seed")]
     pub seed: u64,

@@ -20,6 +20,7 @@ use crate::neighbours::grid::{CellSort, UniformGrid};
 use crate::particles::{BoundaryParticles, FluidParticles, PermuteScratch};
 use crate::phase::PhaseTable;
 use crate::surface::{Detector, SurfaceClassifier};
+use crate::wall::SmoothWalls;
 use forces::curvature::AkinciCurvature;
 use forces::pairwise::PairwiseForce;
 use forces::viscosity::Viscosity;
@@ -55,6 +56,10 @@ pub struct CpuBackend {
     solver: Box<dyn PressureSolver>,
     forces: Vec<Box<dyn NonPressureForce>>,
     colliders: Vec<Collider>,
+    /// The solids that are smooth walls, with each fluid particle's contacts this step.
+    walls: SmoothWalls,
+    /// Whether the wall guard also holds the curved smooth walls.
+    guard_walls: bool,
     /// Each solid's keyframed motion (None = static).
     motions: Vec<Option<Motion>>,
     /// Per solid: whether it moves in the current step.
@@ -79,7 +84,7 @@ pub struct CpuBackend {
 impl CpuBackend {
     /// The backend for `model`, taking over `particles`.
     pub fn new(model: &Model, particles: ParticleState) -> Self {
-        let ParticleState { fluid, boundary, motions, colliders } = particles;
+        let ParticleState { fluid, boundary, motions, colliders, walls } = particles;
         let res = &model.resolution;
         let kernels = res.kernels();
         let capacity = model.capacity;
@@ -103,6 +108,13 @@ impl CpuBackend {
         let solver: Box<dyn PressureSolver> = match kernels {
             KernelPair::Poly6Spiky { density, .. } => Box::new(Pcisph::new(settings, density, capacity)),
             KernelPair::Cubic(k) => Box::new(Pcisph::new(settings, k, capacity)),
+        };
+        let adhesion = model.interaction.as_ref().map(|p| &p.solid_shape);
+        let walls = match kernels {
+            KernelPair::Poly6Spiky { density, gradient } => {
+                SmoothWalls::new(walls, &density, &gradient, adhesion, capacity)
+            }
+            KernelPair::Cubic(k) => SmoothWalls::new(walls, &k, &k, adhesion, capacity),
         };
         let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
         let interaction = model.interaction.as_ref().and_then(|p| {
@@ -129,6 +141,8 @@ impl CpuBackend {
             solver,
             forces,
             colliders,
+            guard_walls: model.wall_guard && !walls.is_empty(),
+            walls,
             solid_moving: vec![false; motions.len()],
             motions,
             keep_scratch: Vec::with_capacity(capacity),
@@ -237,6 +251,7 @@ impl CpuBackend {
             boundary_neighbours: &self.lists.boundary,
             fluid_interaction_neighbours: &self.lists.fluid_interaction,
             boundary_interaction_neighbours: &self.lists.boundary_interaction,
+            walls: &self.walls,
             phases: &self.phases,
             h: self.h,
             rest_number_density: self.n0,
@@ -282,15 +297,18 @@ impl CpuBackend {
     /// wall again) and after the stability check (so it cannot hide a blow-up); returns the
     /// particles it moved.
     fn wall_guard(&mut self) -> u32 {
-        let colliders = &self.colliders;
-        if colliders.is_empty() {
+        let (colliders, walls) = (&self.colliders, self.guard_walls.then_some(&self.walls));
+        if colliders.is_empty() && walls.is_none() {
             return 0;
         }
         self.fluid
             .position
             .par_iter_mut()
             .zip(self.fluid.velocity.par_iter_mut())
-            .map(|(x, v)| colliders.iter().fold(false, |crossed, c| c.resolve(x, v) | crossed) as u32)
+            .map(|(x, v)| {
+                let crossed = colliders.iter().fold(false, |crossed, c| c.resolve(x, v) | crossed);
+                (walls.is_some_and(|w| w.resolve(x, v)) | crossed) as u32
+            })
             .sum()
     }
 
@@ -349,6 +367,7 @@ impl Backend for CpuBackend {
             KernelPair::Poly6Spiky { gradient, .. } => self.build_neighbours(&gradient),
             KernelPair::Cubic(k) => self.build_neighbours(&k),
         }
+        self.walls.update(&self.fluid.position);
         times.neighbours_ms = ms_since(t);
         if self.detect_each_step {
             let t = Instant::now();

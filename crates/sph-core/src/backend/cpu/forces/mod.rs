@@ -28,6 +28,8 @@ pub struct FluidContext<'a> {
     pub fluid_interaction_neighbours: &'a NeighbourList,
     /// Boundary neighbours within R.
     pub boundary_interaction_neighbours: &'a NeighbourList,
+    /// The smooth walls and each fluid particle's contacts with them.
+    pub walls: &'a crate::wall::SmoothWalls,
     /// The phase table.
     pub phases: &'a PhaseTable,
     /// Support radius h.

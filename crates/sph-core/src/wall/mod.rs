@@ -20,11 +20,13 @@
 //! thus enters along the normal only: the lateral "negative friction" a predicted distance
 //! gives on a particle lattice cannot arise.
 
+pub mod edge;
 pub mod profile;
 pub mod surface;
 
 use crate::geometry::shape::SolidSurface;
 use crate::kernels::Kernel;
+use edge::EdgeProfile;
 use glam::Vec3;
 use profile::{SlabProfile, WallTerms};
 use rayon::prelude::*;
@@ -88,6 +90,8 @@ pub struct SmoothWalls {
     profiles: Vec<SlabProfile>,
     /// Per wall, its profile.
     profile_of: Vec<usize>,
+    /// Per profile, the edge correction of box containers (None without any).
+    edges: Vec<Option<EdgeProfile>>,
     reach: f32,
     behind: f32,
     counts: Vec<u8>,
@@ -116,11 +120,21 @@ impl SmoothWalls {
             })
             .collect();
         let reach = profiles.iter().map(SlabProfile::reach).fold(0.0, f32::max);
+        let edges = (0..profiles.len())
+            .map(|k| {
+                let boxed = walls
+                    .iter()
+                    .zip(&profile_of)
+                    .any(|(w, &p)| p == k && matches!(w.geometry, WallGeometry::BoxContainer { .. }));
+                boxed.then(|| EdgeProfile::new(profiles[k].thickness(), profiles[k].thickness(), density, gradient))
+            })
+            .collect();
         let behind = profiles.iter().map(|p| p.thickness() + p.reach()).fold(0.0, f32::max);
         Self {
             walls,
             profiles,
             profile_of,
+            edges,
             reach,
             behind,
             counts: Vec::with_capacity(capacity),
@@ -172,17 +186,92 @@ impl SmoothWalls {
         }
     }
 
+    /// Whether particle `i` touches any wall.
+    #[inline]
+    pub fn touches(&self, i: usize) -> bool {
+        self.counts.get(i).is_some_and(|&k| k > 0)
+    }
+
     /// The terms of contact `c` at distance `d`, scaled by its coverage.
     #[inline]
-    pub fn terms(&self, c: &Contact, d: f32) -> WallTerms {
+    fn terms(&self, c: &Contact, d: f32) -> WallTerms {
         let t = self.profiles[self.profile_of[c.wall as usize]].at(d);
         if c.touch.coverage == 1.0 { t } else { t.scaled(c.touch.coverage) }
     }
 
-    /// The solid phase of contact `c`.
+    /// Calls `edge` for each pair of particle `i`'s contacts that are two faces of one box
+    /// container, with that box's edge profile.
     #[inline]
-    pub fn phase(&self, c: &Contact) -> u16 {
-        self.walls[c.wall as usize].phase
+    fn for_each_edge(&self, i: usize, mut edge: impl FnMut(&EdgeProfile, &Contact, &Contact)) {
+        let contacts = self.contacts(i);
+        for (k, a) in contacts.iter().enumerate() {
+            let Some(profile) = &self.edges[self.profile_of[a.wall as usize]] else { continue };
+            if !matches!(self.walls[a.wall as usize].geometry, WallGeometry::BoxContainer { .. }) {
+                continue;
+            }
+            for b in contacts[k + 1..].iter().filter(|b| b.wall == a.wall) {
+                edge(profile, a, b);
+            }
+        }
+    }
+
+    /// The walls' share Σ ∫ W dy of particle `i`'s number density (times n0) at its
+    /// predicted position `predicted`, `now` being x(t).
+    #[inline]
+    pub fn number(&self, i: usize, now: Vec3, predicted: Vec3) -> f32 {
+        let mut number = 0.0;
+        for c in self.contacts(i) {
+            number += self.terms(c, c.distance_at(now, predicted)).number;
+        }
+        self.for_each_edge(i, |edge, a, b| {
+            number -= edge
+                .at(a.distance_at(now, predicted), a.touch.normal, b.distance_at(now, predicted), b.touch.normal)
+                .number;
+        });
+        number
+    }
+
+    /// The walls' pressure sum for particle `i` (times n0): Σ ∫ (p_i + p_b) ∇W dy with
+    /// `pressure_sum` = p_i + p̄_i and p_b extrapolated by `rho0_g` = ρ0·g.
+    #[inline]
+    pub fn pressure_gradient(&self, i: usize, pressure_sum: f32, rho0_g: Vec3) -> Vec3 {
+        let mut sum = Vec3::ZERO;
+        for c in self.contacts(i) {
+            let (t, n) = (self.terms(c, c.touch.distance), c.touch.normal);
+            sum += n * (pressure_sum * t.gradient) + t.hydrostatic(n, rho0_g);
+        }
+        self.for_each_edge(i, |edge, a, b| {
+            sum -= edge.at(a.touch.distance, a.touch.normal, b.touch.distance, b.touch.normal).gradient * pressure_sum;
+        });
+        sum
+    }
+
+    /// The walls' pairwise force on particle `i` at its predicted position: Σ −c·m·ρ0 ∫ S r̂
+    /// dy with `factor(phase)` = c·m·ρ0 for the solid phase of each wall.
+    #[inline]
+    pub fn adhesion(&self, i: usize, now: Vec3, predicted: Vec3, factor: impl Fn(u16) -> f32) -> Vec3 {
+        let mut force = Vec3::ZERO;
+        for c in self.contacts(i) {
+            let f = factor(self.walls[c.wall as usize].phase);
+            if f != 0.0 {
+                force -= c.touch.normal * (f * self.terms(c, c.distance_at(now, predicted)).adhesion);
+            }
+        }
+        force
+    }
+
+    /// The walls' friction sum for particle `i` moving at `v`: Σ ν ∫ (v·r)∇W/(r² + ε) dy with
+    /// `nu(phase)` the wall's viscosity.
+    #[inline]
+    pub fn friction(&self, i: usize, v: Vec3, nu: impl Fn(u16) -> f32) -> Vec3 {
+        let mut sum = Vec3::ZERO;
+        for c in self.contacts(i) {
+            let nu = nu(self.walls[c.wall as usize].phase);
+            if nu != 0.0 {
+                sum += self.terms(c, c.touch.distance).friction(c.touch.normal, v) * nu;
+            }
+        }
+        sum
     }
 
     /// The wall guard of the curved walls (ellipsoids and cylinders, which have no

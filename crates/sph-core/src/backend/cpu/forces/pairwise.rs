@@ -221,15 +221,9 @@ impl PairwiseForce {
                     })
                 };
                 // Smooth walls: the sum's continuum limit, along the normal.
-                for c in ctx.walls.contacts(i) {
-                    let phase = ctx.walls.phase(c);
-                    let factor =
-                        if FILMS { self.film_solid_factor(fluid, i, phase) } else { self.factor[row + phase as usize] };
-                    if factor != 0.0 {
-                        let adhesion = ctx.walls.terms(c, c.distance_at(xi[0], xi[1])).adhesion;
-                        force -= c.touch.normal * (factor * adhesion);
-                    }
-                }
+                force += ctx.walls.adhesion(i, xi[0], xi[1], |phase| {
+                    if FILMS { self.film_solid_factor(fluid, i, phase) } else { self.factor[row + phase as usize] }
+                });
             }
             *a = force / ctx.phases.get(fluid.phase[i] as usize).mass;
         });

@@ -57,12 +57,7 @@ impl NonPressureForce for Viscosity {
                 let vib = vi - ctx.boundary.velocity[b];
                 sum += gradient * (nu * ctx.boundary.volume[b] * vib.dot(xib) / (xib.length_squared() + eps));
             }
-            for c in ctx.walls.contacts(i) {
-                let nu = phases.get(ctx.walls.phase(c) as usize).viscosity;
-                if nu != 0.0 {
-                    sum += ctx.walls.terms(c, c.touch.distance).friction(c.touch.normal, vi) * nu;
-                }
-            }
+            sum += ctx.walls.friction(i, vi, |phase| phases.get(phase as usize).viscosity);
             *a += 10.0 * sum;
         });
     }

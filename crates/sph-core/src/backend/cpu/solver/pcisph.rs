@@ -156,9 +156,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                             number += n0 * ctx.boundary.volume[b as usize] * kernel.value(d2.sqrt());
                         }
                     }
-                    for c in ctx.walls.contacts(i) {
-                        number += n0 * ctx.walls.terms(c, c.distance_at(fluid.position[i], xi)).number;
-                    }
+                    number += n0 * ctx.walls.number(i, fluid.position[i], xi);
                     let phase = phases.get(fluid.phase[i] as usize);
                     *rho = phase.mass * number;
                     let compression = (*rho - phase.rest_density).max(0.0);
@@ -186,8 +184,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                 .for_each(|(i, ((a, x_pred), wall_force))| {
                     let pi = pressure[i];
                     let xi = fluid.position[i];
-                    let contacts = ctx.walls.contacts(i);
-                    let near_wall = !ctx.boundary_neighbours.is_empty_for(i) || !contacts.is_empty();
+                    let near_wall = !ctx.boundary_neighbours.is_empty_for(i) || ctx.walls.touches(i);
                     let mut force = Vec3::ZERO;
                     // Shepard average of the fluid pressure around i, for the wall pressure.
                     let (mut weighted_p, mut weight) = (pi * w0, w0);
@@ -212,10 +209,7 @@ impl<K: Kernel> PressureSolver for Pcisph<K> {
                             let pb = (mean_p + rho0_g.dot(ctx.boundary.position[b] - xi)).max(0.0);
                             wall -= gradient * ((pi + pb) * n0 * ctx.boundary.volume[b]);
                         }
-                        for c in contacts {
-                            let (t, n) = (ctx.walls.terms(c, c.touch.distance), c.touch.normal);
-                            wall -= (n * ((pi + mean_p) * t.gradient) + t.hydrostatic(n, rho0_g)) * n0;
-                        }
+                        wall -= ctx.walls.pressure_gradient(i, pi + mean_p, rho0_g) * n0;
                     }
                     *wall_force = wall * force_scale;
                     *a = (force + wall) * (force_scale / phases.get(fluid.phase[i] as usize).mass);

@@ -1,7 +1,7 @@
 //! The shipped interaction scenes load and start cleanly: after the first steps every fluid
 //! particle is still part of a body (a fluid layer placed on a wall, or a coefficient of the
 //! wrong sign, blows particles off and shows here). The wetting scene's most adhesive drop
-//! also runs at the scene's Δt with and without its wall friction.
+//! also runs at the scene's Δt with and without its wall friction, and on a smooth wall.
 
 use sph_core::Simulation;
 use sph_validate::analysis;
@@ -68,4 +68,38 @@ fn the_most_adhesive_wetting_drop_needs_its_wall_friction() {
     );
     assert!(with_friction.is_some_and(|v| v < 0.3), "with friction: {with_friction:?}");
     assert!(without.is_none_or(|v| v > 0.6), "without friction: {without:?}");
+}
+
+/// The same drop on a smooth wall (`simulation.boundary = "smooth"`) at the scene's Δt: without
+/// wall friction it settles instead of spraying, since a smooth wall has no lattice for the
+/// first layer to slide in and no lateral wall force from Algorithm 1's predicted distance.
+/// (At 0.1 ms it still sheds particles; 0.2 ms is above the capillary step of the scene's γ:
+/// docs/validation.md, "Smooth walls".)
+#[test]
+fn the_most_adhesive_wetting_drop_holds_on_a_smooth_wall_without_friction() {
+    use sph_core::scene::load::{Override, SceneSource};
+    let path = format!("{}/scenes/wetting.toml", env!("CARGO_MANIFEST_DIR"));
+    let overrides: Vec<Override> =
+        ["simulation.boundary=smooth", "phase[1].viscosity=0"].iter().map(|o| o.parse().unwrap()).collect();
+    let (mut scene, _) = SceneSource::from_file(&path).unwrap().load(&overrides).unwrap();
+    assert!(scene.phases[1].name == "strip_60" && scene.solids[0].phase == "strip_60");
+    scene.fluids.truncate(1);
+    scene.solids.truncate(1);
+    let mut sim = Simulation::new(scene).unwrap();
+    let dx = sim.scene().simulation.particle_spacing as f64;
+    let (mut fastest, mut steps) = (0.0f32, 0);
+    while sim.time() < 0.1 {
+        let max_speed = sim.step().unwrap_or_else(|e| panic!("smooth wall: {e}")).max_speed;
+        steps += 1;
+        if sim.time() > 0.03 {
+            fastest = fastest.max(max_speed);
+        }
+    }
+    let outside = analysis::outside_main_body(&sim.fluid().position, 2.0 * dx);
+    println!(
+        "60° drop on a smooth frictionless wall at Δt = {:.2} ms ({steps} steps to 0.1 s): fastest particle over 0.03–0.1 s {fastest:.3} m/s, {outside} particles outside the drop",
+        1e3 * sim.last_step().dt
+    );
+    assert!(fastest < 0.3, "the drop did not settle: {fastest} m/s");
+    assert_eq!(outside, 0, "particles left the drop");
 }

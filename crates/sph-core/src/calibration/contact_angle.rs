@@ -36,6 +36,8 @@ pub struct CalibrationConditions {
     pub interaction_ratio: f32,
     /// `simulation.support_ratio`, h/Δx.
     pub support_ratio: f32,
+    /// `simulation.boundary`.
+    pub boundary: crate::wall::BoundaryMethod,
 }
 
 /// The conditions of `contact_angle.csv`: the scene defaults, except the cubic-spline
@@ -45,6 +47,7 @@ pub const CONDITIONS: CalibrationConditions = CalibrationConditions {
     model: InteractionModel::Cosine,
     interaction_ratio: 1.4,
     support_ratio: 2.0,
+    boundary: crate::wall::BoundaryMethod::Particles,
 };
 
 /// The asked angles that `validate -- contact --angles 40,50,55,60,80,100,120,140` measured
@@ -79,11 +82,12 @@ impl CalibrationConditions {
     /// The settings as a scene file spells them.
     pub fn describe(&self) -> String {
         format!(
-            "kernel = \"{}\", interaction_model = \"{}\", interaction_ratio = {}, support_ratio = {}",
+            "kernel = \"{}\", interaction_model = \"{}\", interaction_ratio = {}, support_ratio = {}, boundary = \"{}\"",
             self.kernel.name(),
             self.model.name(),
             self.interaction_ratio,
-            self.support_ratio
+            self.support_ratio,
+            self.boundary.name()
         )
     }
 
@@ -102,6 +106,9 @@ impl CalibrationConditions {
         }
         if (sim.support_ratio - self.support_ratio).abs() > 1e-4 {
             differences.push(format!("support_ratio = {}", sim.support_ratio));
+        }
+        if sim.boundary != self.boundary {
+            differences.push(format!("boundary = \"{}\"", sim.boundary.name()));
         }
         differences
     }

@@ -26,4 +26,7 @@ pub struct InteractionSetup {
     pub support_ratio: f32,
     /// The `dpd` model's terms.
     pub dpd: DpdSettings,
+    /// How solids act on the fluid: the contact angle a coefficient gives depends on it (the
+    /// surface tension does not).
+    pub boundary: crate::wall::BoundaryMethod,
 }

@@ -109,6 +109,8 @@ pub fn unmeasured_settings(setup: &InteractionSetup) -> Vec<String> {
     let conditions = CalibrationConditions {
         model: sim.interaction_model,
         interaction_ratio: sim.interaction_ratio,
+        // The boundary moves contact angles, not γ.
+        boundary: sim.boundary,
         ..contact_angle::CONDITIONS
     };
     let mut outside = conditions.differences(setup);

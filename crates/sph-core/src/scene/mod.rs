@@ -178,6 +178,7 @@ impl SimulationSettings {
             interaction_ratio: self.interaction_ratio,
             support_ratio: self.support_ratio,
             dpd: self.dpd.clone(),
+            boundary: self.boundary,
         }
     }
 

@@ -44,6 +44,16 @@ pub enum BoundaryMethod {
     Smooth,
 }
 
+impl BoundaryMethod {
+    /// The name scene files use.
+    pub fn name(self) -> &'static str {
+        match self {
+            BoundaryMethod::Particles => "particles",
+            BoundaryMethod::Smooth => "smooth",
+        }
+    }
+}
+
 /// Walls one particle may touch at once (a box's corner is three).
 pub const MAX_TOUCHES: usize = 4;
 

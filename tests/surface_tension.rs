@@ -127,3 +127,32 @@ fn a_small_drop_rings_at_the_capillary_frequency() {
     println!("6Δx drop: ω / √(8γ/ρR³) = {ratio:.3}");
     assert!((ratio - 1.0).abs() < 0.1, "ω is {ratio:.3} × the capillary frequency");
 }
+
+/// Contact lines that move by themselves: on a smooth wall (`simulation.boundary = "smooth"`),
+/// with no kicks and no plate friction, a drop started 25° flatter and one started 25° taller
+/// than where the sweep's drops end settle within 10° of each other, at a weakly and a strongly
+/// adhesive ratio (docs/validation.md, "Smooth walls": on the particle wall the same starts at
+/// 0.85 stay 14–43° apart). Reduced: a 9Δx drop for 5 s.
+#[test]
+fn on_a_smooth_wall_contact_lines_move_to_one_angle_without_agitation() {
+    for (ratio, middle) in [(0.55f32, 105.0f64), (0.85, 74.0)] {
+        let case = contact::Unagitated {
+            ratio,
+            cells: 9.0,
+            starts: [middle - 25.0, middle + 25.0],
+            viscosity: 2e-4,
+            duration: 5.0,
+            boundary: sph_core::wall::BoundaryMethod::Smooth,
+        };
+        let [flatter, taller] = contact::settle_unagitated(Options::default(), case)
+            .map(|r| r.map(|(cap, sphere)| 0.5 * (cap + sphere)).unwrap_or_else(|e| panic!("{ratio}: {e}")));
+        println!(
+            "c_σβ/c_ββ = {ratio}: {:.0}° → {flatter:.1}°, {:.0}° → {taller:.1}°, {:.1}° apart",
+            case.starts[0],
+            case.starts[1],
+            (taller - flatter).abs()
+        );
+        assert!(flatter.is_finite() && taller.is_finite(), "{ratio}: a start broke up");
+        assert!((taller - flatter).abs() <= 10.0, "{ratio}: the starts end {:.1}° apart", (taller - flatter).abs());
+    }
+}

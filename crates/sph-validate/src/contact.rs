@@ -126,7 +126,9 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
         let middle = asked.unwrap_or_else(|| {
             if given_ratio < 1.0 { predicted_angle(WettingRelation::Vacuum, given_ratio as f64) + centre } else { 45.0 }
         });
-        let plate = Plate { backend: options.backend, dx, c_fluid, volume, adhesion };
+        let viscosity = scalar_argument("--nu").unwrap_or(2e-3);
+        let plate =
+            Plate { backend: options.backend, dx, c_fluid, volume, adhesion, viscosity, simulation: String::new() };
         // The ratio an asked angle resolves to picks the protocol.
         let ratio = match asked {
             Some(_) => {
@@ -188,6 +190,41 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
     (rows, runs)
 }
 
+/// A drop of c_σβ/c_ββ = `ratio` (c_ββ = −1400 at Δx = 0.01 m, zero gravity) left alone, with
+/// no kicks and no plate friction, from a flatter and a taller cap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Unagitated {
+    pub ratio: f32,
+    /// The volume's hemisphere radius in Δx.
+    pub cells: f32,
+    /// The starts' cap angles (degrees): flatter, taller.
+    pub starts: [f64; 2],
+    /// The drop's kinematic viscosity (m²/s).
+    pub viscosity: f32,
+    pub duration: f32,
+    /// `simulation.boundary`.
+    pub boundary: sph_core::wall::BoundaryMethod,
+}
+
+/// Each start of `case` settled: the mean over the last second of the cap and sphere-fit angles
+/// (NaN where the drop broke up), or why the run stopped.
+pub fn settle_unagitated(options: Options, case: Unagitated) -> [Result<(f64, f64), String>; 2] {
+    let dx = 0.01f32;
+    let c_fluid = -1400.0f32;
+    let volume = 2.0 / 3.0 * std::f32::consts::PI * (case.cells * dx).powi(3);
+    let plate = Plate {
+        backend: options.backend,
+        dx,
+        c_fluid,
+        volume,
+        adhesion: format!("c = {}", case.ratio * c_fluid),
+        viscosity: case.viscosity,
+        simulation: format!("boundary = \"{}\"\n", case.boundary.name()),
+    };
+    let agitation = Agitation { kick: 0.0, anneal: case.duration, duration: case.duration, wall_nu: 0.0 };
+    case.starts.map(|start| settle(&plate.setup(start, agitation), agitation, 0).map(|s| (s.cap, s.sphere)))
+}
+
 /// The cases to run: (c_σβ/c_ββ, None) or (0, Some(asked θ)), for the scene resolves the
 /// ratio of an asked angle.
 fn contact_cases(quick: bool, asked: Option<f64>) -> Vec<(f32, Option<f64>)> {
@@ -233,12 +270,16 @@ struct Plate {
     volume: f32,
     /// The water–plate `[[interaction]]` line.
     adhesion: String,
+    /// The drop's kinematic viscosity (m²/s).
+    viscosity: f32,
+    /// Extra `[simulation]` lines (`boundary = "smooth"`).
+    simulation: String,
 }
 
 impl Plate {
     /// The drop started as a cap of `start` degrees, vibrated by `agitation`.
     fn setup(&self, start: f64, agitation: Agitation) -> Setup<'static> {
-        let Self { backend, dx, c_fluid, volume, ref adhesion } = *self;
+        let Self { backend, dx, c_fluid, volume, ref adhesion, viscosity, .. } = *self;
         // A sphere of radius R_s with its centre R_s·cos θ below the plate is a cap of
         // angle θ; R_s keeps the volume.
         let cos = (start as f32).to_radians().cos();
@@ -259,7 +300,8 @@ impl Plate {
             y = ((-sphere_radius * cos / dx - 0.5).round() + 0.5) * dx,
         );
         Setup {
-            viscosity: scalar_argument("--nu").unwrap_or(2e-3),
+            viscosity,
+            simulation: self.simulation.clone(),
             ..Setup::zero_gravity(backend, dx, agitation.duration, format!("c = {c_fluid}"), body)
         }
     }

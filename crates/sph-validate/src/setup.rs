@@ -69,6 +69,8 @@ pub(crate) struct Setup<'a> {
     pub(crate) cohesion: String,
     /// Extra TOML: fluids, solids, more interactions.
     pub(crate) body: String,
+    /// Extra `[simulation]` lines.
+    pub(crate) simulation: String,
     /// What steps the run ([`Options::backend`]).
     pub(crate) backend: BackendChoice,
 }
@@ -90,6 +92,7 @@ impl Setup<'static> {
             model: "cosine",
             cohesion,
             body,
+            simulation: String::new(),
             backend,
         }
     }
@@ -113,7 +116,7 @@ duration = {duration}
 seed = {seed}
 interaction_ratio = {k}
 interaction_model = "{model}"
-{extra}[[phase]]
+{extra}{lines}[[phase]]
 name = "water"
 kind = "fluid"
 viscosity = {nu}
@@ -132,6 +135,7 @@ phases = ["water", "water"]
             cohesion = self.cohesion,
             body = self.body,
             extra = simulation_extra(),
+            lines = self.simulation,
         );
         let (scene, _) = SceneSource::from_text("validate.toml", SourceFormat::Toml, &text)
             .load(&[])

@@ -209,6 +209,12 @@ impl SmoothWalls {
         if c.touch.coverage == 1.0 { t } else { t.scaled(c.touch.coverage) }
     }
 
+    /// One term of contact `c` at distance `d`, scaled by its coverage.
+    #[inline]
+    fn term(&self, c: &Contact, d: f32, term: impl Fn(&WallTerms) -> f32) -> f32 {
+        self.profiles[self.profile_of[c.wall as usize]].term_at(d, term) * c.touch.coverage
+    }
+
     /// Calls `edge` for each pair of particle `i`'s contacts that are two faces of one box
     /// container, with that box's edge profile.
     #[inline]
@@ -231,7 +237,7 @@ impl SmoothWalls {
     pub fn number(&self, i: usize, now: Vec3, predicted: Vec3) -> f32 {
         let mut number = 0.0;
         for c in self.contacts(i) {
-            number += self.terms(c, c.distance_at(now, predicted)).number;
+            number += self.term(c, c.distance_at(now, predicted), |t| t.number);
         }
         self.for_each_edge(i, |edge, a, b| {
             number -= edge
@@ -264,7 +270,7 @@ impl SmoothWalls {
         for c in self.contacts(i) {
             let f = factor(self.walls[c.wall as usize].phase);
             if f != 0.0 {
-                force -= c.touch.normal * (f * self.terms(c, c.distance_at(now, predicted)).adhesion);
+                force -= c.touch.normal * (f * self.term(c, c.distance_at(now, predicted), |t| t.adhesion));
             }
         }
         force

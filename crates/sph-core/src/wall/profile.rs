@@ -129,24 +129,18 @@ impl SlabProfile {
         let h = density.support().max(gradient.support());
         let reach = adhesion.map_or(h, |s| s.radius().max(h));
         let eps = 0.01 * gradient.support() * gradient.support();
-        let derivative = |r: f64| gradient.gradient(Vec3::X * r as f32, r as f32).x as f64;
-        // Per radial term: the function of r and which direction cosine weights it.
-        let radial: [(Box<dyn Fn(f64) -> f64 + '_>, Weight); TERMS] = [
-            (Box::new(|r| density.value(r as f32) as f64), Weight::One),
-            (Box::new(derivative), Weight::Normal),
-            (Box::new(|r| adhesion.map_or(0.0, |s| s.value(r as f32) as f64)), Weight::Normal),
-            (Box::new(|r| derivative(r) * r / (r * r + eps as f64)), Weight::NormalNormal),
-            (Box::new(|r| derivative(r) * r / (r * r + eps as f64)), Weight::Tangential),
-            (Box::new(|r| -derivative(r) * r), Weight::NormalNormal),
-            (Box::new(|r| -derivative(r) * r), Weight::Tangential),
+        let derivative = move |r: f64| gradient.gradient(Vec3::X * r as f32, r as f32).x as f64;
+        // Per term: its function of r, the direction cosine that weights it, its support.
+        let (rd, rg, ra) = (density.support() as f64, gradient.support() as f64, reach as f64);
+        let radial: [RadialTerm<'_>; TERMS] = [
+            RadialTerm::new(move |r| density.value(r as f32) as f64, Weight::One, rd),
+            RadialTerm::new(derivative, Weight::Normal, rg),
+            RadialTerm::new(move |r| adhesion.map_or(0.0, |s| s.value(r as f32) as f64), Weight::Normal, ra),
+            RadialTerm::new(move |r| derivative(r) * r / (r * r + eps as f64), Weight::NormalNormal, rg),
+            RadialTerm::new(move |r| derivative(r) * r / (r * r + eps as f64), Weight::Tangential, rg),
+            RadialTerm::new(move |r| -derivative(r) * r, Weight::NormalNormal, rg),
+            RadialTerm::new(move |r| -derivative(r) * r, Weight::Tangential, rg),
         ];
-        let supports =
-            [density.support(), gradient.support(), reach, gradient.support(), gradient.support()].map(|s| s as f64);
-        let support_of = |k: usize| match k {
-            0 => supports[0],
-            1 | 3..=6 => supports[1],
-            _ => supports[2],
-        };
         // Planes at offsets z over [−t − reach, reach + t], integrated cumulatively in z.
         let (t, reach64) = (thickness as f64, reach as f64);
         let start = -t - reach64;
@@ -154,9 +148,7 @@ impl SlabProfile {
         let dz = span / (INTERVALS * PLANES_PER_INTERVAL) as f64;
         let planes = ((span + t) / dz).ceil() as usize + 1;
         let z_of = |k: usize| start + k as f64 * dz;
-        let plane = |z: f64| -> [f64; TERMS] {
-            std::array::from_fn(|k| plane_integral(&*radial[k].0, radial[k].1, z, support_of(k)))
-        };
+        let plane = |z: f64| -> [f64; TERMS] { std::array::from_fn(|k| radial[k].over_plane(z)) };
         let mut cumulative = vec![[0.0f64; TERMS]; planes];
         let mut previous = plane(z_of(0));
         for k in 1..planes {
@@ -187,12 +179,32 @@ impl SlabProfile {
     /// The terms at signed distance `d` from the surface (positive on the fluid side).
     #[inline]
     pub fn at(&self, d: f32) -> WallTerms {
-        let s = (d + self.thickness + self.reach) * self.steps_per_metre;
-        if !(0.0..INTERVALS as f32).contains(&s) {
-            return WallTerms::default();
+        match self.interval(d) {
+            Some((k, f)) => self.samples[k].lerp(&self.samples[k + 1], f),
+            None => WallTerms::default(),
         }
-        let k = (s as usize).min(INTERVALS);
-        self.samples[k].lerp(&self.samples[k + 1], s - k as f32)
+    }
+
+    /// One term, `term` of the samples, at `d`: what the pressure loop reads per iteration.
+    #[inline]
+    pub fn term_at(&self, d: f32, term: impl Fn(&WallTerms) -> f32) -> f32 {
+        match self.interval(d) {
+            Some((k, f)) => {
+                let (a, b) = (term(&self.samples[k]), term(&self.samples[k + 1]));
+                a + (b - a) * f
+            }
+            None => 0.0,
+        }
+    }
+
+    /// The sample interval holding `d` and the fraction into it; None outside the table.
+    #[inline]
+    fn interval(&self, d: f32) -> Option<(usize, f32)> {
+        let s = (d + self.thickness + self.reach) * self.steps_per_metre;
+        (0.0..INTERVALS as f32).contains(&s).then(|| {
+            let k = (s as usize).min(INTERVALS - 1);
+            (k, s - k as f32)
+        })
     }
 
     /// Beyond this distance every term is 0.
@@ -214,29 +226,42 @@ enum Weight {
     Tangential,
 }
 
-/// 2π ∫_{|z|}^{ρ} f(r) w(r, z) r dr over the plane at offset z (Simpson's rule).
-fn plane_integral(f: &dyn Fn(f64) -> f64, weight: Weight, z: f64, support: f64) -> f64 {
-    let a = z.abs();
-    if a >= support {
-        return 0.0;
+/// One radial function of the profile with its weight and support.
+struct RadialTerm<'a> {
+    f: Box<dyn Fn(f64) -> f64 + 'a>,
+    weight: Weight,
+    support: f64,
+}
+
+impl<'a> RadialTerm<'a> {
+    fn new(f: impl Fn(f64) -> f64 + 'a, weight: Weight, support: f64) -> Self {
+        Self { f: Box::new(f), weight, support }
     }
-    let step = (support - a) / RADIAL_INTERVALS as f64;
-    let term = |r: f64| {
-        let w = match weight {
-            Weight::One => 1.0,
-            Weight::Normal if r > 0.0 => z / r,
-            Weight::NormalNormal if r > 0.0 => z * z / (r * r),
-            Weight::Tangential if r > 0.0 => 0.5 * (1.0 - z * z / (r * r)),
-            _ => 0.0,
+
+    /// 2π ∫_{|z|}^{ρ} f(r) w(r, z) r dr over the plane at offset z (Simpson's rule).
+    fn over_plane(&self, z: f64) -> f64 {
+        let a = z.abs();
+        if a >= self.support {
+            return 0.0;
+        }
+        let step = (self.support - a) / RADIAL_INTERVALS as f64;
+        let term = |r: f64| {
+            let w = match self.weight {
+                Weight::One => 1.0,
+                Weight::Normal if r > 0.0 => z / r,
+                Weight::NormalNormal if r > 0.0 => z * z / (r * r),
+                Weight::Tangential if r > 0.0 => 0.5 * (1.0 - z * z / (r * r)),
+                _ => 0.0,
+            };
+            (self.f)(r) * w * r
         };
-        f(r) * w * r
-    };
-    let mut sum = term(a) + term(support);
-    for k in 1..RADIAL_INTERVALS {
-        let r = a + k as f64 * step;
-        sum += term(r) * if k % 2 == 1 { 4.0 } else { 2.0 };
+        let mut sum = term(a) + term(self.support);
+        for k in 1..RADIAL_INTERVALS {
+            let r = a + k as f64 * step;
+            sum += term(r) * if k % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        2.0 * std::f64::consts::PI * sum * step / 3.0
     }
-    2.0 * std::f64::consts::PI * sum * step / 3.0
 }
 
 #[cfg(test)]

@@ -43,7 +43,14 @@ pub fn info(args: InfoArgs) -> Result<(), String> {
         memory as f64 / 1048576.0,
         memory as f64 / i.n_fluid.max(1) as f64
     );
-    outln!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary);
+    match i.n_smooth_walls {
+        0 => outln!("particles        {} fluid, {} boundary", i.n_fluid, i.n_boundary),
+        walls => outln!(
+            "particles        {} fluid, {} boundary; {walls} solids as smooth walls (simulation.boundary = \"smooth\")",
+            i.n_fluid,
+            i.n_boundary
+        ),
+    }
     for p in &i.phases {
         let viscosity = match (p.kind, p.viscosity) {
             (PhaseKind::Solid, 0.0) => "wall friction ν = 0 (free slip)".to_string(),

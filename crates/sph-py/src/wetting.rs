@@ -8,8 +8,9 @@ use sph_core::calibration::wetting::{self, Clamp, ContactAngle, ThreePhase, Wett
 
 /// A relation by its scene-file name.
 pub fn relation(name: &str) -> PyResult<WettingRelation> {
-    WettingRelation::ALL.into_iter().find(|r| r.name() == name).ok_or_else(|| {
-        let names: Vec<&str> = WettingRelation::ALL.iter().map(|r| r.name()).collect();
+    WettingRelation::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> =
+            WettingRelation::ALL.iter().chain(&[WettingRelation::MeasuredSmooth]).map(|r| r.name()).collect();
         value_error(format!("relation must be one of {names:?}, got {name:?}"))
     })
 }

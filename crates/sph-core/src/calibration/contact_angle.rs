@@ -50,6 +50,14 @@ pub const CONDITIONS: CalibrationConditions = CalibrationConditions {
     boundary: crate::wall::BoundaryMethod::Particles,
 };
 
+/// The conditions of `contact_angle_smooth.csv`: those of [`CONDITIONS`] on smooth walls.
+pub const CONDITIONS_SMOOTH: CalibrationConditions =
+    CalibrationConditions { boundary: crate::wall::BoundaryMethod::Smooth, ..CONDITIONS };
+
+/// The angles over which the smooth-wall sweep's two starts ended within 10° of each other
+/// (c_σβ/c_ββ = 0.2 … 0.95); scenes asking for angles outside get a warning.
+pub const VALIDATED_SMOOTH_DEG: (f32, f32) = (58.0, 146.0);
+
 /// The asked angles that `validate -- contact --angles 40,50,55,60,80,100,120,140` measured
 /// within ±5° of the asked (docs/validation.md). Scenes asking for angles outside get a
 /// warning.
@@ -179,13 +187,23 @@ pub struct ContactCalibration {
 }
 
 const SHIPPED_CSV: &str = include_str!("contact_angle.csv");
+const SHIPPED_SMOOTH_CSV: &str = include_str!("contact_angle_smooth.csv");
 
-/// The calibration shipped with sphrs.
+/// The calibration shipped with sphrs (particle walls).
 pub fn shipped() -> &'static ContactCalibration {
     static CALIBRATION: OnceLock<ContactCalibration> = OnceLock::new();
     CALIBRATION.get_or_init(|| {
         // A unit test parses the same text, so this cannot fail in a released build.
         ContactCalibration::from_sweep_csv(SHIPPED_CSV).expect("the shipped contact_angle.csv is valid")
+    })
+}
+
+/// The calibration of smooth walls (`simulation.boundary = "smooth"`): drops left alone, no
+/// kicks, no plate friction (docs/validation.md, "Smooth walls").
+pub fn shipped_smooth() -> &'static ContactCalibration {
+    static CALIBRATION: OnceLock<ContactCalibration> = OnceLock::new();
+    CALIBRATION.get_or_init(|| {
+        ContactCalibration::from_sweep_csv(SHIPPED_SMOOTH_CSV).expect("the shipped contact_angle_smooth.csv is valid")
     })
 }
 
@@ -304,11 +322,20 @@ mod tests {
     }
 
     #[test]
-    fn the_shipped_calibration_parses_and_is_monotone() {
-        let c = shipped();
-        let points: Vec<(f64, f64)> = c.points().collect();
-        assert!(points.len() >= 7, "{points:?}");
-        assert!(points.windows(2).all(|w| w[0].0 < w[1].0 && w[0].1 > w[1].1), "{points:?}");
+    fn the_shipped_calibrations_parse_and_are_monotone() {
+        for c in [shipped(), shipped_smooth()] {
+            let points: Vec<(f64, f64)> = c.points().collect();
+            assert!(points.len() >= 7, "{points:?}");
+            assert!(points.windows(2).all(|w| w[0].0 < w[1].0 && w[0].1 > w[1].1), "{points:?}");
+        }
+        // The smooth walls' curve covers its validated angles, and round-trips there.
+        let (low, high) = VALIDATED_SMOOTH_DEG;
+        for theta in [low as f64, 90.0, high as f64] {
+            let cosine = theta.to_radians().cos();
+            let back = shipped_smooth().cosine(shipped_smooth().ratio(cosine)).acos().to_degrees();
+            assert!((back - theta).abs() < 1e-6, "{theta} → {back}");
+        }
+        println!("smooth-wall curve: {:?}", shipped_smooth().points().collect::<Vec<_>>());
     }
 
     #[test]

@@ -90,10 +90,14 @@ pub enum WettingRelation {
     Vacuum,
     /// Yang et al. 2016, Eqs. 6/9, with air idealised as ghost particles.
     Paper,
+    /// The angle measured on smooth walls (`simulation.boundary = "smooth"`), where drops reach
+    /// it without agitation: what `measured` means for a smooth-wall scene.
+    MeasuredSmooth,
 }
 
 impl WettingRelation {
-    /// Every relation, in declaration order.
+    /// The relations reports compare at a coefficient ratio (the measured one of particle
+    /// walls and the two analytic ones).
     pub const ALL: [WettingRelation; 3] = [WettingRelation::Measured, WettingRelation::Vacuum, WettingRelation::Paper];
 
     /// The name used in scene files and reports (matches the serde form).
@@ -102,7 +106,13 @@ impl WettingRelation {
             WettingRelation::Measured => "measured",
             WettingRelation::Vacuum => "vacuum",
             WettingRelation::Paper => "paper",
+            WettingRelation::MeasuredSmooth => "measured_smooth",
         }
+    }
+
+    /// The relation a name gives (every one a scene file accepts).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().chain([Self::MeasuredSmooth]).find(|r| r.name() == name)
     }
 }
 
@@ -258,6 +268,7 @@ pub fn contact_angle(
     let bb = check_fluid_cohesion(c_bar_fluid_fluid)?;
     let cosine = match relation {
         WettingRelation::Measured => contact_angle::shipped().cosine(sb / bb),
+        WettingRelation::MeasuredSmooth => contact_angle::shipped_smooth().cosine(sb / bb),
         WettingRelation::Vacuum => 2.0 * (sb / bb) - 1.0,
         WettingRelation::Paper => sb / bb,
     };
@@ -274,6 +285,7 @@ pub fn solid_fluid_coefficient_for_angle(
     let bb = check_fluid_cohesion(c_bar_fluid_fluid)?;
     check_result(match relation {
         WettingRelation::Measured => bb * contact_angle::shipped().ratio(cosine),
+        WettingRelation::MeasuredSmooth => bb * contact_angle::shipped_smooth().ratio(cosine),
         WettingRelation::Vacuum => bb * (1.0 + cosine) / 2.0,
         WettingRelation::Paper => bb * cosine,
     })
@@ -319,7 +331,7 @@ pub fn contact_angle_three_phase(relation: WettingRelation, c: &ThreePhase) -> R
     let sb = check_finite("c̄_σβ", c.solid_beta)?;
     let (aa, bb) = (c.alpha_alpha, c.beta_beta);
     let numerator = match relation {
-        WettingRelation::Measured => return Err(WettingError::NotCalibrated),
+        WettingRelation::Measured | WettingRelation::MeasuredSmooth => return Err(WettingError::NotCalibrated),
         WettingRelation::Vacuum => aa - bb - 2.0 * sa + 2.0 * sb,
         WettingRelation::Paper => bb - aa + 2.0 * sb - 2.0 * sa,
     };
@@ -337,7 +349,7 @@ pub fn solid_beta_coefficient_for_angle(
     let sa = check_finite("c̄_σα", c.solid_alpha)?;
     let (aa, bb) = (c.alpha_alpha, c.beta_beta);
     check_result(match relation {
-        WettingRelation::Measured => return Err(WettingError::NotCalibrated),
+        WettingRelation::Measured | WettingRelation::MeasuredSmooth => return Err(WettingError::NotCalibrated),
         WettingRelation::Vacuum => (cosine * d - aa + bb + 2.0 * sa) / 2.0,
         WettingRelation::Paper => (cosine * d + aa - bb + 2.0 * sa) / 2.0,
     })

@@ -15,8 +15,8 @@ use glam::{IVec3, Vec3};
 
 /// A mesh shape read, transformed, checked closed and indexed for queries.
 pub struct LoadedMesh {
-    /// Inside and distance queries.
-    pub query: MeshQuery,
+    /// Inside and distance queries (shared with a smooth wall of the mesh).
+    pub query: std::sync::Arc<MeshQuery>,
     /// Bounds of the transformed mesh.
     pub bounds: (Vec3, Vec3),
 }
@@ -30,7 +30,7 @@ impl LoadedMesh {
         };
         let mesh = TriMesh::from_obj_file(std::path::Path::new(path))?.transformed(*scale, Vec3::from(*translation));
         mesh.check_closed(path)?;
-        Ok(Some(Self { bounds: mesh.bounds(), query: MeshQuery::new(&mesh) }))
+        Ok(Some(Self { bounds: mesh.bounds(), query: std::sync::Arc::new(MeshQuery::new(&mesh)) }))
     }
 }
 

@@ -73,7 +73,8 @@ impl InitialState {
         let fluid_meshes: Vec<_> =
             scene.fluids.iter().enumerate().map(|(i, f)| load_mesh(&f.shape, "fluid", i)).collect::<Result<_, _>>()?;
 
-        let walls = smooth_walls(scene, model);
+        let walls = smooth_walls(scene, model, &solid_meshes);
+        model.smooth_walls = walls.iter().flatten().count();
         let (mut boundary, boundary_cells, motions) =
             sample_boundary(scene, model, &grid, &solid_meshes, model.resolution.kernels(), &walls);
         let colliders: Vec<Collider> = scene.solids.iter().filter_map(|s| Collider::of(&s.surface())).collect();
@@ -156,18 +157,27 @@ struct Solids<'a> {
 }
 
 /// Per solid, its smooth wall where the scene asks for smooth walls and the solid allows one.
-fn smooth_walls(scene: &Scene, model: &Model) -> Vec<Option<WallSolid>> {
+fn smooth_walls(scene: &Scene, model: &Model, meshes: &[Option<LoadedMesh>]) -> Vec<Option<WallSolid>> {
     scene
         .solids
         .iter()
-        .map(|solid| {
+        .zip(meshes)
+        .map(|(solid, mesh)| {
             if model.boundary != BoundaryMethod::Smooth {
                 return None;
             }
             let phase = model.phases.index_of(&solid.phase).expect("validated phase") as u16;
-            WallSolid::of(&solid.surface(), phase, model.resolution.dx)
+            WallSolid::of(&solid.surface(), phase, model.resolution.dx, mesh.as_ref())
         })
         .collect()
+}
+
+/// The keyframed motion of `solid` (None: static).
+fn solid_motion(solid: &crate::scene::SolidSpec) -> Option<Motion> {
+    (!solid.keyframes.is_empty()).then(|| {
+        let (lo, hi) = shape_bounds(&solid.shape);
+        Motion::new(&solid.keyframes, solid.pivot.map_or(0.5 * (lo + hi), Vec3::from))
+    })
 }
 
 /// Boundary particles in their rest pose, sorted by cell, with their volumes; the cell sort;
@@ -190,10 +200,7 @@ fn sample_boundary(
         let phase = model.phases.index_of(&solid.phase).expect("validated phase") as u16;
         boundary.phase.resize(boundary.position.len(), phase);
         boundary.solid.resize(boundary.position.len(), i as u16);
-        motions.push((!solid.keyframes.is_empty()).then(|| {
-            let (lo, hi) = shape_bounds(&solid.shape);
-            Motion::new(&solid.keyframes, solid.pivot.map_or(0.5 * (lo + hi), Vec3::from))
-        }));
+        motions.push(solid_motion(solid));
     }
     if motions.iter().any(Option::is_some) {
         boundary.rest_position = boundary.position.clone();
@@ -245,11 +252,14 @@ fn fill_volumes(
             inside && solids.scene.solids[i].keeps(x)
         })
     };
-    // Behind a smooth wall's surface, within its thickness.
+    // Inside a smooth wall or nearer its surface than the half spacing at which a fluid lattice
+    // meets a wall (a particle nearer than that reads far above ρ0 from the wall alone; the
+    // tolerance keeps a lattice that fills a box, whose first layer is at exactly Δx/2).
+    let closest = (0.5 - 1e-3) * dx;
     let inside_wall = |x: Vec3| {
         solids.walls.iter().flatten().any(|w| {
             let mut inside = false;
-            w.geometry.touches(x, w.thickness, 0.0, |t| inside |= t.coverage >= 0.5);
+            w.touches(x, w.thickness, closest, |t| inside |= t.coverage >= 0.5);
             inside
         })
     };

@@ -206,6 +206,8 @@ pub struct Model {
     pub wall_guard: bool,
     /// How solids act on the fluid.
     pub boundary: crate::wall::BoundaryMethod,
+    /// How many solids act as smooth walls (set with the initial particles).
+    pub smooth_walls: usize,
     /// Fluid leaving this box is removed.
     pub domain: Option<(Vec3, Vec3)>,
     /// The grid.
@@ -294,6 +296,7 @@ impl Model {
             xsph: sim.xsph,
             wall_guard: sim.wall_guard,
             boundary: sim.boundary,
+            smooth_walls: 0,
             domain: sim.domain.as_ref().map(|d| (Vec3::from(d.min), Vec3::from(d.max))),
             grid,
             surface: SurfaceParams {

@@ -182,15 +182,27 @@ impl SimulationSettings {
         }
     }
 
-    /// The relation `contact_angle_deg` entries are converted with: `wetting_relation`,
-    /// except that the measured one gives way to the vacuum relation where the interaction
-    /// set-up is not the calibration's (validation warns about that).
+    /// The measured curve `wetting_relation = "measured"` names for this scene's boundary, with
+    /// the conditions it was measured under.
+    pub fn measured_relation(&self) -> (WettingRelation, crate::calibration::contact_angle::CalibrationConditions) {
+        use crate::calibration::contact_angle::{CONDITIONS, CONDITIONS_SMOOTH};
+        match (self.wetting_relation, self.boundary) {
+            (WettingRelation::MeasuredSmooth, _) | (_, crate::wall::BoundaryMethod::Smooth) => {
+                (WettingRelation::MeasuredSmooth, CONDITIONS_SMOOTH)
+            }
+            _ => (WettingRelation::Measured, CONDITIONS),
+        }
+    }
+
+    /// The relation `contact_angle_deg` entries are converted with: `wetting_relation`, the
+    /// measured one being the curve of the scene's boundary, except that a measured curve gives
+    /// way to the vacuum relation where the interaction set-up is not its calibration's
+    /// (validation warns about that).
     pub fn effective_wetting_relation(&self) -> WettingRelation {
         match self.wetting_relation {
-            WettingRelation::Measured
-                if crate::calibration::contact_angle::CONDITIONS.check(&self.interaction_setup()).is_err() =>
-            {
-                WettingRelation::Vacuum
+            WettingRelation::Measured | WettingRelation::MeasuredSmooth => {
+                let (relation, conditions) = self.measured_relation();
+                if conditions.check(&self.interaction_setup()).is_ok() { relation } else { WettingRelation::Vacuum }
             }
             relation => relation,
         }

@@ -71,6 +71,8 @@ pub struct SimulationInfo {
     pub n_fluid: usize,
     /// Boundary particles.
     pub n_boundary: usize,
+    /// Solids that act as smooth walls (`simulation.boundary = "smooth"`).
+    pub n_smooth_walls: usize,
     /// Per phase.
     pub phases: Vec<PhaseInfo>,
     /// Δx (m).
@@ -140,6 +142,7 @@ impl Simulation {
             backend: self.backend.name(),
             n_fluid: fluid.len(),
             n_boundary: self.backend.boundary_len(),
+            n_smooth_walls: model.smooth_walls,
             phases: model
                 .phases
                 .iter()

@@ -24,7 +24,8 @@ pub mod edge;
 pub mod profile;
 pub mod surface;
 
-use crate::geometry::shape::SolidSurface;
+use crate::geometry::sdf::LoadedMesh;
+use crate::geometry::shape::{HalfSpace, SolidSurface};
 use crate::kernels::Kernel;
 use edge::EdgeProfile;
 use glam::Vec3;
@@ -60,19 +61,62 @@ pub const MAX_TOUCHES: usize = 4;
 /// One smooth solid as the scene gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WallSolid {
-    /// Its surface.
+    /// Its surface in its rest pose.
     pub geometry: WallGeometry,
     /// Its solid phase.
     pub phase: u16,
-    /// Its thickness: the boundary particles' `layers`·Δx it replaces (m).
+    /// The boundary-particle layers it stands for, and their spacing (Δx).
+    pub layers: u32,
+    pub spacing: f32,
+    /// Its thickness, `layers`·Δx (m).
     pub thickness: f32,
+    /// The half-spaces it is cut to (rest pose): across each plane the wall fades like a
+    /// plane's rim.
+    pub keep: Vec<HalfSpace>,
+    /// The width over which it fades across a plane's rim or a cut: the reach of the run's
+    /// kernels and force once the walls are built (0, a sharp cut, before).
+    pub fade: f32,
 }
 
 impl WallSolid {
-    /// The smooth wall of `solid` (None where the solid keeps boundary particles: moving,
-    /// cut, or a mesh).
-    pub fn of(solid: &SolidSurface<'_>, phase: u16, dx: f32) -> Option<Self> {
-        Some(Self { geometry: WallGeometry::of(solid)?, phase, thickness: solid.layers as f32 * dx })
+    /// The smooth wall of a static `solid` (`mesh`: the loaded mesh of a mesh shape); None for
+    /// a keyframed one, which keeps boundary particles: a smooth wall that moves was tried (the
+    /// egg's opening shells) and raised the pressure solve's iterations fourfold and its
+    /// density error to 11 % (docs/validation.md, "Smooth walls").
+    pub fn of(solid: &SolidSurface<'_>, phase: u16, dx: f32, mesh: Option<&LoadedMesh>) -> Option<Self> {
+        if solid.moves {
+            return None;
+        }
+        Some(Self {
+            geometry: WallGeometry::of(solid, mesh)?,
+            phase,
+            layers: solid.layers,
+            spacing: dx,
+            thickness: solid.layers as f32 * dx,
+            keep: solid.keep.to_vec(),
+            fade: 0.0,
+        })
+    }
+
+    /// Calls `touch` for each part of the wall within (−`behind`, `reach`) of `x`, faded across
+    /// its cuts.
+    #[inline]
+    pub fn touches(&self, x: Vec3, behind: f32, reach: f32, mut touch: impl FnMut(Touch)) {
+        self.geometry.touches(x, behind, reach, self.fade, |mut t| {
+            let foot = x - t.normal * t.distance;
+            for h in &self.keep {
+                t.coverage *= surface::rim((foot - Vec3::from(h.point)).dot(Vec3::from(h.normal)), self.fade);
+            }
+            if t.coverage > 0.0 {
+                touch(t)
+            }
+        });
+    }
+
+    /// Whether the wall guard needs this wall (the others have a
+    /// [`crate::geometry::collide::Collider`]): curved, mesh or cut walls.
+    fn guarded_here(&self) -> bool {
+        matches!(self.geometry, WallGeometry::Analytic { .. } | WallGeometry::Mesh { .. }) || !self.keep.is_empty()
     }
 }
 
@@ -112,7 +156,7 @@ impl SmoothWalls {
     /// `walls` with profiles for the run's kernels and adhesion shape, buffers for `capacity`
     /// fluid particles.
     pub fn new<D: Kernel, G: Kernel>(
-        walls: Vec<WallSolid>,
+        mut walls: Vec<WallSolid>,
         density: &D,
         gradient: &G,
         adhesion: Option<&crate::interaction::InteractionShape>,
@@ -124,19 +168,23 @@ impl SmoothWalls {
             .map(|w| match profiles.iter().position(|p| p.thickness() == w.thickness) {
                 Some(k) => k,
                 None => {
-                    profiles.push(SlabProfile::new(w.thickness, density, gradient, adhesion));
+                    profiles.push(SlabProfile::new(w.layers, w.spacing, density, gradient, adhesion));
                     profiles.len() - 1
                 }
             })
             .collect();
         let reach = profiles.iter().map(SlabProfile::reach).fold(0.0, f32::max);
+        for wall in &mut walls {
+            wall.fade = reach;
+        }
         let edges = (0..profiles.len())
             .map(|k| {
                 let boxed = walls
                     .iter()
                     .zip(&profile_of)
                     .any(|(w, &p)| p == k && matches!(w.geometry, WallGeometry::BoxContainer { .. }));
-                boxed.then(|| EdgeProfile::new(profiles[k].thickness(), profiles[k].thickness(), density, gradient))
+                let (layers, spacing) = profiles[k].layers();
+                boxed.then(|| EdgeProfile::new(layers, spacing, profiles[k].thickness(), density, gradient))
             })
             .collect();
         let behind = profiles.iter().map(|p| p.thickness() + p.reach()).fold(0.0, f32::max);
@@ -176,7 +224,7 @@ impl SmoothWalls {
         self.counts.par_iter_mut().zip(self.contacts.par_iter_mut()).zip(positions).for_each(|((count, slots), &x)| {
             let mut k = 0usize;
             for (w, wall) in walls.iter().enumerate() {
-                wall.geometry.touches(x, behind, reach, |touch| {
+                wall.touches(x, behind, reach, |touch| {
                     if k < MAX_TOUCHES {
                         slots[k] = Contact { wall: w as u16, touch };
                         k += 1;
@@ -276,8 +324,8 @@ impl SmoothWalls {
         force
     }
 
-    /// The walls' friction sum for particle `i` moving at `v`: Σ ν ∫ (v·r)∇W/(r² + ε) dy with
-    /// `nu(phase)` the wall's viscosity.
+    /// The walls' friction sum for particle `i` moving at `v`: Σ ν Σ_b V_b (v·x_ib)∇W/(r² + ε)
+    /// with `nu(phase)` the wall's viscosity (the walls are static).
     #[inline]
     pub fn friction(&self, i: usize, v: Vec3, nu: impl Fn(u16) -> f32) -> Vec3 {
         let mut sum = Vec3::ZERO;
@@ -290,25 +338,28 @@ impl SmoothWalls {
         sum
     }
 
-    /// The wall guard of the curved walls (ellipsoids and cylinders, which have no
-    /// [`crate::geometry::collide::Collider`]): a particle whose centre is inside such a wall
-    /// is put on the nearer of its two faces and loses its velocity into the wall. Returns
-    /// whether it was inside.
+    /// The wall guard of the walls without a [`crate::geometry::collide::Collider`] (curved,
+    /// mesh or cut ones): a particle whose centre is past the wall's first layer of
+    /// boundary particles (deeper than Δx/2; nearer, it is where strong adhesion can hold it,
+    /// as between particle layers) is put back at that depth on the nearer side of the wall,
+    /// and loses its velocity into the wall. Returns whether it was moved.
     #[inline]
     pub fn resolve(&self, x: &mut Vec3, v: &mut Vec3) -> bool {
         let mut crossed = false;
-        for wall in &self.walls {
-            if !matches!(wall.geometry, WallGeometry::Analytic { .. }) {
-                continue;
-            }
-            let t = wall.thickness;
+        for wall in self.walls.iter().filter(|w| w.guarded_here()) {
+            let (t, first) = (wall.thickness, 0.5 * wall.spacing);
             let mut hit = None;
-            wall.geometry.touches(*x, t, 0.0, |touch| hit = Some(touch));
+            wall.touches(*x, t - first, -first, |touch| {
+                if touch.coverage >= 0.5 {
+                    hit = Some(touch)
+                }
+            });
             if let Some(Touch { distance, normal, .. }) = hit {
-                // Out through the nearer face: the fluid side, or the far side of a thin wall.
-                let (depth, out) = if distance > -0.5 * t { (-distance, normal) } else { (t + distance, -normal) };
-                *x += out * depth;
+                // Back through the nearer face: the fluid side, or the far side of a thin wall.
+                let (depth, out) =
+                    if distance > -0.5 * t { (-first - distance, normal) } else { (t - first + distance, -normal) };
                 let into = v.dot(out);
+                *x += out * depth;
                 if into < 0.0 {
                     *v -= out * into;
                 }
@@ -316,6 +367,11 @@ impl SmoothWalls {
             }
         }
         crossed
+    }
+
+    /// Whether any wall needs the guard of [`SmoothWalls::resolve`].
+    pub fn need_guard(&self) -> bool {
+        self.walls.iter().any(WallSolid::guarded_here)
     }
 
     /// Bytes held by the contact buffers.

@@ -8,9 +8,11 @@
 //! in-plane distance over ±reach (one half at the rim itself, where half the kernel's disc
 //! lies over the plate). Curved shapes use their signed distance and its gradient.
 
-use crate::geometry::sdf::Sdf;
+use crate::geometry::mesh::MeshQuery;
+use crate::geometry::sdf::{LoadedMesh, Sdf};
 use crate::geometry::shape::{Shape, SolidSurface};
 use glam::Vec3;
+use std::sync::Arc;
 
 /// The surface of one smooth solid.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,6 +27,35 @@ pub enum WallGeometry {
     Sphere { centre: Vec3, radius: f32, inside: bool },
     /// An ellipsoid or cylinder by its signed distance; `inside`: the fluid is inside it.
     Analytic { sdf: Sdf, inside: bool },
+    /// A closed mesh by its nearest point; `inside`: the fluid is inside it.
+    Mesh { mesh: SharedMesh, inside: bool },
+}
+
+/// A mesh's query structure, shared with the mesh's loaded shape.
+#[derive(Clone)]
+pub struct SharedMesh(pub Arc<MeshQuery>);
+
+impl std::fmt::Debug for SharedMesh {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("SharedMesh")
+    }
+}
+
+impl PartialEq for SharedMesh {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// The share of a wall present at in-plane distance `e` inside an edge (negative: beyond it):
+/// the smoothstep over ±`width`, one half on the edge itself (a sharp cut for width 0).
+#[inline]
+pub fn rim(e: f32, width: f32) -> f32 {
+    if width <= 0.0 {
+        return if e >= 0.0 { 1.0 } else { 0.0 };
+    }
+    let s = ((e + width) / (2.0 * width)).clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
 }
 
 /// One surface within reach of a particle: distance (fluid side positive), fluid-side normal
@@ -40,12 +71,9 @@ pub struct Touch {
 }
 
 impl WallGeometry {
-    /// The smooth geometry of a static, uncut solid of any shape but a mesh; None for the
-    /// others, which keep boundary particles.
-    pub fn of(solid: &SolidSurface<'_>) -> Option<Self> {
-        if !solid.keep.is_empty() || solid.moves {
-            return None;
-        }
+    /// The smooth geometry of a solid in its rest pose; `mesh` is the loaded mesh of a mesh
+    /// shape.
+    pub fn of(solid: &SolidSurface<'_>, mesh: Option<&LoadedMesh>) -> Option<Self> {
         Some(match solid.shape {
             Shape::Plane { point, normal, size } => {
                 let n = Vec3::from(*normal).normalize();
@@ -62,13 +90,14 @@ impl WallGeometry {
             Shape::Ellipsoid { .. } | Shape::Cylinder { .. } => {
                 WallGeometry::Analytic { sdf: Sdf::of(solid.shape)?, inside: solid.inside }
             }
-            Shape::Mesh { .. } => return None,
+            Shape::Mesh { .. } => WallGeometry::Mesh { mesh: SharedMesh(mesh?.query.clone()), inside: solid.inside },
         })
     }
 
-    /// Calls `touch` for each part of the surface within (−`behind`, `reach`) of `x`.
+    /// Calls `touch` for each part of the surface within (−`behind`, `reach`) of `x`; a plane's
+    /// rim fades over ±`fade`.
     #[inline]
-    pub fn touches(&self, x: Vec3, behind: f32, reach: f32, mut touch: impl FnMut(Touch)) {
+    pub fn touches(&self, x: Vec3, behind: f32, reach: f32, fade: f32, mut touch: impl FnMut(Touch)) {
         let within = |d: f32| d > -behind && d < reach;
         let mut flat = |distance: f32, normal: Vec3| {
             if within(distance) {
@@ -80,11 +109,7 @@ impl WallGeometry {
                 let q = x - point;
                 let distance = q.dot(normal);
                 if within(distance) {
-                    let rim = |e: f32| {
-                        let s = ((e + reach) / (2.0 * reach)).clamp(0.0, 1.0);
-                        s * s * (3.0 - 2.0 * s)
-                    };
-                    let coverage = rim(half[0] - q.dot(t1).abs()) * rim(half[1] - q.dot(t2).abs());
+                    let coverage = rim(half[0] - q.dot(t1).abs(), fade) * rim(half[1] - q.dot(t2).abs(), fade);
                     if coverage > 0.0 {
                         touch(Touch { distance, normal, coverage });
                     }
@@ -126,6 +151,20 @@ impl WallGeometry {
                 let outward = if r > 0.0 { q / r } else { Vec3::Y };
                 if inside { flat(radius - r, -outward) } else { flat(r - radius, outward) }
             }
+            WallGeometry::Mesh { ref mesh, inside } => {
+                let Some((foot, face_normal)) = mesh.0.closest_within(x, behind.max(reach)) else { return };
+                let away = x - foot;
+                let length = away.length();
+                // Outside where the offset leaves along the feature's (pseudo-)normal.
+                let outside = away.dot(face_normal) >= 0.0;
+                let outward = if length > 1e-6 * reach {
+                    if outside { away / length } else { -away / length }
+                } else {
+                    face_normal
+                };
+                let signed = if outside { length } else { -length };
+                if inside { flat(-signed, -outward) } else { flat(signed, outward) }
+            }
             WallGeometry::Analytic { sdf, inside } => {
                 let d = sdf.distance(x);
                 if !d.is_finite() {
@@ -154,7 +193,7 @@ mod tests {
 
     fn touches(g: &WallGeometry, x: Vec3) -> Vec<Touch> {
         let mut out = Vec::new();
-        g.touches(x, 0.1, 0.05, |t| out.push(t));
+        g.touches(x, 0.1, 0.05, 0.05, |t| out.push(t));
         out
     }
 
@@ -182,6 +221,26 @@ mod tests {
         assert!((t[0].distance - 0.02).abs() < 1e-4 && close(t[0].normal, -Vec3::Y), "{t:?}");
         // Farther than the reach: nothing.
         assert!(touches(&ball, Vec3::new(0.0, 0.0, 1.2)).is_empty());
+    }
+
+    #[test]
+    fn a_mesh_reads_like_the_shape_it_approximates() {
+        // A closed cube mesh as an obstacle: above its top face, the face's distance and normal.
+        let dir = std::env::temp_dir().join(format!("sphrs-wall-mesh-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("cube.obj");
+        let v = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n";
+        let f = "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+        std::fs::write(&path, format!("{v}{f}")).unwrap();
+        let shape = Shape::Mesh { path: path.to_string_lossy().into_owned(), scale: 1.0, translation: [0.0; 3] };
+        let loaded = LoadedMesh::of(&shape).unwrap().unwrap();
+        let solid = SolidSurface { shape: &shape, inside: false, layers: 2, keep: &[], moves: false };
+        let g = WallGeometry::of(&solid, Some(&loaded)).unwrap();
+        let t = touches(&g, Vec3::new(0.5, 1.03, 0.5));
+        assert!((t[0].distance - 0.03).abs() < 1e-5 && (t[0].normal - Vec3::Y).length() < 1e-4, "{t:?}");
+        let t = touches(&g, Vec3::new(0.5, 0.98, 0.5));
+        assert!((t[0].distance + 0.02).abs() < 1e-5 && (t[0].normal - Vec3::Y).length() < 1e-4, "{t:?}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

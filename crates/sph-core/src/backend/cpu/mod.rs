@@ -141,7 +141,7 @@ impl CpuBackend {
             solver,
             forces,
             colliders,
-            guard_walls: model.wall_guard && !walls.is_empty(),
+            guard_walls: model.wall_guard && walls.need_guard(),
             walls,
             solid_moving: vec![false; motions.len()],
             motions,

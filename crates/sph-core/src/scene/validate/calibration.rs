@@ -33,23 +33,26 @@ pub(super) fn warn_surface_tension(scene: &Scene, warnings: &mut Vec<Warning>) {
 /// back to the vacuum relation; inside them, angles outside the validated range or below the
 /// wall-friction threshold on a frictionless solid.
 pub(super) fn warn_wetting(scene: &Scene, warnings: &mut Vec<Warning>) {
-    if scene.simulation.wetting_relation == WettingRelation::Measured
-        && scene.interactions.iter().any(|e| e.contact_angle_deg.is_some())
-    {
-        match contact_angle::CONDITIONS.check(&scene.simulation.interaction_setup()) {
+    let measured =
+        matches!(scene.simulation.wetting_relation, WettingRelation::Measured | WettingRelation::MeasuredSmooth);
+    if measured && scene.interactions.iter().any(|e| e.contact_angle_deg.is_some()) {
+        let (relation, conditions) = scene.simulation.measured_relation();
+        match conditions.check(&scene.simulation.interaction_setup()) {
             Err(why) => warnings.push(Warning(format!(
                 "{why}: its contact_angle_deg entries are converted with the vacuum relation instead, which the \
                  simulator follows some 15° too wetting (set simulation.wetting_relation = \"vacuum\" to choose it)"
             ))),
-            Ok(()) => warn_contact_angles(scene, warnings),
+            Ok(()) => warn_contact_angles(scene, relation, warnings),
         }
     }
 }
 
-/// Each `contact_angle_deg` outside the angles the measured relation was validated for, or
-/// below the angle whose validation needed wall friction, on a solid without it.
-fn warn_contact_angles(scene: &Scene, warnings: &mut Vec<Warning>) {
-    let (low, high) = contact_angle::VALIDATED_DEG;
+/// Each `contact_angle_deg` outside the angles the measured `relation` was validated for, or
+/// (particle walls) below the angle whose validation needed wall friction, on a solid without
+/// it.
+fn warn_contact_angles(scene: &Scene, relation: WettingRelation, warnings: &mut Vec<Warning>) {
+    let smooth = relation == WettingRelation::MeasuredSmooth;
+    let (low, high) = if smooth { contact_angle::VALIDATED_SMOOTH_DEG } else { contact_angle::VALIDATED_DEG };
     let frictionless =
         |name: &str| scene.phases.iter().any(|p| p.name == name && p.kind == PhaseKind::Solid && p.viscosity == 0.0);
     for (k, e) in scene.interactions.iter().enumerate() {
@@ -61,7 +64,7 @@ fn warn_contact_angles(scene: &Scene, warnings: &mut Vec<Warning>) {
                  asked angles were measured to come out within ±5° (docs/validation.md)"
             )));
         }
-        if theta < contact_angle::WALL_FRICTION_BELOW_DEG && e.phases.iter().any(|p| frictionless(p)) {
+        if !smooth && theta < contact_angle::WALL_FRICTION_BELOW_DEG && e.phases.iter().any(|p| frictionless(p)) {
             warnings.push(Warning(format!(
                 "interaction[{k}] ({pair}): contact_angle_deg = {theta} below {}° was measured on a solid \
                  with wall friction (viscosity = {} m²/s); on this frictionless solid a drop started \

@@ -2,11 +2,10 @@
 //! behind the edge, which a particle near the edge would count twice.
 //!
 //! For two perpendicular faces at distances a (face A) and b (face B), the wedge is the
-//! region behind both: the lines where a layer of face A crosses a layer of face B, at
-//! s_A = −a − (k + ½)Δx and s_B = −b − (l + ½)Δx (s: the offset along each face's fluid-side
-//! normal from the particle), smeared along the edge. Its number-density share Q(a, b) and
-//! its pressure-gradient share (components along n_A and n_B) are tabulated on a grid of (a, b)
-//! by a midpoint rule along the edge, and subtracted once. Only the density and the
+//! region behind both, −a − t < s_A < −a and −b − t < s_B < −b (s: the offset along each
+//! face's fluid-side normal from the particle). Its number-density share Q(a, b) = ∫ W dy and
+//! its pressure-gradient share ∫ ∇W dy (components along n_A and n_B) are tabulated on a grid
+//! of (a, b) by a midpoint rule over the wedge, and subtracted once. Only the density and the
 //! pressure term are corrected: those hold the fluid off the walls and would push a corner's
 //! fluid away from it. Where three faces meet, the corner's octant is then counted three times
 //! by the faces and subtracted three times by the edges, so it is missing; its share at the
@@ -18,8 +17,8 @@ use glam::Vec3;
 /// Grid steps per axis over [−pad, reach].
 const STEPS: usize = 48;
 
-/// Midpoint steps per reach along the edge.
-const CELLS_PER_REACH: usize = 32;
+/// Midpoint cells per reach of the wedge quadrature.
+const CELLS_PER_REACH: usize = 16;
 
 /// Q(a, b) and its gradient, tabulated.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,33 +40,36 @@ pub struct EdgeTerms {
 }
 
 impl EdgeProfile {
-    /// The profile of walls of `layers` boundary-particle layers at `spacing` (each face's
-    /// layers at depths (l + ½)Δx, smeared along the edge as the faces' profiles smear them
-    /// along the wall) for the density kernel `density` and the gradient kernel `gradient`,
-    /// for distances from −`pad` (a particle slightly inside a face) up to the kernels' support.
-    pub fn new<D: Kernel, G: Kernel>(layers: u32, spacing: f32, pad: f32, density: &D, gradient: &G) -> Self {
+    /// The profile of walls `thickness` thick for the density kernel `density` and the
+    /// gradient kernel `gradient`, for distances from −`pad` (a particle slightly inside a
+    /// face) up to the kernels' support.
+    pub fn new<D: Kernel, G: Kernel>(thickness: f32, pad: f32, density: &D, gradient: &G) -> Self {
         let reach = density.support().max(gradient.support());
         let start = -pad;
         let step = (reach - start) / STEPS as f32;
-        let du = reach / CELLS_PER_REACH as f32;
-        let volume = (spacing * spacing * du) as f64;
-        let nu = CELLS_PER_REACH as i32;
+        let e = reach / CELLS_PER_REACH as f32;
+        let volume = e * e * e;
+        let span = |lo: f32| ((lo + thickness).min(reach) / e).ceil() as i32;
         let mut samples = vec![[0.0f32; 2]; (STEPS + 1) * (STEPS + 1)];
         for ia in 0..=STEPS {
             for ib in 0..=STEPS {
                 let (a, b) = (start + ia as f32 * step, start + ib as f32 * step);
-                // The wedge's lines of particles: layer ka of face A and kb of face B, at
-                // s_A = −a − (ka + ½)Δx and s_B = −b − (kb + ½)Δx, u along the edge.
+                // Cells of the wedge: s_A ∈ (−a − t, −a), s_B ∈ (−b − t, −b), u along the edge.
                 let (mut number, mut along_a) = (0.0f64, 0.0f64);
-                for ka in 0..layers {
-                    let sa = -a - (ka as f32 + 0.5) * spacing;
-                    for kb in 0..layers {
-                        let sb = -b - (kb as f32 + 0.5) * spacing;
-                        if sa * sa + sb * sb >= reach * reach {
-                            continue;
+                let (na, nb) = (span(a), span(b));
+                let nu = (reach / e).ceil() as i32;
+                for ka in 0..na {
+                    let sa = -a - (ka as f32 + 0.5) * e;
+                    if sa < -a - thickness {
+                        break;
+                    }
+                    for kb in 0..nb {
+                        let sb = -b - (kb as f32 + 0.5) * e;
+                        if sb < -b - thickness {
+                            break;
                         }
                         for ku in -nu..nu {
-                            let u = (ku as f32 + 0.5) * du;
+                            let u = (ku as f32 + 0.5) * e;
                             // x − y in the (n_A, n_B, edge) frame.
                             let rij = Vec3::new(-sa, -sb, -u);
                             let r = rij.length();
@@ -79,7 +81,7 @@ impl EdgeProfile {
                         }
                     }
                 }
-                samples[ia * (STEPS + 1) + ib] = [(number * volume) as f32, (along_a * volume) as f32];
+                samples[ia * (STEPS + 1) + ib] = [(number * volume as f64) as f32, (along_a * volume as f64) as f32];
             }
         }
         Self { start, steps_per_metre: 1.0 / step, reach, samples }
@@ -124,14 +126,13 @@ mod tests {
         // layers of spacing away from both faces it is out of reach.
         let h = 0.02f32;
         let kernel = CubicSpline::new(h);
-        // Eight layers at h/4 each: the continuum limit of walls 2h thick.
-        let edge = EdgeProfile::new(8, 0.25 * h, 0.25 * h, &kernel, &kernel);
+        let edge = EdgeProfile::new(2.0 * h, 0.25 * h, &kernel, &kernel);
         let at_edge = edge.at(0.0, Vec3::X, 0.0, Vec3::Y);
         println!("wedge at the edge: {at_edge:?}");
         assert!((at_edge.number - 0.25).abs() < 5e-3);
         // Its gradient is the half-space's split over the two normals: each component half
         // of a face's.
-        let face = SlabProfile::new(8, 0.25 * h, &kernel, &kernel, None).at(0.0).gradient;
+        let face = SlabProfile::new(2.0 * h, &kernel, &kernel, None).at(0.0).gradient;
         assert!((at_edge.gradient.x / face - 0.5).abs() < 2e-2, "{} vs {face}", at_edge.gradient.x);
         assert!((at_edge.gradient.x - at_edge.gradient.y).abs() < 1e-3 * face.abs());
         assert_eq!(edge.at(h, Vec3::X, 0.0, Vec3::Y), EdgeTerms::default());

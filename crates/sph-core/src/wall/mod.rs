@@ -65,10 +65,9 @@ pub struct WallSolid {
     pub geometry: WallGeometry,
     /// Its solid phase.
     pub phase: u16,
-    /// The boundary-particle layers it stands for, and their spacing (Δx).
-    pub layers: u32,
+    /// The spacing Δx of the boundary particles it stands for (m).
     pub spacing: f32,
-    /// Its thickness, `layers`·Δx (m).
+    /// Its thickness, the particles' `layers`·Δx (m).
     pub thickness: f32,
     /// The half-spaces it is cut to (rest pose): across each plane the wall fades like a
     /// plane's rim.
@@ -90,7 +89,6 @@ impl WallSolid {
         Some(Self {
             geometry: WallGeometry::of(solid, mesh)?,
             phase,
-            layers: solid.layers,
             spacing: dx,
             thickness: solid.layers as f32 * dx,
             keep: solid.keep.to_vec(),
@@ -168,7 +166,7 @@ impl SmoothWalls {
             .map(|w| match profiles.iter().position(|p| p.thickness() == w.thickness) {
                 Some(k) => k,
                 None => {
-                    profiles.push(SlabProfile::new(w.layers, w.spacing, density, gradient, adhesion));
+                    profiles.push(SlabProfile::new(w.thickness, density, gradient, adhesion));
                     profiles.len() - 1
                 }
             })
@@ -183,8 +181,7 @@ impl SmoothWalls {
                     .iter()
                     .zip(&profile_of)
                     .any(|(w, &p)| p == k && matches!(w.geometry, WallGeometry::BoxContainer { .. }));
-                let (layers, spacing) = profiles[k].layers();
-                boxed.then(|| EdgeProfile::new(layers, spacing, profiles[k].thickness(), density, gradient))
+                boxed.then(|| EdgeProfile::new(profiles[k].thickness(), profiles[k].thickness(), density, gradient))
             })
             .collect();
         let behind = profiles.iter().map(|p| p.thickness() + p.reach()).fold(0.0, f32::max);

@@ -1,35 +1,36 @@
-//! What a solid's boundary-particle layers contribute to a fluid particle at signed distance
-//! d from its surface, averaged along the wall: functions of d alone.
+//! What a solid slab contributes to a fluid particle at signed distance d from its surface:
+//! the continuum limit of the sums over its boundary particles, as functions of d alone.
 //!
-//! A solid's `layers` boundary-particle layers sit at depths (l + ½)Δx behind its surface. Each
-//! sum a fluid particle x makes over them, Σ_b V_b F(x − x_b) with V_b = 1/n0 = Δx³, averaged
-//! over the particle's position along the wall, is a sum over the layers of the layer's plane
-//! integral times Δx: the particles of one layer, smeared along it, are a plane of areal
-//! density 1/Δx². The layers stay discrete across the wall, so the fluid meets the same
-//! layered wall as with particles (its first layer stands off it as far, and the repulsive
-//! core of the pair force still acts near it), and only the ripple along the wall, where
-//! contact lines pin, is gone. (A uniform slab, the full continuum, was measured first: its
-//! adhesion attracts all the way into the wall, and a strongly wetting egg white was pulled
-//! into its shell — docs/validation.md, "Smooth walls".) For a radial F the integral over the
-//! plane at normal offset z below x is 2π ∫_{|z|}^{ρ} F(r) r dr (the plane's points at
-//! distance r from x form a ring of radius √(r² − z²)), and its vector and tensor parts are
-//! the same integral weighted by the direction cosines: r̂·n = z/r along the normal, (1 −
-//! z²/r²)/2 along each tangent. The terms (with the kernels of the run, their gradients W'(r),
-//! the adhesion shape S(r) and ε = 0.01h²):
+//! A solid `t` thick (its boundary particles' `layers`·Δx) fills, near its surface, the slab
+//! between the surface and t behind it, at the fluid's rest number density n0. Each sum a
+//! fluid particle x makes over boundary particles b, Σ_b V_b F(x − x_b) with V_b = 1/n0, is
+//! then the integral ∫_slab F(x − y) dy. For a radial F the integral over the plane at normal
+//! offset z below x is 2π ∫_{|z|}^{ρ} F(r) r dr (the plane's points at distance r from x
+//! form a ring of radius √(r² − z²)), and its vector and tensor parts are the same integral
+//! weighted by the direction cosines: r̂·n = z/r along the normal, (1 − z²/r²)/2 along each
+//! tangent. The slab is the integral of the planes over z ∈ [d, d + t]. The terms (with the
+//! kernels of the run, their gradients W'(r), the adhesion shape S(r) and ε = 0.01h²):
 //!
-//! - `number`: Σ_b V_b W, the wall's share of the number density (× n0);
-//! - `gradient`: n·Σ_b V_b ∇W = Σ_b V_b W'(r) z/r, the pressure term's kernel gradient
-//!   (negative: ∇W points into the wall);
-//! - `adhesion`: n·Σ_b V_b S(r) (x − x_b)/r, the pairwise force's sum (its sign: S's);
-//! - `friction_normal`, `friction_tangential`: Σ_b V_b W'(r) r/(r² + ε) r̂r̂ᵀ, the viscosity
+//! - `number`: ∫ W dy, the wall's share of the number density (× n0);
+//! - `gradient`: n·∫ ∇W dy = ∫ W'(r) z/r dy, the pressure term's kernel gradient (negative:
+//!   ∇W points into the wall);
+//! - `adhesion`: n·∫ S(r) (x − y)/r dy, the pairwise force's sum (its sign: S's);
+//! - `friction_normal`, `friction_tangential`: ∫ W'(r) r/(r² + ε) r̂r̂ᵀ dy, the viscosity
 //!   sum's tensor, along n and along each tangent;
-//! - `hydrostatic_normal`, `hydrostatic_tangential`: −Σ_b V_b W'(r) r r̂r̂ᵀ, the tensor that
+//! - `hydrostatic_normal`, `hydrostatic_tangential`: −∫ W'(r) r r̂r̂ᵀ dy, the tensor that
 //!   carries the hydrostatic extrapolation of pressure into the wall (Adami et al. 2012).
+//!
+//! Why the continuum and not the particle layers averaged along the wall only (planes at
+//! depths (l + ½)Δx, which keep the layering across the wall): both were measured. The layered
+//! wall holds its first fluid layer in a deeper adhesion well, and drops on it pinned as on
+//! particles (a flatter and a taller start 12.6° apart at c_σβ/c_ββ = 0.85, against 0.7° on
+//! the continuum); the hydrostatic tank's pressure slope read 1.022·ρ0g against 1.002
+//! (docs/validation.md, "Smooth walls").
 //!
 //! A flat surface is exact; a curved one is treated as flat at the particle's distance, an
 //! error of order h/(radius of curvature). Tabulated at [`INTERVALS`] steps of d over [−t −
 //! reach, reach] and read with linear interpolation; beyond either end every term is 0. The
-//! range covers a particle inside the wall and one beyond its far side, which sees the layers
+//! range covers a particle inside the slab and one beyond its far side, which sees the slab
 //! from behind (z < 0: the normal parts change sign), so a thin shell acts on the fluid on
 //! both of its sides.
 
@@ -39,6 +40,9 @@ use glam::Vec3;
 
 /// Intervals of the table over d ∈ [−t − reach, reach].
 pub const INTERVALS: usize = 1024;
+
+/// Planes per interval of the table in the z quadrature.
+const PLANES_PER_INTERVAL: usize = 4;
 
 /// Simpson intervals of the radial quadrature.
 const RADIAL_INTERVALS: usize = 256;
@@ -114,8 +118,6 @@ impl WallTerms {
 /// The terms of a slab `thickness` thick, tabulated in d.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SlabProfile {
-    layers: u32,
-    spacing: f32,
     thickness: f32,
     reach: f32,
     steps_per_metre: f32,
@@ -123,11 +125,10 @@ pub struct SlabProfile {
 }
 
 impl SlabProfile {
-    /// The profile of `layers` layers at `spacing` for the density kernel `density`, the
+    /// The profile of a slab `thickness` thick for the density kernel `density`, the
     /// gradient kernel `gradient` and the adhesion shape `adhesion` (None: no pairwise force).
     pub fn new<D: Kernel, G: Kernel>(
-        layers: u32,
-        spacing: f32,
+        thickness: f32,
         density: &D,
         gradient: &G,
         adhesion: Option<&InteractionShape>,
@@ -147,11 +148,27 @@ impl SlabProfile {
             RadialTerm::new(move |r| -derivative(r) * r, Weight::NormalNormal, rg),
             RadialTerm::new(move |r| -derivative(r) * r, Weight::Tangential, rg),
         ];
-        // The layers' planes at z = d + (l + ½)Δx below the point, each of areal density 1/Δx²
-        // (a layer's volume Δx per unit area).
-        let (t, reach64, dx) = ((layers as f32 * spacing) as f64, reach as f64, spacing as f64);
+        // Planes at offsets z over [−t − reach, reach + t], integrated cumulatively in z.
+        let (t, reach64) = (thickness as f64, reach as f64);
         let start = -t - reach64;
         let span = t + 2.0 * reach64;
+        let dz = span / (INTERVALS * PLANES_PER_INTERVAL) as f64;
+        let planes = ((span + t) / dz).ceil() as usize + 1;
+        let z_of = |k: usize| start + k as f64 * dz;
+        let plane = |z: f64| -> [f64; TERMS] { std::array::from_fn(|k| radial[k].over_plane(z)) };
+        let mut cumulative = vec![[0.0f64; TERMS]; planes];
+        let mut previous = plane(z_of(0));
+        for k in 1..planes {
+            let next = plane(z_of(k));
+            cumulative[k] = std::array::from_fn(|q| cumulative[k - 1][q] + 0.5 * dz * (previous[q] + next[q]));
+            previous = next;
+        }
+        let at = |z: f64| -> [f64; TERMS] {
+            let s = ((z - start) / dz).clamp(0.0, (planes - 1) as f64);
+            let k = (s as usize).min(planes - 2);
+            let f = s - k as f64;
+            std::array::from_fn(|q| cumulative[k][q] + f * (cumulative[k + 1][q] - cumulative[k][q]))
+        };
         let step = span / INTERVALS as f64;
         let samples = (0..=INTERVALS + 1)
             .map(|k| {
@@ -159,13 +176,11 @@ impl SlabProfile {
                     return WallTerms::default();
                 }
                 let d = start + k as f64 * step;
-                WallTerms::from_array(std::array::from_fn(|q| {
-                    (0..layers).map(|l| dx * radial[q].over_plane(d + (l as f64 + 0.5) * dx)).sum()
-                }))
+                let (near, far) = (at(d), at(d + t));
+                WallTerms::from_array(std::array::from_fn(|q| far[q] - near[q]))
             })
             .collect();
-        let thickness = t as f32;
-        Self { layers, spacing, thickness, reach, steps_per_metre: (1.0 / step) as f32, samples }
+        Self { thickness, reach, steps_per_metre: (1.0 / step) as f32, samples }
     }
 
     /// The terms at signed distance `d` from the surface (positive on the fluid side).
@@ -204,14 +219,9 @@ impl SlabProfile {
         self.reach
     }
 
-    /// The wall's thickness.
+    /// The slab's thickness.
     pub fn thickness(&self) -> f32 {
         self.thickness
-    }
-
-    /// Its layers and their spacing.
-    pub fn layers(&self) -> (u32, f32) {
-        (self.layers, self.spacing)
     }
 }
 
@@ -267,55 +277,57 @@ mod tests {
     use crate::interaction::cosine::Cosine;
     use crate::kernels::{CubicSpline, Poly6, Spiky};
 
-    /// The sums over a wall of `layers` lattice layers at spacing `dx` at a fluid point `d`
-    /// above it, averaged over 8 × 8 positions of the point along the wall within one cell.
-    fn averaged_lattice_sums<D: Kernel, G: Kernel>(
+    /// The sums over a lattice of points at spacing `spacing` filling the slab, each of volume
+    /// spacing³, at a fluid point `d` above it (offset laterally by `lateral` in the lattice).
+    fn lattice_sums<D: Kernel, G: Kernel>(
         d: f32,
-        layers: i32,
-        dx: f32,
+        thickness: f32,
+        spacing: f32,
+        lateral: Vec3,
         density: &D,
         gradient: &G,
         adhesion: &InteractionShape,
     ) -> [f64; 3] {
-        let reach = adhesion.radius().max(density.support()) + dx;
-        let n = (reach / dx).ceil() as i32;
-        let volume = (dx as f64).powi(3);
+        let reach = adhesion.radius().max(density.support()) + spacing;
+        let x = Vec3::new(0.0, d, 0.0) + lateral;
+        let n = (reach / spacing).ceil() as i32;
+        let layers = (thickness / spacing).round() as i32;
+        let volume = (spacing as f64).powi(3);
         let mut sums = [0.0f64; 3];
-        let offsets = 8;
-        for (oa, ob) in (0..offsets).flat_map(|a| (0..offsets).map(move |b| (a, b))) {
-            let x = Vec3::new((oa as f32 + 0.5) / offsets as f32 * dx, d, (ob as f32 + 0.5) / offsets as f32 * dx);
-            for l in 0..layers {
-                for a in -n..=n {
-                    for b in -n..=n {
-                        let y = Vec3::new(a as f32 * dx, -(l as f32 + 0.5) * dx, b as f32 * dx);
-                        let rij = x - y;
-                        let r = rij.length();
-                        sums[0] += density.value(r) as f64 * volume;
-                        sums[1] += gradient.gradient(rij, r).y as f64 * volume;
-                        if r > 0.0 && r < adhesion.radius() {
-                            sums[2] += (adhesion.value(r) * rij.y / r) as f64 * volume;
-                        }
+        for l in 0..layers {
+            for a in -n..=n {
+                for b in -n..=n {
+                    let y = Vec3::new(a as f32 * spacing, -(l as f32 + 0.5) * spacing, b as f32 * spacing);
+                    let rij = x - y;
+                    let r = rij.length();
+                    sums[0] += density.value(r) as f64 * volume;
+                    sums[1] += gradient.gradient(rij, r).y as f64 * volume;
+                    if r > 0.0 && r < adhesion.radius() {
+                        sums[2] += (adhesion.value(r) * rij.y / r) as f64 * volume;
                     }
                 }
             }
         }
-        sums.map(|s| s / (offsets * offsets) as f64)
+        sums
     }
 
     #[test]
-    fn the_profile_is_the_boundary_lattice_averaged_along_the_wall() {
-        // Against a 3-layer plate of boundary particles on the fluid lattice, its sums averaged
-        // over the fluid particle's position along it, at distances across the reach.
+    fn the_profile_is_the_limit_of_ever_finer_boundary_lattices() {
+        // Against a lattice at Δx/8 of a 3Δx plate, at distances across the reach: the
+        // profile is what boundary particles tend to as they are refined.
         let dx = 0.01f32;
         let h = 2.0 * dx;
         let (density, gradient) = (Poly6::new(h), Spiky::new(h));
         let adhesion = InteractionShape::Cosine(Cosine::new(1.4 * h));
-        let profile = SlabProfile::new(3, dx, &density, &gradient, Some(&adhesion));
+        let profile = SlabProfile::new(3.0 * dx, &density, &gradient, Some(&adhesion));
         for d in [0.25, 0.5, 1.0, 1.5, 2.0, 2.5] {
             let d = d * dx;
-            let exact = averaged_lattice_sums(d, 3, dx, &density, &gradient, &adhesion);
+            let exact = lattice_sums(d, 3.0 * dx, dx / 8.0, Vec3::ZERO, &density, &gradient, &adhesion);
             let t = profile.at(d);
             let got = [t.number as f64, t.gradient as f64, t.adhesion as f64];
+            // The number is a fraction; the gradient in units of 1/h, the adhesion of its value
+            // at the surface.
+            let units = [1.0, h as f64, 1.0 / profile.at(0.0).adhesion.abs() as f64];
             println!(
                 "d = {:.2}Δx: number {:.5} vs {:.5}, gradient·h {:.5} vs {:.5}, adhesion {:.4e} vs {:.4e} m³",
                 d / dx,
@@ -326,9 +338,6 @@ mod tests {
                 got[2],
                 exact[2]
             );
-            // The number is a fraction; the gradient in units of 1/h, the adhesion of its
-            // largest value.
-            let units = [1.0, h as f64, 1.0 / profile.at(0.0).adhesion.abs().max(profile.at(dx).adhesion.abs()) as f64];
             for q in 0..3 {
                 assert!(((got[q] - exact[q]) * units[q]).abs() < 3e-3, "term {q} at d = {d}");
             }
@@ -336,13 +345,12 @@ mod tests {
     }
 
     #[test]
-    fn a_finely_layered_wall_halves_the_number_density_at_its_surface_and_fills_it_deep_inside() {
-        // In the continuum limit ∫ W over a half-space through the point is ½, and a point a
-        // whole support deep in a thick wall has the full 1.
+    fn a_thick_slab_halves_the_number_density_at_its_surface_and_fills_it_deep_inside() {
+        // ∫ W over a half-space through the point is ½; a point a whole support deep in a
+        // thick slab has the full 1.
         let h = 0.02f32;
         let kernel = CubicSpline::new(h);
-        // Sixteen layers at h/4: the continuum limit of a wall 4h thick.
-        let profile = SlabProfile::new(16, 0.25 * h, &kernel, &kernel, None);
+        let profile = SlabProfile::new(4.0 * h, &kernel, &kernel, None);
         println!("number at the surface {:.5}, 2h deep {:.5}", profile.at(0.0).number, profile.at(-2.0 * h).number);
         assert!((profile.at(0.0).number - 0.5).abs() < 1e-3);
         assert!((profile.at(-2.0 * h).number - 1.0).abs() < 1e-3);
@@ -356,13 +364,11 @@ mod tests {
         // tangential parts of each tensor agree, and the normal gradient vanishes.
         let h = 0.02f32;
         let (density, gradient) = (Poly6::new(h), Spiky::new(h));
-        // 64 layers at h/16: the friction kernel peaks sharply at r → 0, so the layers must be
-        // fine for the planes next to the point to average like the continuum.
-        let profile = SlabProfile::new(64, h / 16.0, &density, &gradient, None);
+        let profile = SlabProfile::new(4.0 * h, &density, &gradient, None);
         let t = profile.at(-2.0 * h);
         println!("{t:?}");
         assert!(t.gradient.abs() < 1e-3 * profile.at(0.0).gradient.abs());
-        assert!((t.friction_normal / t.friction_tangential - 1.0).abs() < 2e-2);
+        assert!((t.friction_normal / t.friction_tangential - 1.0).abs() < 1e-3);
         assert!((t.hydrostatic_normal / t.hydrostatic_tangential - 1.0).abs() < 1e-3);
         // The hydrostatic tensor's trace is −∫ W' r dy = 3∫ W dy = 3 (integration by parts).
         let trace = t.hydrostatic_normal + 2.0 * t.hydrostatic_tangential;

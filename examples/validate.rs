@@ -14,6 +14,7 @@
 //!   cargo run --release --example validate -- crown [--spacing 0.009] [--for 0.25]  # the water crown's wall and radius
 //!   cargo run --release --example validate -- blowing [--scene FILE]  # bubbles blown from the nozzle: pinch-offs, sizes, the stream's neck
 //!   cargo run --release --example validate -- foam          # popping bubbles' films and junctions against Plateau's laws
+//!   cargo run --release --example validate -- starts        # asked angles on a smooth wall from a sheet, a hemisphere and a column, no agitation
 //!   cargo run --release --example validate -- all
 //!
 //!   cargo run --release --example validate -- plot crates/sph-core/src/calibration/contact_angle.csv
@@ -74,6 +75,7 @@ fn main() {
         "laplace",
         "oscillation",
         "contact",
+        "starts",
         "surface",
         "drip",
         "egg",
@@ -160,6 +162,10 @@ fn main() {
     }
     if what == "surface" || what == "all" {
         println!("{}", surface_shapes::detection_table(quick));
+    }
+    if what == "starts" {
+        // Asked angles on a smooth wall from three starts, no agitation (issue 25's table).
+        contact::asked_from_starts(options);
     }
     if what == "contact" || what == "all" {
         let (_, runs) = contact::contact_angles(options);

@@ -137,19 +137,23 @@ fn a_small_drop_rings_at_the_capillary_frequency() {
 fn on_a_smooth_wall_contact_lines_move_to_one_angle_without_agitation() {
     for (ratio, middle) in [(0.55f32, 105.0f64), (0.85, 74.0)] {
         let case = contact::Unagitated {
-            ratio,
+            adhesion: format!("c = {}", ratio * -1400.0),
+            c_fluid: -1400.0,
             cells: 9.0,
-            starts: [middle - 25.0, middle + 25.0],
+            starts: vec![contact::Start::Cap(middle - 25.0), contact::Start::Cap(middle + 25.0)],
             viscosity: 2e-4,
             duration: 5.0,
             boundary: sph_core::wall::BoundaryMethod::Smooth,
         };
-        let [flatter, taller] = contact::settle_unagitated(Options::default(), case)
-            .map(|r| r.map(|(cap, sphere)| 0.5 * (cap + sphere)).unwrap_or_else(|e| panic!("{ratio}: {e}")));
+        let ended = contact::settle_unagitated(Options::default(), &case);
+        let [flatter, taller] = [0, 1].map(|k| match &ended[k].angle {
+            Ok((cap, sphere)) => 0.5 * (cap + sphere),
+            Err(e) => panic!("{ratio}: {e}"),
+        });
         println!(
             "c_σβ/c_ββ = {ratio}: {:.0}° → {flatter:.1}°, {:.0}° → {taller:.1}°, {:.1}° apart",
-            case.starts[0],
-            case.starts[1],
+            middle - 25.0,
+            middle + 25.0,
             (taller - flatter).abs()
         );
         assert!(flatter.is_finite() && taller.is_finite(), "{ratio}: a start broke up");

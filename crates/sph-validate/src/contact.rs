@@ -132,7 +132,8 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
         // The ratio an asked angle resolves to picks the protocol.
         let ratio = match asked {
             Some(_) => {
-                let table = plate.setup(middle, Agitation::standard(quick)).simulation().coefficients().clone();
+                let table =
+                    plate.setup(Start::Cap(middle), Agitation::standard(quick)).simulation().coefficients().clone();
                 table.get(0, 1) / table.get(0, 0)
             }
             None => given_ratio,
@@ -146,7 +147,7 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
             let (vacuum, paper) = (predicted(WettingRelation::Vacuum), predicted(WettingRelation::Paper));
             let case_bits = asked.map_or(given_ratio, |theta| theta as f32).to_bits() as u64;
             let state = 0x0c0a_u64 ^ seed ^ case_bits << 8 ^ (label.len() as u64) << 40;
-            let row = match settle(&plate.setup(start, agitation), agitation, state) {
+            let row = match settle(&plate.setup(Start::Cap(start), agitation), agitation, state) {
                 Err(e) => format!(
                     "| {ratio} | {vacuum:.1}° | {paper:.1}° | {protocol_cell} | {label} | {start:.0}° | – | – | – | – | – | stopped: {e} |"
                 ),
@@ -190,15 +191,17 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
     (rows, runs)
 }
 
-/// A drop of c_σβ/c_ββ = `ratio` (c_ββ = −1400 at Δx = 0.01 m, zero gravity) left alone, with
-/// no kicks and no plate friction, from a flatter and a taller cap.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A drop (Δx = 0.01 m, zero gravity) left alone, with no kicks and no plate friction, from
+/// several starts.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Unagitated {
-    pub ratio: f32,
+    /// The water–plate coefficient: `c = …` or `contact_angle_deg = …`.
+    pub adhesion: String,
+    /// c_ββ.
+    pub c_fluid: f32,
     /// The volume's hemisphere radius in Δx.
     pub cells: f32,
-    /// The starts' cap angles (degrees): flatter, taller.
-    pub starts: [f64; 2],
+    pub starts: Vec<Start>,
     /// The drop's kinematic viscosity (m²/s).
     pub viscosity: f32,
     pub duration: f32,
@@ -206,23 +209,99 @@ pub struct Unagitated {
     pub boundary: sph_core::wall::BoundaryMethod,
 }
 
-/// Each start of `case` settled: the mean over the last second of the cap and sphere-fit angles
-/// (NaN where the drop broke up), or why the run stopped.
-pub fn settle_unagitated(options: Options, case: Unagitated) -> [Result<(f64, f64), String>; 2] {
+/// What one start of an [`Unagitated`] case ended as.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ended {
+    /// The mean over the last second of the cap and sphere-fit angles (NaN: the drop broke
+    /// up or left the plate), or why the run stopped.
+    pub angle: Result<(f64, f64), String>,
+    /// c_σβ/c_ββ as the scene resolved it.
+    pub ratio: f32,
+}
+
+/// Each start of `case` settled.
+pub fn settle_unagitated(options: Options, case: &Unagitated) -> Vec<Ended> {
     let dx = 0.01f32;
-    let c_fluid = -1400.0f32;
     let volume = 2.0 / 3.0 * std::f32::consts::PI * (case.cells * dx).powi(3);
     let plate = Plate {
         backend: options.backend,
         dx,
-        c_fluid,
+        c_fluid: case.c_fluid,
         volume,
-        adhesion: format!("c = {}", case.ratio * c_fluid),
+        adhesion: case.adhesion.clone(),
         viscosity: case.viscosity,
         simulation: format!("boundary = \"{}\"\n", case.boundary.name()),
     };
     let agitation = Agitation { kick: 0.0, anneal: case.duration, duration: case.duration, wall_nu: 0.0 };
-    case.starts.map(|start| settle(&plate.setup(start, agitation), agitation, 0).map(|s| (s.cap, s.sphere)))
+    case.starts
+        .iter()
+        .map(|&start| {
+            let setup = plate.setup(start, agitation);
+            let ratio = {
+                let table = setup.simulation().coefficients().clone();
+                table.get(0, 1) / table.get(0, 0)
+            };
+            Ended { angle: settle(&setup, agitation, 0).map(|s| (s.cap, s.sphere)), ratio }
+        })
+        .collect()
+}
+
+/// `validate -- starts`: asked angles (`--angles`, default 60,70,90,110,130,140) on a smooth
+/// wall without agitation, each from a flat sheet, a hemisphere and a tall column
+/// (`--starts sheet,hemisphere,column`), with `--cells R` [11], `--nu N` [2e-4], `--duration S`
+/// [7], `--c-fluid C` [−1400]: the table of docs/validation.md, "Smooth walls".
+pub fn asked_from_starts(options: Options) {
+    let angles = list_argument("--angles").unwrap_or_else(|| vec![60.0, 70.0, 90.0, 110.0, 130.0, 140.0]);
+    let starts: Vec<Start> = text_argument("--starts")
+        .unwrap_or_else(|| "sheet,hemisphere,column".into())
+        .split(',')
+        .map(|s| match s.trim() {
+            "sheet" => Start::Sheet,
+            "hemisphere" => Start::Cap(90.0),
+            "column" => Start::Column,
+            other => panic!("--starts: {other}: expected sheet, hemisphere or column"),
+        })
+        .collect();
+    let cells = scalar_argument("--cells").unwrap_or(11.0);
+    let c_fluid = scalar_argument("--c-fluid").unwrap_or(-1400.0);
+    let labels: Vec<String> = starts.iter().map(Start::label).collect();
+    println!(
+        "\n### Asked angles on a smooth wall without agitation ({cells}Δx drop, c_ββ = {c_fluid}, starts {})\n",
+        labels.join(", ")
+    );
+    println!("| asked θ | c_σβ/c_ββ | {} | mean | error | spread |", labels.join(" | "));
+    println!("|---|---|{}---|---|---|", "---|".repeat(starts.len()));
+    for theta in angles {
+        let case = Unagitated {
+            adhesion: format!("contact_angle_deg = {theta}"),
+            c_fluid,
+            cells,
+            starts: starts.clone(),
+            viscosity: scalar_argument("--nu").unwrap_or(2e-4),
+            duration: scalar_argument("--duration").unwrap_or(7.0),
+            boundary: sph_core::wall::BoundaryMethod::Smooth,
+        };
+        let ended = settle_unagitated(options, &case);
+        let angles: Vec<f64> =
+            ended.iter().map(|e| e.angle.as_ref().map_or(f64::NAN, |(cap, sphere)| 0.5 * (cap + sphere))).collect();
+        let cells: Vec<String> = ended
+            .iter()
+            .zip(&angles)
+            .map(|(e, a)| match &e.angle {
+                Err(why) => format!("stopped: {why}"),
+                Ok(_) => format!("{a:.1}°"),
+            })
+            .collect();
+        let finite: Vec<f64> = angles.iter().copied().filter(|a| a.is_finite()).collect();
+        let mean = finite.iter().sum::<f64>() / finite.len().max(1) as f64;
+        let spread = finite.iter().copied().fold(f64::MIN, f64::max) - finite.iter().copied().fold(f64::MAX, f64::min);
+        println!(
+            "| {theta}° | {:.4} | {} | {mean:.1}° | {:+.1}° | {spread:.1}° |",
+            ended[0].ratio,
+            cells.join(" | "),
+            mean - theta as f64
+        );
+    }
 }
 
 /// The cases to run: (c_σβ/c_ββ, None) or (0, Some(asked θ)), for the scene resolves the
@@ -276,28 +355,71 @@ struct Plate {
     simulation: String,
 }
 
+/// How a drop starts on the plate, every start of one case holding the same volume.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    /// A spherical cap of this angle (degrees); 90° is a hemisphere.
+    Cap(f64),
+    /// A flat disc three particle layers thick.
+    Sheet,
+    /// An upright cylinder about four radii tall.
+    Column,
+}
+
+impl Start {
+    /// How tables name it.
+    pub fn label(&self) -> String {
+        match self {
+            Start::Cap(theta) if *theta == 90.0 => "hemisphere".into(),
+            Start::Cap(theta) => format!("{theta:.0}° cap"),
+            Start::Sheet => "sheet".into(),
+            Start::Column => "column".into(),
+        }
+    }
+}
+
 impl Plate {
-    /// The drop started as a cap of `start` degrees, vibrated by `agitation`.
-    fn setup(&self, start: f64, agitation: Agitation) -> Setup<'static> {
+    /// The drop started as `start`, vibrated by `agitation`.
+    fn setup(&self, start: Start, agitation: Agitation) -> Setup<'static> {
         let Self { backend, dx, c_fluid, volume, ref adhesion, viscosity, .. } = *self;
-        // A sphere of radius R_s with its centre R_s·cos θ below the plate is a cap of
-        // angle θ; R_s keeps the volume.
-        let cos = (start as f32).to_radians().cos();
-        let cap = std::f32::consts::PI / 3.0 * (2.0 + cos) * (1.0 - cos).powi(2);
-        let sphere_radius = (volume / cap).cbrt();
+        let pi = std::f32::consts::PI;
+        // A cylinder standing on the plate, its height an odd number of spacings so that its
+        // lattice (anchored at its centre) has layers at (j + ½)Δx above the plate.
+        let cylinder = |height: f32| {
+            let height = ((height / dx - 1.0) / 2.0).round().max(1.0) * 2.0 * dx + dx;
+            let radius = (volume / (pi * height)).sqrt();
+            (
+                radius,
+                format!(
+                    "{{ type = \"cylinder\", base = [0.0, 0.0, 0.0], axis = [0.0, {height}, 0.0], radius = {radius} }}"
+                ),
+            )
+        };
+        let (extent, shape) = match start {
+            Start::Cap(theta) => {
+                // A sphere of radius R_s with its centre R_s·cos θ below the plate is a cap of
+                // angle θ; R_s keeps the volume.
+                let cos = (theta as f32).to_radians().cos();
+                let cap = pi / 3.0 * (2.0 + cos) * (1.0 - cos).powi(2);
+                let sphere_radius = (volume / cap).cbrt();
+                // Lattice layers at (j + ½)Δx above the plate, one spacing from its first
+                // particle layer, as in the bulk: a layer on the surface itself would start
+                // 0.5Δx from the wall particles and be blown off by the first pressure solve.
+                let y = ((-sphere_radius * cos / dx - 0.5).round() + 0.5) * dx;
+                (sphere_radius, format!("{{ type = \"sphere\", centre = [0.0, {y}, 0.0], radius = {sphere_radius} }}"))
+            }
+            Start::Sheet => cylinder(3.0 * dx),
+            Start::Column => cylinder(4.0 * (volume / (4.0 * pi)).cbrt()),
+        };
         let body = format!(
             "[[phase]]\nname = \"plate\"\nkind = \"solid\"\nviscosity = {wall_nu}\n\
              [[interaction]]\nphases = [\"water\", \"plate\"]\n{adhesion}\n\
              [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [{plate}, {plate}] }}\nlayers = 3\n\
-             [[fluid]]\nphase = \"water\"\nshape = {{ type = \"sphere\", centre = [0.0, {y}, 0.0], radius = {sphere_radius} }}\n",
+             [[fluid]]\nphase = \"water\"\nshape = {shape}\n",
             wall_nu = agitation.wall_nu,
-            // Wider than the whole sphere: fluid is only removed behind the plate's
+            // Wider than the whole start: fluid is only removed behind the plate's
             // rectangle, so a flat cap's sphere must not reach past its edge.
-            plate = (2.0 * (sphere_radius + 5.0 * dx)).max(0.7),
-            // Lattice layers at (j + ½)Δx above the plate, one spacing from its first
-            // particle layer, as in the bulk: a layer on the surface itself would start
-            // 0.5Δx from the wall particles and be blown off by the first pressure solve.
-            y = ((-sphere_radius * cos / dx - 0.5).round() + 0.5) * dx,
+            plate = (2.0 * (extent + 5.0 * dx)).max(0.7),
         );
         Setup {
             viscosity,

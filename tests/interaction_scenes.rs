@@ -103,3 +103,26 @@ fn the_most_adhesive_wetting_drop_holds_on_a_smooth_wall_without_friction() {
     assert!(fastest < 0.3, "the drop did not settle: {fastest} m/s");
     assert_eq!(outside, 0, "particles left the drop");
 }
+
+/// A smooth-wall scene's `contact_angle_deg` is converted with the smooth walls' own measured
+/// curve (`measured` means the curve of the scene's boundary), without a fallback warning;
+/// the same scene on particle walls uses the particle sweep's.
+#[test]
+fn contact_angles_on_smooth_walls_use_the_smooth_walls_curve() {
+    use sph_core::calibration::contact_angle::{shipped, shipped_smooth};
+    use sph_core::scene::load::{Override, SceneSource};
+    let path = format!("{}/scenes/wetting.toml", env!("CARGO_MANIFEST_DIR"));
+    for (boundary, curve) in [("smooth", shipped_smooth()), ("particles", shipped())] {
+        let overrides: Vec<Override> =
+            [format!("simulation.boundary={boundary}")].iter().map(|o| o.parse().unwrap()).collect();
+        let (scene, warnings) = SceneSource::from_file(&path).unwrap().load(&overrides).unwrap();
+        assert!(warnings.iter().all(|w| !w.to_string().contains("vacuum")), "{boundary}: {warnings:?}");
+        let sim = Simulation::new(scene).unwrap();
+        // phase[3] is strip_100.
+        let table = sim.coefficients();
+        let ratio = (table.get(0, 3) / table.get(0, 0)) as f64;
+        let expected = curve.ratio(100f64.to_radians().cos());
+        println!("{boundary} walls: 100° asks c_σβ/c_ββ = {ratio:.4} (the curve: {expected:.4})");
+        assert!((ratio - expected).abs() < 1e-4, "{boundary}: {ratio} against {expected}");
+    }
+}

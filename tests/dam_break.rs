@@ -17,11 +17,16 @@ struct Outcome {
 }
 
 fn run(wall_guard: bool) -> Outcome {
+    run_with(wall_guard, "particles")
+}
+
+fn run_with(wall_guard: bool, boundary: &str) -> Outcome {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/dam_break.toml");
     let overrides: Vec<Override> = [
         "simulation.particle_spacing=0.0659",
         "simulation.duration=2.0",
         &format!("simulation.wall_guard={wall_guard}"),
+        &format!("simulation.boundary={boundary}"),
     ]
     .iter()
     .map(|s| s.parse().unwrap())
@@ -49,7 +54,7 @@ fn run(wall_guard: bool) -> Outcome {
     assert!((sim.time() - 2.0).abs() < 1e-9);
     let dx = sim.scene().simulation.particle_spacing;
     println!(
-        "dam break, wall guard {}: {n} fluid + {} boundary particles, t = {:.2} s after {steps} steps\n  \
+        "dam break, {boundary} walls, wall guard {}: {n} fluid + {} boundary particles, t = {:.2} s after {steps} steps\n  \
          {:.2} iterations/step, worst max density error {:.2} %, fastest particle {fastest:.2} m/s\n  \
          deepest particle centre beyond the inner wall faces {:.4} m = {:.2}Δx, {outside_at_end} outside at the end, \
          wall-guard interventions {corrections} ({:.2e} of particle-steps)",
@@ -90,4 +95,18 @@ fn dam_break_boundary_particles_alone_never_let_a_particle_through() {
     assert_eq!(o.corrections, 0);
     let through = o.layers as f32 * o.dx;
     assert!(o.deepest < through, "a particle passed the wall's {} layers: {} m beyond its face", o.layers, o.deepest);
+}
+
+/// The same two runs on smooth walls (`simulation.boundary = "smooth"`): with the guard, rare
+/// interventions and nothing outside; without it, the walls' pressure alone keeps every
+/// particle within the wall's thickness.
+#[test]
+fn dam_break_on_smooth_walls_stays_inside_its_container() {
+    let o = run_with(true, "smooth");
+    assert!(o.deepest <= 0.0 && o.outside_at_end == 0, "a particle was outside by {} m", o.deepest);
+    let rate = o.corrections as f64 / o.particle_steps as f64;
+    assert!(rate < 1e-3, "the guard intervened in {rate:.2e} of particle-steps");
+    let o = run_with(false, "smooth");
+    let through = o.layers as f32 * o.dx;
+    assert!(o.deepest < through, "a particle passed the smooth wall's {through} m: {} m beyond its face", o.deepest);
 }

@@ -128,19 +128,20 @@ fn a_small_drop_rings_at_the_capillary_frequency() {
     assert!((ratio - 1.0).abs() < 0.1, "ω is {ratio:.3} × the capillary frequency");
 }
 
-/// Contact lines that move by themselves: on a smooth wall (`simulation.boundary = "smooth"`),
-/// with no kicks and no plate friction, a drop started 25° flatter and one started 25° taller
-/// than where the sweep's drops end settle within 10° of each other, at a weakly and a strongly
-/// adhesive ratio (docs/validation.md, "Smooth walls": on the particle wall the same starts at
-/// 0.85 stay 14–43° apart). Reduced: a 9Δx drop for 5 s.
+/// Ask θ, get θ, with contact lines that move by themselves: on a smooth wall
+/// (`simulation.boundary = "smooth"`, whose own measured curve converts the angle), with no
+/// kicks and no plate friction, drops asked for 100° and 75° and started 25° flatter and 25°
+/// taller settle within ±5° of the angle (their mean) and within 10° of each other
+/// (docs/validation.md, "Smooth walls": on particle walls the same starts at 0.85 stay 14–43°
+/// apart). Reduced: a 9Δx drop for 5 s, where the sweep's drop was 11Δx for 7 s.
 #[test]
-fn on_a_smooth_wall_contact_lines_move_to_one_angle_without_agitation() {
-    for (ratio, middle) in [(0.55f32, 105.0f64), (0.85, 74.0)] {
+fn on_a_smooth_wall_a_drop_left_alone_settles_at_the_angle_asked() {
+    for asked in [100.0f64, 75.0] {
         let case = contact::Unagitated {
-            adhesion: format!("c = {}", ratio * -1400.0),
+            adhesion: format!("contact_angle_deg = {asked}"),
             c_fluid: -1400.0,
             cells: 9.0,
-            starts: vec![contact::Start::Cap(middle - 25.0), contact::Start::Cap(middle + 25.0)],
+            starts: vec![contact::Start::Cap(asked - 25.0), contact::Start::Cap(asked + 25.0)],
             viscosity: 2e-4,
             duration: 5.0,
             boundary: sph_core::wall::BoundaryMethod::Smooth,
@@ -148,15 +149,17 @@ fn on_a_smooth_wall_contact_lines_move_to_one_angle_without_agitation() {
         let ended = contact::settle_unagitated(Options::default(), &case);
         let [flatter, taller] = [0, 1].map(|k| match &ended[k].angle {
             Ok((cap, sphere)) => 0.5 * (cap + sphere),
-            Err(e) => panic!("{ratio}: {e}"),
+            Err(e) => panic!("{asked}°: {e}"),
         });
+        let (mean, apart) = (0.5 * (flatter + taller), (taller - flatter).abs());
         println!(
-            "c_σβ/c_ββ = {ratio}: {:.0}° → {flatter:.1}°, {:.0}° → {taller:.1}°, {:.1}° apart",
-            middle - 25.0,
-            middle + 25.0,
-            (taller - flatter).abs()
+            "asked {asked}° (c_σβ/c_ββ = {:.4}): {:.0}° → {flatter:.1}°, {:.0}° → {taller:.1}°; mean {mean:.1}°, {apart:.1}° apart",
+            ended[0].ratio,
+            asked - 25.0,
+            asked + 25.0
         );
-        assert!(flatter.is_finite() && taller.is_finite(), "{ratio}: a start broke up");
-        assert!((taller - flatter).abs() <= 10.0, "{ratio}: the starts end {:.1}° apart", (taller - flatter).abs());
+        assert!(flatter.is_finite() && taller.is_finite(), "{asked}°: a start broke up");
+        assert!((mean - asked).abs() <= 5.0, "asked {asked}°, got {mean:.1}°");
+        assert!(apart <= 10.0, "{asked}°: the starts end {apart:.1}° apart");
     }
 }

@@ -23,7 +23,9 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
         "contact angle through the fluid; `{}` (*) is the relation contact_angle_deg entries use (simulation.wetting_relation)",
         in_use.name()
     );
-    let names = WettingRelation::ALL.map(WettingRelation::name);
+    // The measured column is the curve of the scene's boundary.
+    let measured = sim.coefficients().measured_relation();
+    let names = WettingRelation::ALL.map(|r| if r == WettingRelation::Measured { measured.name() } else { r.name() });
     outln!("{:<36} {:>34} {:>34} {:>34}", "fluid on solid (surrounded by)", names[0], names[1], names[2]);
     let any_three_phase = predictions.iter().any(|p| p.surrounding.is_some());
     for p in predictions {
@@ -34,7 +36,9 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
             .zip(&p.angles)
             .map(|(r, a)| {
                 match a {
-                    Ok(angle) if *r == in_use => format!("{angle:.1} *"),
+                    Ok(angle) if *r == in_use || (*r == WettingRelation::Measured && measured == in_use) => {
+                        format!("{angle:.1} *")
+                    }
                     Ok(angle) => format!("{angle:.1}"),
                     // Explained once below the table: they would not fit a column.
                     Err(WettingError::NotCalibrated) => "not measured (1)".into(),
@@ -48,9 +52,8 @@ pub fn wetting(args: WettingArgs) -> Result<(), String> {
     if any_three_phase {
         outln!("(1) {}", WettingError::NotCalibrated);
     }
-    if let Err(why) =
-        sph_core::calibration::contact_angle::CONDITIONS.check(&sim.scene().simulation.interaction_setup())
-    {
+    let simulation = &sim.scene().simulation;
+    if let Err(why) = simulation.measured_relation().1.check(&simulation.interaction_setup()) {
         outln!("(2) {why}");
     }
     Ok(())

@@ -9,7 +9,6 @@ pub mod initial;
 
 pub use initial::{InitialState, ParticleState};
 
-use crate::calibration::contact_angle;
 use crate::calibration::surface_tension;
 use crate::error::SceneError;
 use crate::interaction::{InteractionShape, PairShape, ShapeTable};
@@ -411,7 +410,8 @@ fn coefficient_table(
             .coefficient_spacing
             .map_or(1.0, |reference| (reference as f64 / sim.particle_spacing as f64).powi(5)),
         relation: sim.effective_wetting_relation(),
-        uncalibrated: contact_angle::CONDITIONS.check(&sim.interaction_setup()).err(),
+        measured: sim.measured_relation().0,
+        uncalibrated: sim.measured_relation().1.check(&sim.interaction_setup()).err(),
     };
     CoefficientTable::new(&entries, phases, &setup).map_err(|e| {
         let origin = scene.name.clone().unwrap_or_default();

@@ -80,7 +80,9 @@ pub struct CoefficientSetup<'a> {
     pub given_scale: f64,
     /// The relation contact angles are converted with.
     pub relation: WettingRelation,
-    /// Why the measured wetting calibration does not apply, if it does not.
+    /// The measured curve of the scene's boundary (`measured` or `measured_smooth`).
+    pub measured: WettingRelation,
+    /// Why that measured calibration does not apply, if it does not.
     pub uncalibrated: Option<String>,
 }
 
@@ -119,7 +121,9 @@ pub struct CoefficientTable {
     phases: usize,
     c: Vec<f32>,
     source: Vec<CoefficientSource>,
-    /// Why the measured wetting calibration does not apply to the scene, if it does not.
+    /// The measured curve of the scene's boundary, and why it does not apply to the scene, if
+    /// it does not.
+    measured: WettingRelation,
     uncalibrated: Option<String>,
 }
 
@@ -137,6 +141,7 @@ impl CoefficientTable {
             phases: n,
             c: vec![0.0; n * n],
             source: vec![CoefficientSource::Unset; n * n],
+            measured: setup.measured,
             uncalibrated: setup.uncalibrated.clone(),
         };
         for (index, entry) in entries.iter().enumerate() {
@@ -219,9 +224,16 @@ impl CoefficientTable {
         self.phases == 0
     }
 
+    /// The measured curve the `measured` column of [`CoefficientTable::contact_angles`] is:
+    /// the one of the scene's boundary.
+    pub fn measured_relation(&self) -> WettingRelation {
+        self.measured
+    }
+
     /// The contact angle every relation predicts for every fluid β on every solid σ, alone
     /// and surrounded by each other fluid α, from the weighted coefficients c̄ (a solid's
-    /// boundary particles carry the fluid's rest density, so c̄_σβ = ρ_β²·c_σβ).
+    /// boundary particles carry the fluid's rest density, so c̄_σβ = ρ_β²·c_σβ); the measured
+    /// one is the curve of the scene's boundary.
     pub fn contact_angles(&self, phases: &PhaseTable) -> Vec<ContactAnglePrediction> {
         let kind = |p: usize| phases.get(p).kind;
         let rho = |p: usize| phases.get(p).rest_density as f64;
@@ -235,6 +247,7 @@ impl CoefficientTable {
                 let beta_beta = weighted_coefficient(c(beta, beta), rho(beta), rho(beta));
                 let angles = WettingRelation::ALL.map(|r| match (&self.uncalibrated, r) {
                     (Some(why), WettingRelation::Measured) => Err(WettingError::OtherConditions(why.clone())),
+                    (None, WettingRelation::Measured) => contact_angle(self.measured, solid_beta, beta_beta),
                     _ => contact_angle(r, solid_beta, beta_beta),
                 });
                 out.push(ContactAnglePrediction { fluid: beta, solid, surrounding: None, angles });

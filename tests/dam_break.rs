@@ -97,16 +97,21 @@ fn dam_break_boundary_particles_alone_never_let_a_particle_through() {
     assert!(o.deepest < through, "a particle passed the wall's {} layers: {} m beyond its face", o.layers, o.deepest);
 }
 
-/// The same two runs on smooth walls (`simulation.boundary = "smooth"`): with the guard, rare
-/// interventions and nothing outside; without it, the walls' pressure alone keeps every
-/// particle within the wall's thickness.
+/// The same run on smooth walls (`simulation.boundary = "smooth"`): nothing outside, and the
+/// guard works about ten times as often as on particle walls (1.1e-3 of particle-steps
+/// against 1.0e-4: a continuum wall has no particle right under a splashing particle to read
+/// it dense early), so its bound here is 2e-3. Smooth walls need the guard: without it a
+/// splash that reached deep into the wall was fired out at 222 m/s at step 911, so a scene
+/// asking for both is refused (docs/validation.md).
 #[test]
 fn dam_break_on_smooth_walls_stays_inside_its_container() {
     let o = run_with(true, "smooth");
     assert!(o.deepest <= 0.0 && o.outside_at_end == 0, "a particle was outside by {} m", o.deepest);
     let rate = o.corrections as f64 / o.particle_steps as f64;
-    assert!(rate < 1e-3, "the guard intervened in {rate:.2e} of particle-steps");
-    let o = run_with(false, "smooth");
-    let through = o.layers as f32 * o.dx;
-    assert!(o.deepest < through, "a particle passed the smooth wall's {through} m: {} m beyond its face", o.deepest);
+    assert!(rate < 2e-3, "the guard intervened in {rate:.2e} of particle-steps");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/dam_break.toml");
+    let overrides: Vec<Override> =
+        ["simulation.boundary=smooth", "simulation.wall_guard=false"].iter().map(|s| s.parse().unwrap()).collect();
+    let refused = Simulation::from_file(path, &overrides).err().expect("smooth walls without the guard are refused");
+    assert!(refused.to_string().contains("need the wall guard"), "{refused}");
 }

@@ -54,9 +54,10 @@ pub const CONDITIONS: CalibrationConditions = CalibrationConditions {
 pub const CONDITIONS_SMOOTH: CalibrationConditions =
     CalibrationConditions { boundary: crate::wall::BoundaryMethod::Smooth, ..CONDITIONS };
 
-/// The angles over which the smooth-wall sweep's two starts ended within 10° of each other
-/// (c_σβ/c_ββ = 0.2 … 0.95); scenes asking for angles outside get a warning.
-pub const VALIDATED_SMOOTH_DEG: (f32, f32) = (58.0, 146.0);
+/// The asked angles that `validate -- starts` measured within ±5° of the asked from a flat
+/// sheet, a hemisphere and a column on smooth walls, without agitation (docs/validation.md,
+/// "Smooth walls"); scenes asking for angles outside get a warning.
+pub const VALIDATED_SMOOTH_DEG: (f32, f32) = (60.0, 130.0);
 
 /// The asked angles that `validate -- contact --angles 40,50,55,60,80,100,120,140` measured
 /// within ±5° of the asked (docs/validation.md). Scenes asking for angles outside get a

@@ -61,7 +61,7 @@ pub const MAX_TOUCHES: usize = 4;
 /// One smooth solid as the scene gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WallSolid {
-    /// Its surface in its rest pose.
+    /// Its surface.
     pub geometry: WallGeometry,
     /// Its solid phase.
     pub phase: u16,
@@ -69,8 +69,7 @@ pub struct WallSolid {
     pub spacing: f32,
     /// Its thickness, the particles' `layers`·Δx (m).
     pub thickness: f32,
-    /// The half-spaces it is cut to (rest pose): across each plane the wall fades like a
-    /// plane's rim.
+    /// The half-spaces it is cut to: across each plane the wall fades like a plane's rim.
     pub keep: Vec<HalfSpace>,
     /// The width over which it fades across a plane's rim or a cut: the reach of the run's
     /// kernels and force once the walls are built (0, a sharp cut, before).

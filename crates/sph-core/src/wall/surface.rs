@@ -71,8 +71,8 @@ pub struct Touch {
 }
 
 impl WallGeometry {
-    /// The smooth geometry of a solid in its rest pose; `mesh` is the loaded mesh of a mesh
-    /// shape.
+    /// The smooth geometry of a solid; `mesh` is the loaded mesh of a mesh shape (None for a
+    /// mesh shape whose mesh is not given).
     pub fn of(solid: &SolidSurface<'_>, mesh: Option<&LoadedMesh>) -> Option<Self> {
         Some(match solid.shape {
             Shape::Plane { point, normal, size } => {

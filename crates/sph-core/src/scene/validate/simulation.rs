@@ -73,6 +73,15 @@ pub(super) fn check_settings(sim: &SimulationSettings, issues: &mut Vec<Issue>) 
     {
         bad(at("max_speed"), format!("must be a positive speed in m/s, got {v}"));
     }
+    if sim.boundary == crate::wall::BoundaryMethod::Smooth && !sim.wall_guard {
+        bad(
+            at("wall_guard"),
+            "smooth walls (boundary = \"smooth\") need the wall guard: a splash that reaches deep into a smooth \
+             wall is stopped by the guard, not by the wall's pressure (without it the dam break diverged at step \
+             911); set wall_guard = true, or boundary = \"particles\""
+                .into(),
+        );
+    }
     if !(sim.xsph.is_finite() && (0.0..=1.0).contains(&sim.xsph)) {
         bad(at("xsph"), format!("must be within [0, 1] (0 = off, 0.01–0.1 typical), got {}", sim.xsph));
     }

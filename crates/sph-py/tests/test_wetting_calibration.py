@@ -71,7 +71,7 @@ def test_wetting_errors_carry_the_engine_message() -> None:
         wetting.solid_fluid_coefficient_for_angle(200.0, 1.0)
     with pytest.raises(ValueError, match="c̄_σβ is NaN: weighted coefficients must be finite"):
         wetting.contact_angle(math.nan, 1.0)
-    with pytest.raises(ValueError, match=r'relation must be one of \["measured", "vacuum", "paper"\], got "young"'):
+    with pytest.raises(ValueError, match=r'relation must be one of \["measured", "vacuum", "paper", "measured_smooth"\], got "young"'):
         wetting.contact_angle(0.5, 1.0, relation="young")
     with pytest.raises(ValueError, match="α–β interface has no tension"):
         wetting.contact_angle_three_phase(alpha_alpha=1, beta_beta=1, alpha_beta=1, solid_alpha=0, solid_beta=0)

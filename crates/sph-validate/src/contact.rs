@@ -251,6 +251,9 @@ pub fn settle_unagitated(options: Options, case: &Unagitated) -> Vec<Ended> {
 /// (`--starts sheet,hemisphere,column`), with `--cells R` [11], `--nu N` [2e-4], `--duration S`
 /// [7], `--c-fluid C` [−1400]: the table of docs/validation.md, "Smooth walls".
 pub fn asked_from_starts(options: Options) {
+    if text_argument("--boundary").is_some() {
+        panic!("--boundary: `starts` always runs on smooth walls (its table is theirs); leave the option out");
+    }
     let angles = list_argument("--angles").unwrap_or_else(|| vec![60.0, 70.0, 90.0, 110.0, 130.0, 140.0]);
     let starts: Vec<Start> = text_argument("--starts")
         .unwrap_or_else(|| "sheet,hemisphere,column".into())

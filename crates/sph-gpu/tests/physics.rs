@@ -1,7 +1,8 @@
 //! Whole runs on the GPU backend meeting the CPU's physics checks, through the validation
 //! drivers of sph-validate (the same code that validates the CPU backend): the interaction
 //! force conserving momentum, two runs giving identical frames, the dam-break front following
-//! the CPU run's, the 90° drop at the CPU's angle, a checkpoint resuming on either backend, and (on demand, `-- --ignored`, long on a
+//! the CPU run's, the 90° drop at the CPU's angle, a checkpoint resuming on either backend, a
+//! smooth-wall scene refused (and run on the CPU under `auto`), and (on demand, `-- --ignored`, long on a
 //! software adapter) the hydrostatic tank's slope and cube → sphere.
 //!
 //! Without an adapter the tests say so and pass, unless `SPHRS_REQUIRE_GPU=1` (as in CI).
@@ -229,4 +230,20 @@ fn a_gpu_checkpoint_resumes_on_either_backend() {
         );
         assert!(worst < 0.02 * dx, "resumed on the {choice}: {worst} m off");
     }
+}
+
+/// A scene on smooth walls (`simulation.boundary = "smooth"`), which the GPU backend does not
+/// have yet, is refused on it with the feature named, and `auto` runs it on the CPU.
+#[test]
+fn smooth_walls_are_refused_by_the_gpu_and_run_on_the_cpu_under_auto() {
+    if !gpu_available() {
+        return;
+    }
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/hydrostatic_tank.toml");
+    let load = || sph_validate::load_scene(path, &["simulation.boundary=smooth", "simulation.duration=0.02"]);
+    let refused = sph_gpu::start(load(), BackendChoice::Gpu).err().expect("refused on the GPU").to_string();
+    println!("{refused}");
+    assert!(refused.contains("smooth walls"), "{refused}");
+    let (sim, _) = sph_gpu::start(load(), BackendChoice::Auto).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(sim.backend().name(), "cpu");
 }

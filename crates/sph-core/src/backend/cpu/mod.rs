@@ -539,6 +539,7 @@ impl Backend for CpuBackend {
             + lists.boundary_interaction.memory_bytes()
             + (self.fluid_cells.cell_start.capacity() + self.boundary_cells.cell_start.capacity()) * 4
             + self.accel.capacity() * 12
+            + self.walls.memory_bytes()
     }
 }
 

@@ -1,6 +1,8 @@
 //! Contact angles (docs/validation.md): a drop on a plate, started flatter and taller than
 //! where it should end and vibrated to free its contact line, for given coefficient ratios
-//! (the sweep behind the measured wetting calibration) or for asked angles (ask θ, get θ?).
+//! (the sweep behind the measured wetting calibration) or for asked angles (ask θ, get θ?);
+//! and the same drop left alone on a smooth wall ([`settle_unagitated`]), from caps or from a
+//! sheet, a hemisphere and a column ([`asked_from_starts`], `validate -- starts`).
 
 use crate::Options;
 use crate::analysis;

@@ -133,11 +133,7 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
             Plate { backend: options.backend, dx, c_fluid, volume, adhesion, viscosity, simulation: String::new() };
         // The ratio an asked angle resolves to picks the protocol.
         let ratio = match asked {
-            Some(_) => {
-                let table =
-                    plate.setup(Start::Cap(middle), Agitation::standard(quick)).simulation().coefficients().clone();
-                table.get(0, 1) / table.get(0, 0)
-            }
+            Some(_) => resolved_ratio(&plate.setup(Start::Cap(middle), Agitation::standard(quick))),
             None => given_ratio,
         };
         let agitation = agitation_for(&protocol, ratio, quick);
@@ -235,17 +231,25 @@ pub fn settle_unagitated(options: Options, case: &Unagitated) -> Vec<Ended> {
         simulation: format!("boundary = \"{}\"\n", case.boundary.name()),
     };
     let agitation = Agitation { kick: 0.0, anneal: case.duration, duration: case.duration, wall_nu: 0.0 };
+    // Every start has the same coefficients.
+    let ratio = match case.starts.first() {
+        Some(&start) => resolved_ratio(&plate.setup(start, agitation)),
+        None => return Vec::new(),
+    };
     case.starts
         .iter()
-        .map(|&start| {
-            let setup = plate.setup(start, agitation);
-            let ratio = {
-                let table = setup.simulation().coefficients().clone();
-                table.get(0, 1) / table.get(0, 0)
-            };
-            Ended { angle: settle(&setup, agitation, 0).map(|s| (s.cap, s.sphere)), ratio }
+        .map(|&start| Ended {
+            angle: settle(&plate.setup(start, agitation), agitation, 0).map(|s| (s.cap, s.sphere)),
+            ratio,
         })
         .collect()
+}
+
+/// c_σβ/c_ββ as the scene of `setup` resolves its water–plate entry.
+fn resolved_ratio(setup: &Setup) -> f32 {
+    let sim = setup.simulation();
+    let table = sim.coefficients();
+    table.get(0, 1) / table.get(0, 0)
 }
 
 /// `validate -- starts`: asked angles (`--angles`, default 60,70,90,110,130,140) on a smooth

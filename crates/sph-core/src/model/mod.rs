@@ -402,6 +402,7 @@ fn coefficient_table(
             },
         })
         .collect();
+    let (measured, conditions) = sim.measured_relation();
     let setup = CoefficientSetup {
         shape,
         model: sim.interaction_model,
@@ -410,8 +411,8 @@ fn coefficient_table(
             .coefficient_spacing
             .map_or(1.0, |reference| (reference as f64 / sim.particle_spacing as f64).powi(5)),
         relation: sim.effective_wetting_relation(),
-        measured: sim.measured_relation().0,
-        uncalibrated: sim.measured_relation().1.check(&sim.interaction_setup()).err(),
+        measured,
+        uncalibrated: conditions.check(&sim.interaction_setup()).err(),
     };
     CoefficientTable::new(&entries, phases, &setup).map_err(|e| {
         let origin = scene.name.clone().unwrap_or_default();

@@ -196,26 +196,16 @@ impl SmoothWalls {
         }
     }
 
-    /// Whether there are any.
-    pub fn is_empty(&self) -> bool {
-        self.walls.is_empty()
-    }
-
-    /// The walls.
-    pub fn walls(&self) -> &[WallSolid] {
-        &self.walls
-    }
-
-    /// Finds each particle's contacts at `positions` (x(t)).
+    /// Finds each particle's contacts at `positions` (x(t)). Without walls nothing is kept
+    /// (every particle then has no contact); with them every count is rewritten, and only the
+    /// slots a count covers are read, so neither buffer is cleared.
     pub fn update(&mut self, positions: &[Vec3]) {
-        let n = positions.len();
-        self.counts.clear();
-        self.counts.resize(n, 0);
-        self.contacts.clear();
-        self.contacts.resize(n, [Contact::default(); MAX_TOUCHES]);
         if self.walls.is_empty() {
             return;
         }
+        let n = positions.len();
+        self.counts.resize(n, 0);
+        self.contacts.resize(n, [Contact::default(); MAX_TOUCHES]);
         let (walls, reach, behind) = (&self.walls, self.reach, self.behind);
         self.counts.par_iter_mut().zip(self.contacts.par_iter_mut()).zip(positions).for_each(|((count, slots), &x)| {
             let mut k = 0usize;
@@ -233,7 +223,7 @@ impl SmoothWalls {
 
     /// Particle `i`'s contacts this step.
     #[inline]
-    pub fn contacts(&self, i: usize) -> &[Contact] {
+    fn contacts(&self, i: usize) -> &[Contact] {
         match self.counts.get(i) {
             Some(&k) => &self.contacts[i][..k as usize],
             None => &[],
@@ -260,15 +250,12 @@ impl SmoothWalls {
     }
 
     /// Calls `edge` for each pair of particle `i`'s contacts that are two faces of one box
-    /// container, with that box's edge profile.
+    /// container (the only wall that touches a particle twice), with its edge profile.
     #[inline]
     fn for_each_edge(&self, i: usize, mut edge: impl FnMut(&EdgeProfile, &Contact, &Contact)) {
         let contacts = self.contacts(i);
         for (k, a) in contacts.iter().enumerate() {
             let Some(profile) = &self.edges[self.profile_of[a.wall as usize]] else { continue };
-            if !matches!(self.walls[a.wall as usize].geometry, WallGeometry::BoxContainer { .. }) {
-                continue;
-            }
             for b in contacts[k + 1..].iter().filter(|b| b.wall == a.wall) {
                 edge(profile, a, b);
             }

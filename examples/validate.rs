@@ -14,12 +14,13 @@
 //!   cargo run --release --example validate -- crown [--spacing 0.009] [--for 0.25]  # the water crown's wall and radius
 //!   cargo run --release --example validate -- blowing [--scene FILE]  # bubbles blown from the nozzle: pinch-offs, sizes, the stream's neck
 //!   cargo run --release --example validate -- foam          # popping bubbles' films and junctions against Plateau's laws
+//!   cargo run --release --example validate -- wetting       # each wetting strip's angle, measured in scenes/wetting.toml
 //!   cargo run --release --example validate -- starts        # asked angles on a smooth wall from a sheet, a hemisphere and a column, no agitation
 //!   cargo run --release --example validate -- all
 //!
 //!   cargo run --release --example validate -- plot crates/sph-core/src/calibration/contact_angle.csv
 //!
-//! `egg`, `sauce`, `crown` and `blowing` take `--set KEY=VALUE` (repeated) as `sphrs run` does, to measure a changed scene.
+//! `egg`, `sauce`, `crown`, `blowing` and `wetting` take `--set KEY=VALUE` (repeated) as `sphrs run` does, to measure a changed scene.
 //!
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
 //! `--backend NAME` steps every run on that backend (default `cpu`; `--help` lists them);
@@ -45,7 +46,7 @@ use sph_core::BackendChoice;
 use sph_core::calibration::contact_angle;
 use sph_validate::args::{set_arguments, text_argument};
 use sph_validate::{
-    Options, blowing, contact, crown, cube, drip, egg, foam, laplace, oscillation, plot, sauce, surface_shapes,
+    Options, blowing, contact, crown, cube, drip, egg, foam, laplace, oscillation, plot, sauce, surface_shapes, wetting,
 };
 use std::path::Path;
 
@@ -83,6 +84,7 @@ fn main() {
         "crown",
         "blowing",
         "foam",
+        "wetting",
         "all",
         "plot",
     ];
@@ -136,6 +138,12 @@ fn main() {
         sets.extend(set_arguments());
         let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
         println!("{}", sauce::table(&sauce::cherry_sauce(options, &sets, &[1.0, 2.0, 3.0, 4.0, 5.0])));
+    }
+    if what == "wetting" || what == "all" {
+        // The scene as written; each drop's angle over the last quarter of the run.
+        let sets = set_arguments();
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        println!("{}", wetting::table(&wetting::strip_angles(options, &sets, 0.25)));
     }
     if what == "crown" || what == "all" {
         // The scene as written (Δx = 5.9 mm, the example's size) unless `--spacing DX`; 0.25 s

@@ -55,8 +55,8 @@ pub const PAPER_SCENES: &[PaperScene] = &[
     PaperScene {
         name: "wetting",
         reduced: &[],
-        size_note: "the scene as written (the paper's 9k)",
-        action: 0.05,
+        size_note: "the scene as written (13.3k fluid particles on smooth strips; the paper's 9k)",
+        action: 0.005,
         table1: Table1 { particles: "9k", steps_per_frame: 2, ms_per_frame: 12.5 },
     },
     PaperScene {

@@ -338,15 +338,15 @@ fn a_film_forming_emitter_needs_its_fraction_and_phase() {
 
 #[test]
 fn a_fixed_step_above_the_capillary_step_is_warned_with_the_stable_one() {
-    // The wetting scene's water (γ = 0.0728 N/m at Δx = 0.25 mm) has a capillary step of
-    // 0.18 ms; it runs at 0.05 ms. At 0.2 ms (still within the CFL bound) the build warns and
-    // says what would be stable.
+    // The wetting scene's water (γ = 0.0728 N/m at Δx = 0.07 mm) has a capillary step of
+    // 27 µs; it runs at 5 µs. At 33 µs (still within the CFL bound) the build warns and says
+    // what would be stable.
     let path = format!("{}/scenes/wetting.toml", env!("CARGO_MANIFEST_DIR"));
     let sim = sph_core::Simulation::from_file(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
     assert!(sim.info().time_step_note.is_none(), "{:?}", sim.info().time_step_note);
-    let coarse: Vec<sph_core::scene::Override> = vec!["simulation.substeps=50".parse().unwrap()];
+    let coarse: Vec<sph_core::scene::Override> = vec!["simulation.substeps=30".parse().unwrap()];
     let sim = sph_core::Simulation::from_file(&path, &coarse).unwrap_or_else(|e| panic!("{e}"));
-    let note = sim.info().time_step_note.expect("Δt = 0.2 ms is above the capillary step");
+    let note = sim.info().time_step_note.expect("Δt = 33 µs is above the capillary step");
     println!("{note}");
     assert!(note.contains("capillary step") && note.contains("simulation.substeps ≥"), "{note}");
 }

@@ -389,3 +389,24 @@ fn popping_bubbles_meet_at_plateaus_angles_with_flat_walls() {
         }
     }
 }
+
+/// The wetting strips (sph_validate::wetting; docs/validation.md, "Wetting strips"): each
+/// drop's angle measured in the scene itself, the mean of a cap and a sphere fit over the last
+/// frames from 8 ms on, within ±5° of what its strip asks for, and no drop sheds particles.
+/// The scene as written, its first 12 ms of 20 (the drops settle within 8 ms). Smaller drops
+/// are not a smaller check here: at 8Δx the 80° drop, which spreads past its angle and
+/// recedes, stops 4.8° short (docs/validation.md, "Wetting strips").
+#[test]
+fn each_wetting_strip_holds_its_drop_at_the_angle_it_asks() {
+    let angles = sph_validate::wetting::strip_angles(
+        sph_validate::Options::default(),
+        &["simulation.duration=0.012"],
+        1.0 / 3.0,
+    );
+    println!("{}", sph_validate::wetting::table(&angles));
+    assert_eq!(angles.len(), 6, "six strips");
+    for a in &angles {
+        assert!((a.measured() - a.asked).abs() <= 5.0, "{}: {:.1}° for {:.0}°: {a:?}", a.strip, a.measured(), a.asked);
+        assert_eq!(a.outside, 0, "{}: the drop shed particles", a.strip);
+    }
+}

@@ -16,7 +16,8 @@
 //! - the scene checks: [`drip`] (the dripping tap's drop mass against Tate's law), [`egg`]
 //!   (where the cracked egg's white and yolk come to rest), [`sauce`] (whether cherry sauce
 //!   coats its ball and drips), [`blowing`] (bubbles blown from a nozzle, counted), [`crown`] (the water crown's wall against Yarin & Weiss), [`foam`]
-//!   (a bubble cluster's films and junctions against Plateau's laws);
+//!   (a bubble cluster's films and junctions against Plateau's laws), [`wetting`] (each wetting
+//!   strip's angle in the scene against the asked);
 //! - [`surface_shapes`]: lattice shapes with a ground truth for the surface detectors (§4.3)
 //!   and their comparison table;
 //! - [`plot`]: the contact-angle figure, docs/contact_angle.png.
@@ -42,5 +43,6 @@ pub mod plot;
 pub mod sauce;
 mod setup;
 pub mod surface_shapes;
+pub mod wetting;
 
 pub use setup::{Options, load_scene, shipped_scene, start};

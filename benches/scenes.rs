@@ -2,7 +2,7 @@
 //! (`cargo bench --bench scenes [-- NAME]`), beside Table 1's figures (GTX 980).
 //!
 //! Each scene is built at its example's reduced size (sphrs::paper::PAPER_SCENES) — and with
-//! `SPHRS_BENCH_FULL=1` also as written, at Table 1's particle count — on every backend this
+//! `SPHRS_BENCH_FULL=1` also at Table 1's particle count (its `full` overrides) — on every backend this
 //! build has (`cpu`, and `gpu` when an adapter exists and the scene has only the features the
 //! GPU backend runs; otherwise it says why it is skipped), advanced untimed to where its action
 //! is (the egg after its crack opens, the tap once it drips), and then each iteration advances
@@ -26,7 +26,7 @@ fn scenes(c: &mut Criterion) {
         let mut group = c.benchmark_group(scene.name);
         group.sampling_mode(SamplingMode::Flat).sample_size(10).warm_up_time(Duration::from_millis(1));
         let sizes: Vec<(&str, &[&str])> =
-            std::iter::once(("example", scene.reduced)).chain(full.then_some(("table1", &[][..]))).collect();
+            std::iter::once(("example", scene.reduced)).chain(full.then_some(("table1", scene.full))).collect();
         for (size, overrides) in sizes {
             for backend in [BackendChoice::Cpu, BackendChoice::Gpu] {
                 let id = format!("{}/{size}/{backend}", scene.name);

@@ -20,7 +20,7 @@
 //!
 //!   cargo run --release --example validate -- plot crates/sph-core/src/calibration/contact_angle.csv
 //!
-//! `egg`, `sauce`, `crown`, `blowing` and `wetting` take `--set KEY=VALUE` (repeated) as `sphrs run` does, to measure a changed scene.
+//! `drip`, `egg`, `sauce`, `crown`, `blowing`, `foam` and `wetting` take `--set KEY=VALUE` (repeated) as `sphrs run` does, to measure a changed scene.
 //!
 //! `--quick` runs the shorter, smaller versions that tests/surface_tension.rs checks;
 //! `--backend NAME` steps every run on that backend (default `cpu`; `--help` lists them);
@@ -120,6 +120,8 @@ fn main() {
         if let Some(s) = &spacing {
             overrides = vec![s.as_str()];
         }
+        let sets = set_arguments();
+        overrides.extend(sets.iter().map(String::as_str));
         println!("{}", drip::dripping_tap(options, &overrides, duration).table());
     }
     if what == "egg" || what == "all" {
@@ -164,9 +166,14 @@ fn main() {
     }
     if what == "foam" || what == "all" {
         // Before the pop at 2 s, just after it, and settled (the scene as written: 4 bubbles of
-        // radius 0.06 m at Δx = 0.01 m).
-        let figures = foam::popping_bubbles(options, &[], &[1.9, 2.5, 4.0]);
-        println!("{}", foam::tables(&figures, 0.06, 0.01));
+        // radius 0.06 m at Δx = 0.01 m; `--set` the bubbles' radii and centres for a larger
+        // cluster).
+        let sets = set_arguments();
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let scene = sph_validate::load_scene(&sph_validate::shipped_scene("popping_bubbles"), &sets);
+        let (radius, dx) = (scene.bubbles[0].radius as f64, scene.simulation.particle_spacing as f64);
+        let figures = foam::popping_bubbles(options, &sets, &[1.9, 2.5, 4.0]);
+        println!("{}", foam::tables(&figures, radius, dx));
     }
     if what == "surface" || what == "all" {
         println!("{}", surface_shapes::detection_table(quick));

@@ -390,12 +390,12 @@ fn preview_frame(
 ///
 /// The example runs `scenes/NAME.toml` with its reduced overrides from
 /// [`crate::paper::PAPER_SCENES`] (a resolution that finishes in minutes on two cores) unless
-/// `--full` is given (the scene as written, at the
-/// paper's particle count), writes frames and previews under out/NAME/ and prints the
-/// measured cost per frame.
+/// `--full` is given (its overrides for Table 1's particle count), writes frames and previews
+/// under out/NAME/ and prints the measured cost per frame.
 pub fn example_main(name: &str) -> std::process::ExitCode {
-    let reduced = crate::paper::paper_scene(name).map_or(&[][..], |s| s.reduced);
-    match example(name, reduced, std::env::args().skip(1).collect()) {
+    let scene = crate::paper::paper_scene(name);
+    let (reduced, full) = scene.map_or((&[][..], &[][..]), |s| (s.reduced, s.full));
+    match example(name, [reduced, full], std::env::args().skip(1).collect()) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -404,12 +404,16 @@ pub fn example_main(name: &str) -> std::process::ExitCode {
     }
 }
 
-fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), Failure> {
+/// `sizes`: the reduced size's overrides and Table 1's.
+fn example(name: &str, sizes: [&[&str]; 2], args: Vec<String>) -> Result<(), Failure> {
+    let [reduced, table1] = sizes;
+    let show = |overrides: &[&str]| if overrides.is_empty() { "as written".to_string() } else { overrides.join(", ") };
     let usage = format!(
         "usage: cargo run --release --example {name} -- [--full] [--set KEY=VALUE]... [--out DIR] [--frames N] \
-         [--no-preview] [--mesh] [--quiet]\n  default: the reduced size ({}); --full: scenes/{name}.toml as written; \
-         --mesh: liquid surfaces in DIR/meshes and in the previews",
-        reduced.join(", ")
+         [--no-preview] [--mesh] [--quiet]\n  default: the reduced size ({}); --full: Table 1's particle count \
+         (scenes/{name}.toml {}); --mesh: liquid surfaces in DIR/meshes and in the previews",
+        show(reduced),
+        if table1.is_empty() { "as written".to_string() } else { format!("with {}", table1.join(", ")) }
     );
     // An example owns its output directory: a rerun replaces its earlier frames.
     let (mut full, mut sets, mut options) =
@@ -437,7 +441,7 @@ fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), Failur
         }
     }
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(format!("{name}.toml"));
-    let size: &[&str] = if full { &[] } else { reduced };
+    let size: &[&str] = if full { table1 } else { reduced };
     let overrides = size
         .iter()
         .map(|s| s.to_string())
@@ -451,7 +455,13 @@ fn example(name: &str, reduced: &[&str], args: Vec<String>) -> Result<(), Failur
     let per_frame = summary.seconds * 1e3 / summary.frames as f64;
     eprintln!(
         "{name} ({}): {} frames, {:.1} steps/frame, {per_frame:.1} ms/frame ({:.2}× real time at {fps} fps) → {}",
-        if full || reduced.is_empty() { "the scene as written" } else { "reduced size" },
+        if full {
+            "Table 1's size"
+        } else if reduced.is_empty() {
+            "the scene as written"
+        } else {
+            "reduced size"
+        },
         summary.frames,
         summary.steps as f64 / summary.frames as f64,
         per_frame / (1e3 / fps),

@@ -138,9 +138,12 @@ def test_the_scene_resolves_its_entries_with_these_functions() -> None:
     table = {tuple(e["phases"]): e["c"] for e in sphrs.Simulation(scene).info()["interaction"]["coefficients"]}
     rho = 1000.0
     shape = calibration.InteractionShape.from_scene(scene)
-    assert shape.radius == pytest.approx(1.4 * 2 * 0.00025)
+    assert shape.radius == pytest.approx(1.4 * 2 * 0.00007)
     c_water = calibration.coefficient_for_surface_tension(shape, 0.0728, rho)
     assert table[("water", "water")] == pytest.approx(c_water, rel=1e-6)
-    for angle in (60, 80, 100, 120, 140):
-        c_bar = wetting.solid_fluid_coefficient_for_angle(angle, wetting.weighted_coefficient(c_water, rho, rho))
+    # The strips are smooth walls, whose `measured` curve is `measured_smooth`.
+    for angle in (70, 80, 90, 100, 110, 120):
+        c_bar = wetting.solid_fluid_coefficient_for_angle(
+            angle, wetting.weighted_coefficient(c_water, rho, rho), "measured_smooth"
+        )
         assert table[("water", f"strip_{angle}")] == pytest.approx(c_bar / rho**2, rel=1e-6)

@@ -2,11 +2,12 @@
 //! drop's contact angle measured in scenes/wetting.toml itself, against the angle its strip
 //! asks for.
 //!
-//! A strip is a `plane` solid; its drop is the fluid nearest its centre (across the plate). Each frame of the last `settled` share of the run, the drop's angle is
-//! measured with [`analysis::contact_angle`]: the cap (2·atan(height/base radius)) and the
-//! sphere fitted to its outer layer of particles above the contact zone (1.4·h up); the figure
-//! is the mean of both over those frames. A drop that sheds particles (more than 1 % outside
-//! its main body at the end) or leaves its strip has no angle.
+//! A strip is a `plane` solid; its drop is the fluid nearest its centre (across the plate).
+//! Each frame of the last `settled` share of the run, the drop's angle is measured with
+//! [`analysis::contact_angle`]: the cap (2·atan(height/base radius)) and the sphere fitted to
+//! its outer layer of particles above the contact zone (1.4·h up); the figure is the mean of
+//! both over those frames. A drop that sheds particles (more than 1 % outside its main body at
+//! the end) or leaves the plate (a fit without a first layer is NaN) has no angle.
 
 use crate::Options;
 use crate::analysis;

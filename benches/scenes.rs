@@ -2,11 +2,11 @@
 //! (`cargo bench --bench scenes [-- NAME]`), beside Table 1's figures (GTX 980).
 //!
 //! Each scene is built at its example's reduced size (sphrs::paper::PAPER_SCENES) — and with
-//! `SPHRS_BENCH_FULL=1` also at Table 1's particle count (its `full` overrides) — on every backend this
-//! build has (`cpu`, and `gpu` when an adapter exists and the scene has only the features the
-//! GPU backend runs; otherwise it says why it is skipped), advanced untimed to where its action
-//! is (the egg after its crack opens, the tap once it drips), and then each iteration advances
-//! one frame. After each benchmark a line gives the particles, ms per frame and the ratio to
+//! `SPHRS_BENCH_FULL=1` also at Table 1's particle count (its `full` overrides) — on every
+//! backend this build has (`cpu`, and `gpu` when an adapter exists and the scene has only the
+//! features the GPU backend runs; otherwise it says why it is skipped; `-- /cpu` runs the CPU
+//! rows alone), advanced untimed to where its action is (the egg after its crack opens, the tap
+//! once it drips), and then each iteration advances one frame. After each benchmark a line gives the particles, ms per frame and the ratio to
 //! Table 1's ms per frame. Frames are seconds of work on two cores, so the samples are few
 //! (flat sampling, 10 of one frame each) and the figures are wall-clock: compare ratios from
 //! one run. docs/performance.md has a recorded run.

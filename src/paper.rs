@@ -1,8 +1,8 @@
 //! The paper's scenes (Table 1 of Yang et al. 2016) as sphrs ships them: for each, the reduced
 //! size its example runs at by default (`cargo run --release --example NAME`; `--full` runs
 //! it at Table 1's particle count), the simulated time where its action is, and Table 1's
-//! figures. The
-//! examples, `sphrs soak` and the per-scene benches (benches/scenes.rs) all read this table.
+//! figures. The examples, `sphrs soak` and the per-scene benches (benches/scenes.rs) all read
+//! this table.
 
 /// Table 1's figures for a scene (GTX 980, PCISPH).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,7 +96,7 @@ pub const PAPER_SCENES: &[PaperScene] = &[
             "bubble[3].radius=0.135",
             "bubble[3].centre=[-0.099,-0.099,0.099]",
         ],
-        size_note: "four bubbles of radius 6Δx (3.6k particles); the scene file says how to grow it towards 41k",
+        size_note: "four bubbles of radius 6Δx (3.6k particles; `--full`: radius 13.5Δx, 41.6k)",
         action: 0.5,
         table1: Table1 { particles: "41k", steps_per_frame: 2, ms_per_frame: 40.5 },
     },

@@ -6,10 +6,10 @@
 //! backend this build has (`cpu`, and `gpu` when an adapter exists and the scene has only the
 //! features the GPU backend runs; otherwise it says why it is skipped; `-- /cpu` runs the CPU
 //! rows alone), advanced untimed to where its action is (the egg after its crack opens, the tap
-//! once it drips), and then each iteration advances one frame. After each benchmark a line gives the particles, ms per frame and the ratio to
-//! Table 1's ms per frame. Frames are seconds of work on two cores, so the samples are few
-//! (flat sampling, 10 of one frame each) and the figures are wall-clock: compare ratios from
-//! one run. docs/performance.md has a recorded run.
+//! once it drips), and then each iteration advances one frame. After each benchmark a line
+//! gives the particles, ms per frame and the ratio to Table 1's ms per frame. Frames are
+//! seconds of work on two cores, so the samples are few (flat sampling, 10 of one frame each)
+//! and the figures are wall-clock: compare ratios from one run. docs/performance.md has a recorded run.
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use sph_core::BackendChoice;

@@ -407,13 +407,13 @@ pub fn example_main(name: &str) -> std::process::ExitCode {
 /// `sizes`: the reduced size's overrides and Table 1's.
 fn example(name: &str, sizes: [&[&str]; 2], args: Vec<String>) -> Result<(), Failure> {
     let [reduced, table1] = sizes;
-    let show = |overrides: &[&str]| if overrides.is_empty() { "as written".to_string() } else { overrides.join(", ") };
+    let show = |overrides: &[&str]| if overrides.is_empty() { "as written".into() } else { overrides.join(", ") };
     let usage = format!(
         "usage: cargo run --release --example {name} -- [--full] [--set KEY=VALUE]... [--out DIR] [--frames N] \
          [--no-preview] [--mesh] [--quiet]\n  default: the reduced size ({}); --full: Table 1's particle count \
-         (scenes/{name}.toml {}); --mesh: liquid surfaces in DIR/meshes and in the previews",
+         ({}, scenes/{name}.toml); --mesh: liquid surfaces in DIR/meshes and in the previews",
         show(reduced),
-        if table1.is_empty() { "as written".to_string() } else { format!("with {}", table1.join(", ")) }
+        show(table1)
     );
     // An example owns its output directory: a rerun replaces its earlier frames.
     let (mut full, mut sets, mut options) =

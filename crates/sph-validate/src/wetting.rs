@@ -59,6 +59,20 @@ fn strips(scene: &sph_core::scene::Scene, fluid: &str) -> Vec<Strip> {
         .collect()
 }
 
+/// `positions` split into one drop per strip: each particle goes to the strip whose centre is
+/// nearest across the plate.
+fn drops(positions: &[Vec3], strips: &[Strip]) -> Vec<Vec<Vec3>> {
+    let across = |p: Vec3, strip: &Strip| (p - strip.centre).with_y(0.0).length_squared();
+    let mut drops = vec![Vec::new(); strips.len()];
+    for &p in positions {
+        let nearest = (0..strips.len()).min_by(|&a, &b| across(p, &strips[a]).total_cmp(&across(p, &strips[b])));
+        if let Some(k) = nearest {
+            drops[k].push(p);
+        }
+    }
+    drops
+}
+
 /// Runs scenes/wetting.toml with `overrides` and measures each strip's drop over the last
 /// `settled` share of the run (0 < settled ≤ 1).
 pub fn strip_angles(options: Options, overrides: &[&str], settled: f64) -> Vec<StripAngle> {
@@ -68,15 +82,10 @@ pub fn strip_angles(options: Options, overrides: &[&str], settled: f64) -> Vec<S
     let strips = strips(&scene, &fluid);
     let mut sim = crate::start(scene, options.backend);
     let dx = sim.model().resolution.dx as f64;
-    let kh = 1.4 * sim.support_radius() as f64;
+    // The contact zone the sphere fit leaves out: the interaction radius k·h.
+    let kh = (sim.scene().simulation.interaction_ratio * sim.support_radius()) as f64;
     let frames = sim.frame_count();
     let first_sampled = ((1.0 - settled) * frames as f64).round() as u64;
-    // Each particle belongs to the strip whose centre is nearest across the plate.
-    let across = |p: Vec3, strip: &Strip| (p - strip.centre).with_y(0.0).length_squared();
-    let over = |positions: &[Vec3], strip: &Strip| -> Vec<Vec3> {
-        let nearest = |p: Vec3| strips.iter().all(|other| across(p, strip) <= across(p, other));
-        positions.iter().copied().filter(|&p| nearest(p)).collect()
-    };
     let mut sums = vec![(0.0, 0.0); strips.len()];
     let mut samples = 0u32;
     while sim.frame() < frames {
@@ -85,8 +94,8 @@ pub fn strip_angles(options: Options, overrides: &[&str], settled: f64) -> Vec<S
             continue;
         }
         samples += 1;
-        for (strip, sum) in strips.iter().zip(&mut sums) {
-            let m = analysis::contact_angle(&over(&sim.fluid().position, strip), strip.centre.y as f64, dx, kh);
+        for ((strip, sum), drop) in strips.iter().zip(&mut sums).zip(drops(&sim.fluid().position, &strips)) {
+            let m = analysis::contact_angle(&drop, strip.centre.y as f64, dx, kh);
             sum.0 += m.cap_deg;
             sum.1 += m.sphere_deg;
         }
@@ -94,16 +103,14 @@ pub fn strip_angles(options: Options, overrides: &[&str], settled: f64) -> Vec<S
     strips
         .iter()
         .zip(&sums)
-        .map(|(strip, &(cap, sphere))| {
-            let drop = over(&sim.fluid().position, strip);
-            StripAngle {
-                strip: strip.phase.clone(),
-                asked: strip.asked,
-                cap: cap / samples as f64,
-                sphere: sphere / samples as f64,
-                particles: drop.len(),
-                outside: analysis::outside_main_body(&drop, 2.0 * dx),
-            }
+        .zip(drops(&sim.fluid().position, &strips))
+        .map(|((strip, &(cap, sphere)), drop)| StripAngle {
+            strip: strip.phase.clone(),
+            asked: strip.asked,
+            cap: cap / samples as f64,
+            sphere: sphere / samples as f64,
+            particles: drop.len(),
+            outside: analysis::outside_main_body(&drop, 2.0 * dx),
         })
         .collect()
 }

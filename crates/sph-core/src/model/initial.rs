@@ -167,7 +167,7 @@ fn smooth_walls(scene: &Scene, model: &Model, meshes: &[Option<LoadedMesh>]) -> 
                 return None;
             }
             let phase = model.phases.index_of(&solid.phase).expect("validated phase") as u16;
-            WallSolid::of(&solid.surface(), phase, model.resolution.dx, mesh.as_ref())
+            WallSolid::of(&solid.surface(), phase, model.resolution.dx, mesh.as_ref(), solid_motion(solid))
         })
         .collect()
 }

@@ -18,17 +18,21 @@
 //! d is read at x(t) once per step; inside the pressure loop a predicted position x* reads
 //! d* = d + n·(x* − x), so the loop evaluates no geometry. Algorithm 1's predicted distance
 //! thus enters along the normal only: the lateral "negative friction" a predicted distance
-//! gives on a particle lattice cannot arise.
+//! gives on a particle lattice cannot arise. A keyframed solid's wall moves ([`motion`]): its
+//! distance is read in its rest pose, and its velocity at the particle enters d* and friction.
 
 pub mod edge;
+pub mod motion;
 pub mod profile;
 pub mod surface;
 
 use crate::geometry::sdf::LoadedMesh;
 use crate::geometry::shape::{HalfSpace, SolidSurface};
 use crate::kernels::Kernel;
+use crate::kinematics::Motion;
 use edge::EdgeProfile;
 use glam::Vec3;
+use motion::WallMotion;
 use profile::{SlabProfile, WallTerms};
 use rayon::prelude::*;
 use surface::{Touch, WallGeometry};
@@ -40,8 +44,7 @@ pub enum BoundaryMethod {
     /// Layers of boundary particles with Akinci volumes ([`crate::geometry::boundary`]).
     #[default]
     Particles,
-    /// Smooth walls where the solid allows (static, uncut, not a mesh); boundary particles
-    /// for the others.
+    /// Smooth walls for every solid ([`WallSolid`]).
     Smooth,
 }
 
@@ -74,17 +77,20 @@ pub struct WallSolid {
     /// The width over which it fades across a plane's rim or a cut: the reach of the run's
     /// kernels and force once the walls are built (0, a sharp cut, before).
     pub fade: f32,
+    /// A keyframed solid's motion (None: static).
+    pub motion: Option<WallMotion>,
 }
 
 impl WallSolid {
-    /// The smooth wall of a static `solid` (`mesh`: the loaded mesh of a mesh shape); None for
-    /// a keyframed one, which keeps boundary particles: a smooth wall that moves was tried (the
-    /// egg's opening shells) and raised the pressure solve's iterations fourfold and its
-    /// density error to 11 % (docs/validation.md, "Smooth walls").
-    pub fn of(solid: &SolidSurface<'_>, phase: u16, dx: f32, mesh: Option<&LoadedMesh>) -> Option<Self> {
-        if solid.moves {
-            return None;
-        }
+    /// The smooth wall of `solid` (`mesh`: the loaded mesh of a mesh shape), moved by `motion`
+    /// if it is keyframed.
+    pub fn of(
+        solid: &SolidSurface<'_>,
+        phase: u16,
+        dx: f32,
+        mesh: Option<&LoadedMesh>,
+        motion: Option<Motion>,
+    ) -> Option<Self> {
         Some(Self {
             geometry: WallGeometry::of(solid, mesh)?,
             phase,
@@ -92,6 +98,7 @@ impl WallSolid {
             thickness: solid.layers as f32 * dx,
             keep: solid.keep.to_vec(),
             fade: 0.0,
+            motion: motion.map(WallMotion::new),
         })
     }
 
@@ -99,21 +106,38 @@ impl WallSolid {
     /// its cuts.
     #[inline]
     pub fn touches(&self, x: Vec3, behind: f32, reach: f32, mut touch: impl FnMut(Touch)) {
-        self.geometry.touches(x, behind, reach, self.fade, |mut t| {
-            let foot = x - t.normal * t.distance;
+        self.touches_moving(x, behind, reach, |t, _| touch(t));
+    }
+
+    /// [`WallSolid::touches`] with the velocity of the wall's motion at `x`.
+    #[inline]
+    pub fn touches_moving(&self, x: Vec3, behind: f32, reach: f32, mut touch: impl FnMut(Touch, Vec3)) {
+        // A moving wall is read in its rest pose, where its cuts are given too.
+        let q = self.motion.as_ref().map_or(x, |m| m.to_rest(x));
+        self.geometry.touches(q, behind, reach, self.fade, |mut t| {
+            let foot = q - t.normal * t.distance;
             for h in &self.keep {
                 t.coverage *= surface::rim((foot - Vec3::from(h.point)).dot(Vec3::from(h.normal)), self.fade);
             }
             if t.coverage > 0.0 {
-                touch(t)
+                let velocity = match &self.motion {
+                    Some(m) => {
+                        t.normal = m.turn(t.normal);
+                        m.velocity(q)
+                    }
+                    None => Vec3::ZERO,
+                };
+                touch(t, velocity)
             }
         });
     }
 
     /// Whether the wall guard needs this wall (the others have a
-    /// [`crate::geometry::collide::Collider`]): curved, mesh or cut walls.
+    /// [`crate::geometry::collide::Collider`]): curved, mesh, cut or moving walls.
     fn guarded_here(&self) -> bool {
-        matches!(self.geometry, WallGeometry::Analytic { .. } | WallGeometry::Mesh { .. }) || !self.keep.is_empty()
+        matches!(self.geometry, WallGeometry::Analytic { .. } | WallGeometry::Mesh { .. })
+            || !self.keep.is_empty()
+            || self.motion.is_some()
     }
 }
 
@@ -124,13 +148,18 @@ pub struct Contact {
     pub wall: u16,
     /// Distance, normal and coverage at x(t).
     pub touch: Touch,
+    /// The velocity of the wall's motion at the particle over the step (zero for a static wall).
+    pub velocity: Vec3,
+    /// How far the wall moves towards the particle over the step, n·v_w·Δt.
+    pub advance: f32,
 }
 
 impl Contact {
-    /// The signed distance at a predicted position `predicted` of a particle at `now`.
+    /// The signed distance at a predicted position `predicted` of a particle at `now`, from
+    /// the wall where it is at the step's end.
     #[inline]
     pub fn distance_at(&self, now: Vec3, predicted: Vec3) -> f32 {
-        self.touch.distance + self.touch.normal.dot(predicted - now)
+        self.touch.distance + self.touch.normal.dot(predicted - now) - self.advance
     }
 }
 
@@ -145,6 +174,8 @@ pub struct SmoothWalls {
     edges: Vec<Option<EdgeProfile>>,
     reach: f32,
     behind: f32,
+    /// Δt of the current step, for the moving walls' advance.
+    dt: f32,
     counts: Vec<u8>,
     contacts: Vec<[Contact; MAX_TOUCHES]>,
 }
@@ -191,9 +222,23 @@ impl SmoothWalls {
             edges,
             reach,
             behind,
+            dt: 0.0,
             counts: Vec::with_capacity(capacity),
             contacts: Vec::with_capacity(capacity),
         }
+    }
+
+    /// Poses the moving walls for the step from `t0` to `t1`.
+    pub fn move_walls(&mut self, t0: f64, t1: f64) {
+        self.dt = (t1 - t0) as f32;
+        for motion in self.walls.iter_mut().filter_map(|w| w.motion.as_mut()) {
+            motion.step(t0, t1);
+        }
+    }
+
+    /// Whether any wall is keyframed.
+    pub fn any_moving(&self) -> bool {
+        self.walls.iter().any(|w| w.motion.is_some())
     }
 
     /// Finds each particle's contacts at `positions` (x(t)). Without walls nothing is kept
@@ -206,13 +251,14 @@ impl SmoothWalls {
         let n = positions.len();
         self.counts.resize(n, 0);
         self.contacts.resize(n, [Contact::default(); MAX_TOUCHES]);
-        let (walls, reach, behind) = (&self.walls, self.reach, self.behind);
+        let (walls, reach, behind, dt) = (&self.walls, self.reach, self.behind, self.dt);
         self.counts.par_iter_mut().zip(self.contacts.par_iter_mut()).zip(positions).for_each(|((count, slots), &x)| {
             let mut k = 0usize;
             for (w, wall) in walls.iter().enumerate() {
-                wall.touches(x, behind, reach, |touch| {
+                wall.touches_moving(x, behind, reach, |touch, velocity| {
                     if k < MAX_TOUCHES {
-                        slots[k] = Contact { wall: w as u16, touch };
+                        let advance = touch.normal.dot(velocity) * dt;
+                        slots[k] = Contact { wall: w as u16, touch, velocity, advance };
                         k += 1;
                     }
                 });
@@ -307,15 +353,15 @@ impl SmoothWalls {
         force
     }
 
-    /// The walls' friction sum for particle `i` moving at `v`: Σ ν Σ_b V_b (v·x_ib)∇W/(r² + ε)
-    /// with `nu(phase)` the wall's viscosity (the walls are static).
+    /// The walls' friction sum for particle `i` moving at `v`: Σ ν Σ_b V_b (v_ib·x_ib)∇W/(r² + ε)
+    /// with `nu(phase)` the wall's viscosity, v_ib relative to the wall.
     #[inline]
     pub fn friction(&self, i: usize, v: Vec3, nu: impl Fn(u16) -> f32) -> Vec3 {
         let mut sum = Vec3::ZERO;
         for c in self.contacts(i) {
             let nu = nu(self.walls[c.wall as usize].phase);
             if nu != 0.0 {
-                sum += self.terms(c, c.touch.distance).friction(c.touch.normal, v) * nu;
+                sum += self.terms(c, c.touch.distance).friction(c.touch.normal, v - c.velocity) * nu;
             }
         }
         sum
@@ -325,23 +371,24 @@ impl SmoothWalls {
     /// mesh or cut ones): a particle whose centre is past the wall's first layer of
     /// boundary particles (deeper than Δx/2; nearer, it is where strong adhesion can hold it,
     /// as between particle layers) is put back at that depth on the nearer side of the wall,
-    /// and loses its velocity into the wall. Returns whether it was moved.
+    /// and loses its velocity into the wall (relative to a moving wall). Returns whether it
+    /// was moved.
     #[inline]
     pub fn resolve(&self, x: &mut Vec3, v: &mut Vec3) -> bool {
         let mut crossed = false;
         for wall in self.walls.iter().filter(|w| w.guarded_here()) {
             let (t, first) = (wall.thickness, 0.5 * wall.spacing);
             let mut hit = None;
-            wall.touches(*x, t - first, -first, |touch| {
+            wall.touches_moving(*x, t - first, -first, |touch, velocity| {
                 if touch.coverage >= 0.5 {
-                    hit = Some(touch)
+                    hit = Some((touch, velocity))
                 }
             });
-            if let Some(Touch { distance, normal, .. }) = hit {
+            if let Some((Touch { distance, normal, .. }, wall_velocity)) = hit {
                 // Back through the nearer face: the fluid side, or the far side of a thin wall.
                 let (depth, out) =
                     if distance > -0.5 * t { (-first - distance, normal) } else { (t - first + distance, -normal) };
-                let into = v.dot(out);
+                let into = (*v - wall_velocity).dot(out);
                 *x += out * depth;
                 if into < 0.0 {
                     *v -= out * into;

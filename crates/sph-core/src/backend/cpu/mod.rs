@@ -420,6 +420,7 @@ impl Backend for CpuBackend {
     }
 
     fn move_solids(&mut self, t0: f64, t1: f64) {
+        self.walls.move_walls(t0, t1);
         if self.motions.iter().all(Option::is_none) {
             return;
         }

@@ -54,9 +54,11 @@ pub const CONDITIONS: CalibrationConditions = CalibrationConditions {
 pub const CONDITIONS_SMOOTH: CalibrationConditions =
     CalibrationConditions { boundary: crate::wall::BoundaryMethod::Smooth, ..CONDITIONS };
 
-/// The asked angles that `validate -- starts` measured within ±5° of the asked from a flat
-/// sheet, a hemisphere and a column on smooth walls, without agitation (docs/validation.md,
-/// "Smooth walls"); scenes asking for angles outside get a warning.
+/// The asked angles that `validate -- starts` measured within ±5° of the asked, in the mean of
+/// a flat sheet, a hemisphere and a column, on smooth walls without agitation, at every drop
+/// damping (docs/validation.md, "Smooth walls"); scenes asking for angles outside get a
+/// warning. 140° holds too, but only for a well-damped drop (Oh ≈ 0.2): a less damped one
+/// retracting to it jumps off the plate.
 pub const VALIDATED_SMOOTH_DEG: (f32, f32) = (60.0, 130.0);
 
 /// The asked angles that `validate -- contact --angles 40,50,55,60,80,100,120,140` measured

@@ -236,11 +236,6 @@ impl SmoothWalls {
         }
     }
 
-    /// Whether any wall is keyframed.
-    pub fn any_moving(&self) -> bool {
-        self.walls.iter().any(|w| w.motion.is_some())
-    }
-
     /// Finds each particle's contacts at `positions` (x(t)). Without walls nothing is kept
     /// (every particle then has no contact); with them every count is rewritten, and only the
     /// slots a count covers are read, so neither buffer is cleared.

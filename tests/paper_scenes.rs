@@ -204,6 +204,13 @@ fn the_tap_drips_drops_of_one_size_at_a_steady_rate() {
 
 #[test]
 fn a_closed_obj_container_holds_a_poured_fluid() {
+    // On boundary particles and on smooth walls (the mesh's signed distance).
+    for boundary in ["particles", "smooth"] {
+        pour_into_the_jar(boundary);
+    }
+}
+
+fn pour_into_the_jar(boundary: &str) {
     let jar = format!("{}/scenes/meshes/jar.obj", env!("CARGO_MANIFEST_DIR"));
     let text = format!(
         r#"
@@ -212,6 +219,7 @@ name = "jar"
 [simulation]
 particle_spacing = 0.01
 kernel = "cubic"
+boundary = "{boundary}"
 fps = 50
 substeps = 20
 time_step = "adaptive"
@@ -244,7 +252,7 @@ layers = 2
     let dx = 0.01f32;
     let (mut deepest, mut escaped) = (0.0f32, 0usize);
     for _ in 0..sim.frame_count() {
-        sim.advance_frame().unwrap_or_else(|e| panic!("jar: {e}"));
+        sim.advance_frame().unwrap_or_else(|e| panic!("jar ({boundary}): {e}"));
         for x in &sim.fluid().position {
             if !mesh.query.contains(*x) {
                 match mesh.query.distance_within(*x, 2.0 * dx) {
@@ -255,14 +263,14 @@ layers = 2
         }
     }
     println!(
-        "jar: {n} particles poured into a closed OBJ jar over {:.1} s: deepest {:.2}Δx outside its surface, {escaped} \
-         particle-frames past its two layers",
+        "jar ({boundary}): {n} particles poured into a closed OBJ jar over {:.1} s: deepest {:.2}Δx outside its \
+         surface, {escaped} particle-frames past its two layers",
         sim.time(),
         deepest / dx
     );
-    assert_eq!(sim.fluid().len(), n);
-    assert_eq!(escaped, 0, "fluid leaked out of the closed container");
-    assert!(deepest < dx, "fluid went a whole spacing into the wall");
+    assert_eq!(sim.fluid().len(), n, "{boundary}");
+    assert_eq!(escaped, 0, "{boundary}: fluid leaked out of the closed container");
+    assert!(deepest < dx, "{boundary}: fluid went a whole spacing into the wall");
 }
 
 #[test]

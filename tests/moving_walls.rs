@@ -103,14 +103,10 @@ fn a_spinning_can_spins_its_water_up_to_its_own_rotation_on_either_boundary() {
     }
 }
 
-#[test]
-fn a_tank_carried_up_and_turned_keeps_its_water_on_smooth_walls() {
-    // A tank half full of water rises 5 cm in 0.5 s (0.1 m/s) while it turns 10° about y; with
-    // smooth walls nothing leaves it, the water goes up with it, and the pressure solve works
-    // as hard as on particle walls.
-    let text = |boundary: &str| {
-        format!(
-            r#"
+/// A tank half full of water that rises 5 cm in 0.5 s (0.1 m/s) while it turns 10° about y.
+fn rising_tank(boundary: &str) -> String {
+    format!(
+        r#"
 format = "sphrs-scene/1"
 [simulation]
 particle_spacing = 0.02
@@ -136,20 +132,43 @@ inside = true
 pivot = [0.0, 0.0, 0.0]
 keyframes = [{{ time = 0.0 }}, {{ time = 0.5, translation = [0.0, 0.05, 0.0], axis = [0.0, 1.0, 0.0], angle_deg = 10.0 }}]
 "#
-        )
-    };
+    )
+}
+
+#[test]
+fn a_tank_carried_up_and_turned_keeps_its_water_on_either_boundary() {
+    // Boundary particles move with the motion (velocity (x(t + Δt) − x(t))/Δt, the final pose
+    // the last keyframe's); on either boundary nothing leaves the tank, the water goes up with
+    // it, and smooth walls work the pressure solve about as hard as particles.
+    let dt = 1.0 / 1000.0;
+    let omega = Vec3::new(0.0, 10f32.to_radians() / 0.5, 0.0);
     let turn = sph_core::glam::Quat::from_rotation_y(10f32.to_radians());
     let lift = Vec3::new(0.0, 0.05, 0.0);
     let mut iterations = Vec::new();
     for boundary in ["particles", "smooth"] {
-        let mut sim = simulation(&text(boundary));
-        let (mut sum, mut steps, mut worst_error) = (0.0f64, 0u32, 0.0f32);
-        while sim.time() < 1.0 - 1e-6 {
+        let mut sim = simulation(&rising_tank(boundary));
+        let rest: std::collections::HashMap<u32, Vec3> =
+            sim.boundary().id.iter().copied().zip(sim.boundary().position.iter().copied()).collect();
+        let (mut sum, mut worst_error, mut worst_velocity) = (0.0f64, 0.0f32, 0.0f32);
+        for step in 0..1000 {
+            let t = sim.time() as f32;
             let stats = sim.step().unwrap_or_else(|e| panic!("{boundary}: {e}"));
             sum += stats.iterations as f64;
             worst_error = worst_error.max(stats.max_density_error);
-            steps += 1;
+            // Inside the motion: v = 0.1 m/s up plus ω × r; after it, 0.
+            let moving = t + dt <= 0.5 - 1e-6;
+            if step == 0 || !(moving || t >= 0.5 + 1e-6) {
+                continue;
+            }
+            let b = sim.boundary();
+            for k in 0..b.len() {
+                let expected = if moving { Vec3::new(0.0, 0.1, 0.0) + omega.cross(b.position[k]) } else { Vec3::ZERO };
+                worst_velocity = worst_velocity.max((b.velocity[k] - expected).length() / 0.1);
+            }
         }
+        let b = sim.boundary();
+        let worst_pose =
+            (0..b.len()).map(|k| (b.position[k] - (turn * rest[&b.id[k]] + lift)).length()).fold(0.0f32, f32::max);
         // Every fluid particle, seen from the tank, is inside it.
         let outside = sim
             .fluid()
@@ -159,13 +178,17 @@ keyframes = [{{ time = 0.0 }}, {{ time = 0.5, translation = [0.0, 0.05, 0.0], ax
             .filter(|p| p.x.abs() > 0.16 + 0.01 || p.z.abs() > 0.16 + 0.01 || p.y < -0.01 || p.y > 0.31)
             .count();
         let lowest = sim.fluid().position.iter().map(|x| x.y).fold(f32::MAX, f32::min);
-        let mean = sum / steps as f64;
+        let mean = sum / 1000.0;
         println!(
-            "{boundary}: {outside} of {} outside the tank, the lowest at y = {lowest:.4} m (floor at 0.05 m); {mean:.2} \
-             pressure iterations a step, largest density error {:.2} %",
+            "{boundary}: {} boundary particles, their velocity within {worst_velocity:.2e} × 0.1 m/s of the motion's, \
+             final pose within {worst_pose:.2e} m; {outside} of {} fluid particles outside the tank, the lowest at \
+             y = {lowest:.4} m (floor at 0.05 m); {mean:.2} pressure iterations a step, largest density error {:.2} %",
+            b.len(),
             sim.fluid().len(),
             worst_error * 100.0
         );
+        assert!(worst_velocity < 0.02, "{boundary}: boundary velocities are not the motion's");
+        assert!(worst_pose < 1e-5, "{boundary}: the tank is not at its last keyframe's pose");
         assert_eq!(outside, 0, "{boundary}: fluid left the moving tank");
         assert!(lowest > 0.05, "{boundary}: the fluid was not carried up with the tank");
         iterations.push(mean);

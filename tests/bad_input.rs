@@ -349,6 +349,32 @@ fn a_fixed_step_above_the_capillary_step_is_warned_with_the_stable_one() {
     let note = sim.info().time_step_note.expect("Δt = 33 µs is above the capillary step");
     println!("{note}");
     assert!(note.contains("capillary step") && note.contains("simulation.substeps ≥"), "{note}");
+    // At 10 µs, 0.37 of the capillary step: stable, but past where its asked contact angles
+    // hold; the note names them and the step that keeps them.
+    let longer: Vec<sph_core::scene::Override> = vec!["simulation.substeps=100".parse().unwrap()];
+    let sim = sph_core::Simulation::from_file(&path, &longer).unwrap_or_else(|e| panic!("{e}"));
+    let note = sim.info().time_step_note.expect("Δt = 10 µs is past where asked angles hold");
+    println!("{note}");
+    assert!(note.contains("contact_angle_deg") && note.contains("simulation.substeps ≥ 183"), "{note}");
+}
+
+#[test]
+fn an_adaptive_step_keeps_asked_contact_angles_within_a_fifth_of_the_capillary_step() {
+    // The wetting scene asks for contact angles: made adaptive with few substeps, its steps
+    // stay at 0.2 of the capillary step (half of it in a scene that asks for none).
+    let path = format!("{}/scenes/wetting.toml", env!("CARGO_MANIFEST_DIR"));
+    let sets: Vec<sph_core::scene::Override> =
+        ["simulation.time_step=\"adaptive\"", "simulation.substeps=1"].iter().map(|s| s.parse().unwrap()).collect();
+    let mut sim = sph_core::Simulation::from_file(&path, &sets).unwrap_or_else(|e| panic!("{e}"));
+    let capillary = sim.model().clock.capillary_dt.expect("the water has surface tension");
+    let dt = sim.step().unwrap_or_else(|e| panic!("{e}")).dt as f64;
+    println!("adaptive Δt = {dt:.3e} s against the capillary step {capillary:.3e} s: {:.3}", dt / capillary);
+    assert!(
+        dt <= 0.2 * capillary * (1.0 + 1e-5) && dt > 0.15 * capillary,
+        "Δt = {:.3} of the capillary step",
+        dt / capillary
+    );
+    assert!(sim.info().time_step_note.is_none());
 }
 
 /// A coefficient that single precision cannot hold (found by tests/fuzz.rs): a fluid so dense

@@ -129,8 +129,16 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
             if given_ratio < 1.0 { predicted_angle(WettingRelation::Vacuum, given_ratio as f64) + centre } else { 45.0 }
         });
         let viscosity = scalar_argument("--nu").unwrap_or(2e-3);
-        let plate =
-            Plate { backend: options.backend, dx, c_fluid, volume, adhesion, viscosity, simulation: String::new() };
+        let plate = Plate {
+            backend: options.backend,
+            dx,
+            c_fluid,
+            volume,
+            adhesion,
+            viscosity,
+            simulation: String::new(),
+            dt: 0.002,
+        };
         // The ratio an asked angle resolves to picks the protocol.
         let ratio = match asked {
             Some(_) => resolved_ratio(&plate.setup(Start::Cap(middle), Agitation::standard(quick))),
@@ -205,6 +213,8 @@ pub struct Unagitated {
     pub duration: f32,
     /// `simulation.boundary`.
     pub boundary: sph_core::wall::BoundaryMethod,
+    /// The fixed time step (s); the calibration's is 2 ms.
+    pub dt: f32,
 }
 
 /// What one start of an [`Unagitated`] case ended as.
@@ -229,6 +239,7 @@ pub fn settle_unagitated(options: Options, case: &Unagitated) -> Vec<Ended> {
         adhesion: case.adhesion.clone(),
         viscosity: case.viscosity,
         simulation: format!("boundary = \"{}\"\n", case.boundary.name()),
+        dt: case.dt,
     };
     let agitation = Agitation { kick: 0.0, anneal: case.duration, duration: case.duration, wall_nu: 0.0 };
     // Every start has the same coefficients.
@@ -255,7 +266,7 @@ fn resolved_ratio(setup: &Setup) -> f32 {
 /// `validate -- starts`: asked angles (`--angles`, default 60,70,90,110,130,140) on a smooth
 /// wall without agitation, each from a flat sheet, a hemisphere and a tall column
 /// (`--starts sheet,hemisphere,column`), with `--cells R` [11], `--nu N` [2e-4], `--duration S`
-/// [7], `--c-fluid C` [−1400]: the table of docs/validation.md, "Smooth walls".
+/// [7], `--c-fluid C` [−1400], `--dt S` [0.002]: the table of docs/validation.md, "Smooth walls".
 pub fn asked_from_starts(options: Options) {
     if text_argument("--boundary").is_some() {
         panic!("--boundary: `starts` always runs on smooth walls (its table is theirs); leave the option out");
@@ -289,6 +300,7 @@ pub fn asked_from_starts(options: Options) {
             viscosity: scalar_argument("--nu").unwrap_or(2e-4),
             duration: scalar_argument("--duration").unwrap_or(7.0),
             boundary: sph_core::wall::BoundaryMethod::Smooth,
+            dt: scalar_argument("--dt").unwrap_or(0.002),
         };
         let ended = settle_unagitated(options, &case);
         let angles: Vec<f64> =
@@ -362,6 +374,8 @@ struct Plate {
     viscosity: f32,
     /// Extra `[simulation]` lines (`boundary = "smooth"`).
     simulation: String,
+    /// The fixed time step (s).
+    dt: f32,
 }
 
 /// How a drop starts on the plate, every start of one case holding the same volume.
@@ -432,6 +446,7 @@ impl Plate {
         );
         Setup {
             viscosity,
+            dt: self.dt,
             simulation: self.simulation.clone(),
             ..Setup::zero_gravity(backend, dx, agitation.duration, format!("c = {c_fluid}"), body)
         }

@@ -61,6 +61,20 @@ pub const CONDITIONS_SMOOTH: CalibrationConditions =
 /// retracting to it jumps off the plate.
 pub const VALIDATED_SMOOTH_DEG: (f32, f32) = (60.0, 130.0);
 
+/// The fraction of the capillary step √(ρ0Δx³/(2πγ)) at which both wetting calibrations were
+/// measured (Δt = 2 ms for the drop of Δx = 1 cm and c_ββ = −1400).
+pub const CALIBRATED_CAPILLARY_FRACTION: f64 = 0.16;
+
+/// Up to this fraction of the capillary step an asked angle comes out as at the calibration's
+/// step: a hemisphere on a smooth wall asked 90° reads 90.7°–90.8° from 0.08 to 0.29 of it, but
+/// at 0.33 every asked angle from 70° to 110° reads about 20° too wetting, and at 0.49 the
+/// drops break up (docs/validation.md, "Smooth walls").
+pub const HOLDS_TO_CAPILLARY_FRACTION: f64 = 0.29;
+
+/// The largest fraction of the capillary step an adaptive step takes in a scene that asks for
+/// contact angles (0.5 without them): within [`HOLDS_TO_CAPILLARY_FRACTION`], with a margin.
+pub const ADAPTIVE_CAPILLARY_FRACTION: f64 = 0.2;
+
 /// The asked angles that `validate -- contact --angles 40,50,55,60,80,100,120,140` measured
 /// within ±5° of the asked (docs/validation.md). Scenes asking for angles outside get a
 /// warning.

@@ -123,9 +123,19 @@ pub struct ClockParams {
     pub max_speed: Option<f32>,
     /// The capillary step √(ρ0Δx³/(2πγ)) of the strongest surface tension (s).
     pub capillary_dt: Option<f64>,
+    /// Whether the scene asks for contact angles (`contact_angle_deg`), whose conversion holds
+    /// only at short steps.
+    pub asks_contact_angles: bool,
 }
 
 impl ClockParams {
+    /// The largest fraction of the capillary step an adaptive step takes: half, or less for a
+    /// scene that asks for contact angles
+    /// ([`crate::calibration::contact_angle::ADAPTIVE_CAPILLARY_FRACTION`]).
+    pub fn capillary_fraction(&self) -> f64 {
+        if self.asks_contact_angles { crate::calibration::contact_angle::ADAPTIVE_CAPILLARY_FRACTION } else { 0.5 }
+    }
+
     /// Frames in the duration.
     pub fn frame_count(&self) -> u64 {
         (self.duration * self.fps).round().max(1.0) as u64
@@ -290,6 +300,7 @@ impl Model {
                 bounds: time_step_bounds(scene),
                 max_speed: sim.max_speed,
                 capillary_dt: None,
+                asks_contact_angles: scene.interactions.iter().any(|e| e.contact_angle_deg.is_some()),
             },
             gravity: Vec3::from(sim.gravity),
             xsph: sim.xsph,

@@ -122,7 +122,8 @@ pub struct SimulationInfo {
     /// When the capacity stops an emitter early, which and when.
     pub capacity_note: Option<String>,
     /// When a fixed Δt is above the capillary step of the strongest surface tension (the
-    /// interaction force's stability bound), what Δt would be stable.
+    /// interaction force's stability bound), or above the fraction of it at which asked
+    /// contact angles hold, what Δt would do.
     pub time_step_note: Option<String>,
 }
 
@@ -192,22 +193,43 @@ impl Simulation {
         }
     }
 
-    /// The warning for a fixed Δt above the capillary step (the adaptive step keeps half of it
-    /// by itself).
+    /// The warning for a fixed Δt above the capillary step, or, in a scene that asks for
+    /// contact angles, above the fraction of it at which they hold (the adaptive step keeps
+    /// within both by itself).
     fn time_step_note(&self) -> Option<String> {
+        use crate::calibration::contact_angle::{
+            ADAPTIVE_CAPILLARY_FRACTION, CALIBRATED_CAPILLARY_FRACTION, HOLDS_TO_CAPILLARY_FRACTION,
+        };
         let clock = &self.model.clock;
         let capillary = clock.capillary_dt?;
         let dt = clock.bounds.dt as f64;
-        (clock.mode == TimeStepMode::Fixed && dt > capillary).then(|| {
-            let substeps = (1.0 / (clock.fps as f64 * 0.5 * capillary)).ceil();
-            format!(
+        let fraction = dt / capillary;
+        if clock.mode != TimeStepMode::Fixed {
+            return None;
+        }
+        let substeps = |keep: f64| (1.0 / (clock.fps as f64 * keep * capillary)).ceil();
+        if fraction > 1.0 {
+            Some(format!(
                 "Δt = {dt:.3e} s is above the capillary step √(ρ0Δx³/(2πγ)) = {capillary:.3e} s of the strongest \
                  surface tension the coefficients mean, where the interaction forces can blow up (scenes/egg.toml \
-                 does at 1.0×); Δt ≤ {:.3e} s (simulation.substeps ≥ {substeps:.0}) has a margin, and \
+                 does at 1.0×); Δt ≤ {:.3e} s (simulation.substeps ≥ {:.0}) has a margin, and \
                  time_step = \"adaptive\" keeps it",
-                0.5 * capillary
-            )
-        })
+                0.5 * capillary,
+                substeps(0.5)
+            ))
+        } else if clock.asks_contact_angles && fraction > HOLDS_TO_CAPILLARY_FRACTION {
+            Some(format!(
+                "Δt = {dt:.3e} s is {fraction:.2} of the capillary step √(ρ0Δx³/(2πγ)) = {capillary:.3e} s: the \
+                 contact_angle_deg entries are converted by a calibration measured at {CALIBRATED_CAPILLARY_FRACTION} \
+                 of it, which holds up to {HOLDS_TO_CAPILLARY_FRACTION}; at 0.33 drops came out about 20° more \
+                 wetting than asked and at 0.49 they broke up (docs/validation.md); Δt ≤ {:.3e} s \
+                 (simulation.substeps ≥ {:.0}) or time_step = \"adaptive\" keeps {ADAPTIVE_CAPILLARY_FRACTION}",
+                ADAPTIVE_CAPILLARY_FRACTION * capillary,
+                substeps(ADAPTIVE_CAPILLARY_FRACTION)
+            ))
+        } else {
+            None
+        }
     }
 
     fn interaction_info(&self, force: &InteractionParams) -> InteractionInfo {

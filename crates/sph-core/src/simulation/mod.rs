@@ -519,8 +519,9 @@ impl Simulation {
                 let cfl = if v > 0.0 { clock.cfl_number as f64 * dx as f64 / v as f64 } else { f64::INFINITY };
                 // Surface tension is explicit: its capillary bound holds whatever the speeds. At
                 // the full bound the egg (scenes/egg.toml, Δx = 2.5 mm) blew up in its first
-                // steps; at 0.65 of it, it ran; half leaves a margin.
-                let capillary = 0.5 * clock.capillary_dt.unwrap_or(f64::INFINITY);
+                // steps; at 0.65 of it, it ran; half leaves a margin. Asked contact angles need
+                // shorter steps still.
+                let capillary = clock.capillary_fraction() * clock.capillary_dt.unwrap_or(f64::INFINITY);
                 let largest = cfl.min(frame_dt / clock.substeps as f64).min(capillary);
                 // The tolerance (f32 precision: Δt is f32) keeps rounding from adding a step when `largest` divides the
                 // frame exactly.

@@ -83,7 +83,7 @@ pub const STRONG_ADHESION_RATIO: f32 = 0.85;
 /// [`Agitation`] [auto: [`Agitation::for_ratio`]], whose parts `--agitate K` (kicks of K·Δx
 /// per frame; 0: none, and the lines pin), `--agitate-time S`, `--duration S` and `--wall-nu
 /// N` override; `--nu N` the drop's kinematic viscosity [2e-3 m²/s]; `--seed N` the kicks'
-/// generator [1]. `quick`: the angle 90° only.
+/// generator [1]; `--dt S` the fixed step [0.002 s]. `quick`: the angle 90° only.
 pub fn contact_angles(options: Options) -> (Vec<ContactRow>, Vec<ContactRun>) {
     contact_angles_of(options, None)
 }
@@ -137,7 +137,7 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
             adhesion,
             viscosity,
             simulation: String::new(),
-            dt: 0.002,
+            dt: scalar_argument("--dt").unwrap_or(0.002),
         };
         // The ratio an asked angle resolves to picks the protocol.
         let ratio = match asked {

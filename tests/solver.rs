@@ -101,3 +101,25 @@ fn adaptive_steps_land_on_frame_times_within_the_cfl_bound() {
     }
     println!("adaptive: {} frames in {total_steps} steps, last Δt {:.3e} s", sim.frame_count(), sim.last_step().dt);
 }
+
+#[test]
+fn adaptive_steps_go_on_past_frame_times_when_stepped_one_at_a_time() {
+    // A bench or Python's `step` never calls advance_frame: the steps still land on each frame
+    // time and go on past it at the step the bounds allow (they once stalled at 1e-9 s there).
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/dam_break.toml");
+    let overrides =
+        [set("simulation.particle_spacing=0.12"), set("simulation.time_step=adaptive"), set("simulation.substeps=4")];
+    let mut sim = Simulation::from_file(path, &overrides).unwrap();
+    let (frame_dt, mut landed) = (1.0 / 50.0, 0);
+    for _ in 0..40 {
+        let dt = sim.step().unwrap().dt as f64;
+        assert!(dt > 0.2 * frame_dt / 4.0, "Δt = {dt:.3e} s at t = {}", sim.time());
+        let frames = sim.time() / frame_dt;
+        if (frames - frames.round()).abs() < 1e-6 {
+            landed += 1;
+        }
+    }
+    println!("40 single steps: t = {:.4} s, {landed} of them on a frame time", sim.time());
+    assert!((sim.time() - 40.0 * frame_dt / 4.0).abs() < 1e-9, "t = {}", sim.time());
+    assert_eq!(landed, 10);
+}

@@ -513,7 +513,10 @@ impl Simulation {
             TimeStepMode::Fixed => clock.bounds.dt,
             TimeStepMode::Adaptive => {
                 let frame_dt = clock.frame_dt();
-                let frame_end = (self.frame + 1) as f64 * frame_dt;
+                // The next frame time after now, from the time itself: a caller that steps
+                // without `advance_frame` (a bench, Python's `step`) crosses frame times
+                // without counting frames. The 1e-9 s is `advance_frame`'s own tolerance.
+                let frame_end = (((self.time + 1e-9) / frame_dt).floor() + 1.0) * frame_dt;
                 let remaining = (frame_end - self.time).max(1e-9);
                 let v = self.last.max_speed.max(if self.steps == 0 { clock.bounds.speed_estimate } else { 0.0 });
                 let cfl = if v > 0.0 { clock.cfl_number as f64 * dx as f64 / v as f64 } else { f64::INFINITY };

@@ -197,25 +197,24 @@ impl Simulation {
     /// contact angles, above the fraction of it at which they hold (the adaptive step keeps
     /// within both by itself).
     fn time_step_note(&self) -> Option<String> {
-        use crate::calibration::contact_angle::{
-            ADAPTIVE_CAPILLARY_FRACTION, CALIBRATED_CAPILLARY_FRACTION, HOLDS_TO_CAPILLARY_FRACTION,
-        };
+        use crate::calibration::contact_angle::{CALIBRATED_CAPILLARY_FRACTION, HOLDS_TO_CAPILLARY_FRACTION};
         let clock = &self.model.clock;
         let capillary = clock.capillary_dt?;
-        let dt = clock.bounds.dt as f64;
-        let fraction = dt / capillary;
         if clock.mode != TimeStepMode::Fixed {
             return None;
         }
-        let substeps = |keep: f64| (1.0 / (clock.fps as f64 * keep * capillary)).ceil();
+        let dt = clock.bounds.dt as f64;
+        let fraction = dt / capillary;
+        // What the adaptive step would keep, and the substeps that keep it.
+        let keep = clock.capillary_fraction();
+        let substeps = (1.0 / (clock.fps as f64 * keep * capillary)).ceil();
         if fraction > 1.0 {
             Some(format!(
                 "Δt = {dt:.3e} s is above the capillary step √(ρ0Δx³/(2πγ)) = {capillary:.3e} s of the strongest \
                  surface tension the coefficients mean, where the interaction forces can blow up (scenes/egg.toml \
-                 does at 1.0×); Δt ≤ {:.3e} s (simulation.substeps ≥ {:.0}) has a margin, and \
+                 does at 1.0×); Δt ≤ {:.3e} s (simulation.substeps ≥ {substeps:.0}) has a margin, and \
                  time_step = \"adaptive\" keeps it",
-                0.5 * capillary,
-                substeps(0.5)
+                keep * capillary
             ))
         } else if clock.asks_contact_angles && fraction > HOLDS_TO_CAPILLARY_FRACTION {
             Some(format!(
@@ -223,9 +222,8 @@ impl Simulation {
                  contact_angle_deg entries are converted by a calibration measured at {CALIBRATED_CAPILLARY_FRACTION} \
                  of it, which holds up to {HOLDS_TO_CAPILLARY_FRACTION}; at 0.33 drops came out about 20° more \
                  wetting than asked and at 0.49 they broke up (docs/validation.md); Δt ≤ {:.3e} s \
-                 (simulation.substeps ≥ {:.0}) or time_step = \"adaptive\" keeps {ADAPTIVE_CAPILLARY_FRACTION}",
-                ADAPTIVE_CAPILLARY_FRACTION * capillary,
-                substeps(ADAPTIVE_CAPILLARY_FRACTION)
+                 (simulation.substeps ≥ {substeps:.0}) or time_step = \"adaptive\" keeps {keep} of it",
+                keep * capillary
             ))
         } else {
             None

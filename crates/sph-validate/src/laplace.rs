@@ -304,7 +304,8 @@ pub fn young_laplace_of(options: Options, case: Option<LaplaceCase>) -> Vec<Lapl
         let scale = (dx / 0.01).powf(1.5);
         let duration = if quick { 3.0 } else { 4.0 } * scale;
         let setup = Setup {
-            // `--dt-factor F`: F times the calibration's step, to see what γ does at longer steps.
+            // `--dt-factor F`: F times the calibration's step (docs/validation.md, "The time
+            // step": at 2 the drops blow up).
             dt: 0.002 * scale * scalar_argument("--dt-factor").unwrap_or(1.0),
             fps: 25.0 / scale,
             viscosity: scalar_argument("--nu").unwrap_or(4e-3 * (dx / 0.01).sqrt()),

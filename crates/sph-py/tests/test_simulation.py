@@ -103,6 +103,20 @@ def test_stepping_advances_time_steps_and_frames(tank: sphrs.Simulation) -> None
     assert tank.frame_count == 150
 
 
+def test_adaptive_steps_go_on_past_frame_times() -> None:
+    """`step` never counts frames; an adaptive run stepped with it still goes on past each frame
+    time at the step its bounds allow (it once stalled there at 1e-9 s)."""
+    scene = sphrs.Scene.load(
+        TANK, set={"simulation.particle_spacing": 0.05, "simulation.time_step": "adaptive"}
+    )
+    sim = sphrs.Simulation(scene)
+    frame_dt = 1.0 / scene.to_dict()["simulation"]["fps"]
+    sim.step(3 * sim.info()["substeps"] + 1)
+    assert sim.time > 3 * frame_dt
+    assert sim.stats()["dt"] > 1e-6
+    assert sim.frame == 0
+
+
 def test_counts_must_be_positive(tank: sphrs.Simulation) -> None:
     for n in (0, -3):
         with pytest.raises(ValueError, match="n must be at least 1"):

@@ -266,7 +266,8 @@ fn resolved_ratio(setup: &Setup) -> f32 {
 /// `validate -- starts`: asked angles (`--angles`, default 60,70,90,110,130,140) on a smooth
 /// wall without agitation, each from a flat sheet, a hemisphere and a tall column
 /// (`--starts sheet,hemisphere,column`), with `--cells R` [11], `--nu N` [2e-4], `--duration S`
-/// [7], `--c-fluid C` [−1400], `--dt S` [0.002]: the table of docs/validation.md, "Smooth walls".
+/// [7], `--c-fluid C` [−1400], `--dt S` [0.002], `--jitter J` [0]: the table of
+/// docs/validation.md, "Smooth walls".
 pub fn asked_from_starts(options: Options) {
     if text_argument("--boundary").is_some() {
         panic!("--boundary: `starts` always runs on smooth walls (its table is theirs); leave the option out");
@@ -438,8 +439,10 @@ impl Plate {
             "[[phase]]\nname = \"plate\"\nkind = \"solid\"\nviscosity = {wall_nu}\n\
              [[interaction]]\nphases = [\"water\", \"plate\"]\n{adhesion}\n\
              [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [{plate}, {plate}] }}\nlayers = 3\n\
-             [[fluid]]\nphase = \"water\"\nshape = {shape}\n",
+             [[fluid]]\nphase = \"water\"\nshape = {shape}\njitter = {jitter}\n",
             wall_nu = agitation.wall_nu,
+            // `--jitter J`: the start's lattice disordered by ±J·Δx (0: a perfect lattice).
+            jitter = scalar_argument("--jitter").unwrap_or(0.0),
             // Wider than the whole start: fluid is only removed behind the plate's
             // rectangle, so a flat cap's sphere must not reach past its edge.
             plate = (2.0 * (extent + 5.0 * dx)).max(0.7),

@@ -10,7 +10,8 @@
 //! enters where a boundary particle's position or velocity would:
 //! - the predicted distance d* of the pressure loop reads the wall where it will be at
 //!   t + Δt, d* = d + n·(x* − x) − n·v_w Δt, so a wall closing on the fluid compresses it in
-//!   the prediction, not one step late;
+//!   the prediction, not one step late (boundary particles stay where they are at t through
+//!   the loop; a smooth wall has its end pose at no cost);
 //! - friction acts on the velocity relative to the wall, v − v_w;
 //! - the wall guard removes only the velocity into the wall relative to it.
 

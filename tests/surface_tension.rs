@@ -146,6 +146,7 @@ fn on_a_smooth_wall_a_drop_left_alone_settles_at_the_angle_asked() {
             duration: 5.0,
             boundary: sph_core::wall::BoundaryMethod::Smooth,
             dt: 0.002,
+            jitter: 0.0,
         };
         let ended = contact::settle_unagitated(Options::default(), &case);
         let [flatter, taller] = [0, 1].map(|k| match &ended[k].angle {

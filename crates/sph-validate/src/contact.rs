@@ -83,7 +83,8 @@ pub const STRONG_ADHESION_RATIO: f32 = 0.85;
 /// [`Agitation`] [auto: [`Agitation::for_ratio`]], whose parts `--agitate K` (kicks of K·Δx
 /// per frame; 0: none, and the lines pin), `--agitate-time S`, `--duration S` and `--wall-nu
 /// N` override; `--nu N` the drop's kinematic viscosity [2e-3 m²/s]; `--seed N` the kicks'
-/// generator [1]; `--dt S` the fixed step [0.002 s]. `quick`: the angle 90° only.
+/// generator [1]; `--dt S` the fixed step [0.002 s]; `--jitter J` the start lattice's disorder
+/// [0]. `quick`: the angle 90° only.
 pub fn contact_angles(options: Options) -> (Vec<ContactRow>, Vec<ContactRun>) {
     contact_angles_of(options, None)
 }
@@ -138,6 +139,7 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
             viscosity,
             simulation: String::new(),
             dt: scalar_argument("--dt").unwrap_or(0.002),
+            jitter: scalar_argument("--jitter").unwrap_or(0.0),
         };
         // The ratio an asked angle resolves to picks the protocol.
         let ratio = match asked {
@@ -215,6 +217,8 @@ pub struct Unagitated {
     pub boundary: sph_core::wall::BoundaryMethod,
     /// The fixed time step (s); the calibration's is 2 ms.
     pub dt: f32,
+    /// The start's lattice disordered by ±jitter·Δx (0: a perfect lattice).
+    pub jitter: f32,
 }
 
 /// What one start of an [`Unagitated`] case ended as.
@@ -240,6 +244,7 @@ pub fn settle_unagitated(options: Options, case: &Unagitated) -> Vec<Ended> {
         viscosity: case.viscosity,
         simulation: format!("boundary = \"{}\"\n", case.boundary.name()),
         dt: case.dt,
+        jitter: case.jitter,
     };
     let agitation = Agitation { kick: 0.0, anneal: case.duration, duration: case.duration, wall_nu: 0.0 };
     // Every start has the same coefficients.
@@ -302,6 +307,7 @@ pub fn asked_from_starts(options: Options) {
             duration: scalar_argument("--duration").unwrap_or(7.0),
             boundary: sph_core::wall::BoundaryMethod::Smooth,
             dt: scalar_argument("--dt").unwrap_or(0.002),
+            jitter: scalar_argument("--jitter").unwrap_or(0.0),
         };
         let ended = settle_unagitated(options, &case);
         let angles: Vec<f64> =
@@ -377,6 +383,8 @@ struct Plate {
     simulation: String,
     /// The fixed time step (s).
     dt: f32,
+    /// The start's lattice disordered by ±jitter·Δx.
+    jitter: f32,
 }
 
 /// How a drop starts on the plate, every start of one case holding the same volume.
@@ -405,7 +413,7 @@ impl Start {
 impl Plate {
     /// The drop started as `start`, vibrated by `agitation`.
     fn setup(&self, start: Start, agitation: Agitation) -> Setup<'static> {
-        let Self { backend, dx, c_fluid, volume, ref adhesion, viscosity, .. } = *self;
+        let Self { backend, dx, c_fluid, volume, ref adhesion, viscosity, jitter, .. } = *self;
         let pi = std::f32::consts::PI;
         // A cylinder standing on the plate, its height an odd number of spacings so that its
         // lattice (anchored at its centre) has layers at (j + ½)Δx above the plate.
@@ -441,8 +449,6 @@ impl Plate {
              [[solid]]\nphase = \"plate\"\nshape = {{ type = \"plane\", point = [0.0, 0.0, 0.0], normal = [0.0, 1.0, 0.0], size = [{plate}, {plate}] }}\nlayers = 3\n\
              [[fluid]]\nphase = \"water\"\nshape = {shape}\njitter = {jitter}\n",
             wall_nu = agitation.wall_nu,
-            // `--jitter J`: the start's lattice disordered by ±J·Δx (0: a perfect lattice).
-            jitter = scalar_argument("--jitter").unwrap_or(0.0),
             // Wider than the whole start: fluid is only removed behind the plate's
             // rectangle, so a flat cap's sphere must not reach past its edge.
             plate = (2.0 * (extent + 5.0 * dx)).max(0.7),

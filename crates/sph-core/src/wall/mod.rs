@@ -404,3 +404,40 @@ impl SmoothWalls {
         self.counts.capacity() + self.contacts.capacity() * std::mem::size_of::<[Contact; MAX_TOUCHES]>()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::sdf::Sdf;
+
+    #[test]
+    fn the_guard_puts_a_particle_past_a_curved_walls_first_layer_back_on_the_fluid_side() {
+        // An egg-shaped shell holding the fluid and a tube's side wall: a particle 0.8Δx
+        // into the wall, moving further in, goes back to Δx/2 deep and stops moving in.
+        let dx = 0.01;
+        let shell = Sdf::Ellipsoid { centre: Vec3::ZERO, radii: Vec3::new(0.5, 0.7, 0.5) };
+        let tube = Sdf::Cylinder { base: Vec3::ZERO, axis: Vec3::Y, height: 1.0, radius: 0.3, capped: false };
+        for (sdf, x, out) in
+            [(shell, Vec3::new(0.0, 0.708, 0.0), -Vec3::Y), (tube, Vec3::new(0.308, 0.5, 0.0), -Vec3::X)]
+        {
+            let wall = WallSolid {
+                geometry: WallGeometry::Analytic { sdf, inside: true },
+                phase: 1,
+                spacing: dx,
+                thickness: 2.0 * dx,
+                keep: vec![],
+                fade: 4.0 * dx,
+                motion: None,
+            };
+            let walls = SmoothWalls { walls: vec![wall], ..Default::default() };
+            let (mut x, mut v) = (x, -out);
+            let start = x;
+            assert!(walls.resolve(&mut x, &mut v));
+            println!("{sdf:?}: {start} → {x}, velocity {v}");
+            // The fluid is inside: the depth into the wall is the shape's own signed distance.
+            let depth = sdf.distance(x);
+            assert!((depth - 0.5 * dx).abs() < 1e-5, "left {depth} deep");
+            assert!((x - start).dot(out) > 0.0 && v.length() < 1e-6, "moved {} with velocity {v}", x - start);
+        }
+    }
+}

@@ -172,7 +172,9 @@ impl WallGeometry {
                 }
                 let distance = if inside { -d } else { d };
                 if within(distance) {
-                    let normal = gradient(&sdf, x, reach * 1e-3);
+                    // The step from the wall's own reach: the guard's window (`reach` < 0)
+                    // would turn the difference round.
+                    let normal = gradient(&sdf, x, reach.abs().max(fade) * 1e-3);
                     flat(distance, if inside { -normal } else { normal });
                 }
             }

@@ -10,18 +10,7 @@
 @group(0) @binding(5) var<storage, read> control: Control;
 @group(0) @binding(8) var<storage, read> x: array<vec4<f32>>;
 @group(0) @binding(9) var<storage, read> predicted: array<vec4<f32>>;
-@group(0) @binding(10) var<storage, read> boundary: array<vec4<f32>>;
-@group(0) @binding(11) var<storage, read> boundary_phase: array<u32>;
 @group(0) @binding(12) var<storage, read_write> accel: array<vec4<f32>>;
-
-// 1/r for a pair at distance² d2, 0 for a pair at one point (the CPU's `inverse_distance`).
-fn inverse_distance(d2: f32) -> f32 {
-    let r = sqrt(d2);
-    if (r > 0.0) {
-        return 1.0 / r;
-    }
-    return 0.0;
-}
 
 @compute @workgroup_size(256)
 fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
@@ -34,7 +23,6 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
     let a = phase_of(x[i]);
     let c = grid_cell(xi);
     let fluid_r2 = shapes.params[0].radius2;
-    let solid_r2 = shapes.params[1].radius2;
     var force = vec3<f32>(0.0);
     for (var k = 0u; k < search_rows(); k = k + 1u) {
         if (shapes.fluid_pairs != 0u) {
@@ -50,20 +38,10 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
                 force = force + d * (w * shape_value(0u, dot(dp, dp)));
             }
         }
-        if (shapes.solid_pairs != 0u) {
-            let walls = boundary_row(c, k);
-            for (var b = walls.x; b < walls.y; b = b + 1u) {
-                let xb = boundary[b].xyz;
-                let d = xb - xi;
-                let d2 = dot(d, d);
-                if (d2 >= solid_r2) {
-                    continue;
-                }
-                let dp = xb - pi;
-                let w = pair_factor(a, boundary_phase[b]) * boundary[b].w * inverse_distance(d2);
-                force = force + d * (w * shape_value(1u, dot(dp, dp)));
-            }
-        }
+    }
+    // After the fluid, as the CPU sums them.
+    if (shapes.solid_pairs != 0u) {
+        force = force + solid_adhesion(c, i, a, xi, pi);
     }
     accel[i] = vec4<f32>(force / phase_data(a).x, 0.0);
 }

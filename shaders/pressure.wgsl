@@ -7,7 +7,6 @@
 @group(0) @binding(5) var<storage, read> control: Control;
 @group(0) @binding(8) var<storage, read> x: array<vec4<f32>>;
 @group(0) @binding(9) var<storage, read> solve: array<vec4<f32>>;
-@group(0) @binding(10) var<storage, read> boundary: array<vec4<f32>>;
 @group(0) @binding(11) var<storage, read_write> accel: array<vec4<f32>>;
 @group(0) @binding(12) var<storage, read_write> wall_force: array<vec4<f32>>;
 
@@ -44,20 +43,7 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
     }
     let mean_p = weighted_p / weight;
     let rho0_g = phase.y * constants.gravity;
-    var wall = vec3<f32>(0.0);
-    for (var k = 0u; k < search_rows(); k = k + 1u) {
-        let walls = boundary_row(c, k);
-        for (var b = walls.x; b < walls.y; b = b + 1u) {
-            let xb = boundary[b].xyz;
-            let xib = xi - xb;
-            let d2 = dot(xib, xib);
-            if (d2 >= h2) {
-                continue;
-            }
-            let p_b = max(mean_p + dot(rho0_g, xb - xi), 0.0);
-            wall = wall - kernel_gradient(xib, sqrt(d2)) * ((p_i + p_b) * constants.n0 * boundary[b].w);
-        }
-    }
+    let wall = solid_pressure(c, i, xi, p_i, mean_p, rho0_g);
     wall_force[i] = vec4<f32>(wall * constants.force_scale, 0.0);
     accel[i] = vec4<f32>((force + wall) * (constants.force_scale / phase.x), 0.0);
 }

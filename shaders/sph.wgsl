@@ -191,3 +191,12 @@ fn non_finite(v: vec3<f32>) -> bool {
     let exponent = bitcast<vec3<u32>>(v) & vec3<u32>(0x7f800000u);
     return any(exponent == vec3<u32>(0x7f800000u));
 }
+
+// 1/r for a pair at distance² d2, 0 for a pair at one point (the CPU's `inverse_distance`).
+fn inverse_distance(d2: f32) -> f32 {
+    let r = sqrt(d2);
+    if (r > 0.0) {
+        return 1.0 / r;
+    }
+    return 0.0;
+}

@@ -7,9 +7,6 @@
 
 @group(0) @binding(8) var<storage, read> x: array<vec4<f32>>;
 @group(0) @binding(9) var<storage, read> v: array<vec4<f32>>;
-// xyz: position; w: the Akinci volume V_b.
-@group(0) @binding(10) var<storage, read> boundary: array<vec4<f32>>;
-@group(0) @binding(11) var<storage, read> boundary_phase: array<u32>;
 @group(0) @binding(12) var<storage, read_write> accel: array<vec4<f32>>;
 
 @compute @workgroup_size(256)
@@ -44,22 +41,7 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
             sum = sum + gradient * (nu * w * constants.inv_n0 * dot(vij, xij) / (d2 + eps));
         }
     }
-    // After every fluid neighbour, as the CPU sums its lists (both in ascending index order).
-    for (var k = 0u; k < search_rows(); k = k + 1u) {
-        let walls = boundary_row(c, k);
-        for (var b = walls.x; b < walls.y; b = b + 1u) {
-            let xib = xi - boundary[b].xyz;
-            let d2 = dot(xib, xib);
-            if (d2 >= h2) {
-                continue;
-            }
-            let nu = phase_data(boundary_phase[b]).z;
-            if (nu == 0.0) {
-                continue;
-            }
-            let gradient = kernel_gradient(xib, sqrt(d2));
-            sum = sum + gradient * (nu * boundary[b].w * dot(vi, xib) / (d2 + eps));
-        }
-    }
+    // After every fluid neighbour, as the CPU sums them.
+    sum = sum + solid_friction(c, i, xi, vi);
     accel[i] = vec4<f32>(constants.gravity + 10.0 * sum, 0.0);
 }

@@ -20,6 +20,7 @@ pub mod state;
 pub mod step;
 pub mod support;
 pub mod uniforms;
+pub mod walls;
 
 pub use backend::GpuBackend;
 pub use context::{AdapterSummary, GpuContext, GpuError};

@@ -10,6 +10,7 @@ use sph_core::geometry::collide::Collider;
 use sph_core::model::Model;
 use sph_core::neighbours::grid::{CellSort, UniformGrid};
 use sph_core::particles::{BoundaryParticles, FluidParticles};
+use sph_core::wall::SmoothWalls;
 
 /// `Control` of `shaders/sph.wgsl`: the step's progress and figures, read back once per
 /// submission.
@@ -64,12 +65,19 @@ pub struct DeviceState {
     pub tables: wgpu::Buffer,
     pub shapes: wgpu::Buffer,
     pub colliders: wgpu::Buffer,
+    /// The smooth walls (`Walls` of `shaders/walls.wgsl`; every count 0 without them).
+    pub walls: wgpu::Buffer,
+    /// Whether the solids are smooth walls (else boundary particles).
+    pub smooth_walls: bool,
+    /// Each particle's smooth-wall contacts this step ([`crate::walls::MAX_CONTACTS`] slots of
+    /// two `vec4`; one element without smooth walls).
+    pub contacts: wgpu::Buffer,
     pub control: wgpu::Buffer,
 }
 
 impl DeviceState {
-    /// The buffers of `model` holding `fluid`, and `boundary` already sorted by `boundary_cells`
-    /// over `grid`.
+    /// The buffers of `model` holding `fluid`, `boundary` already sorted by `boundary_cells`
+    /// over `grid`, and the smooth `walls`.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         ctx: &GpuContext,
@@ -80,6 +88,7 @@ impl DeviceState {
         boundary_cells: &CellSort,
         grid: &UniformGrid,
         colliders: &[Collider],
+        walls: &SmoothWalls,
     ) -> Self {
         let n = fluid.len();
         let vec4 = |label: &str| storage::<[f32; 4]>(ctx, label, n);
@@ -87,7 +96,7 @@ impl DeviceState {
             fluid.position.iter().zip(&fluid.phase).map(|(p, &phase)| [p.x, p.y, p.z, phase as f32]).collect();
         let v: Vec<[f32; 4]> = fluid.velocity.iter().map(|v| [v.x, v.y, v.z, 0.0]).collect();
         let solve: Vec<[f32; 4]> = fluid.density.iter().zip(&fluid.pressure).map(|(&r, &p)| [r, p, 0.0, 0.0]).collect();
-        let walls: Vec<[f32; 4]> =
+        let boundary_xv: Vec<[f32; 4]> =
             boundary.position.iter().zip(&boundary.volume).map(|(p, &vol)| [p.x, p.y, p.z, vol]).collect();
         let wall_phase: Vec<u32> = boundary.phase.iter().map(|&p| p as u32).collect();
         let curvature = model.interaction.as_ref().is_some_and(|p| p.model.entry().curvature_term);
@@ -107,7 +116,7 @@ impl DeviceState {
             normals: curvature.then(|| vec4("normals")),
             smoothed: (model.xsph > 0.0).then(|| vec4("smoothed")),
             fluid_start: storage::<u32>(ctx, "fluid_start", grid.cell_count() + 1),
-            boundary: storage_from(ctx, "boundary", &walls),
+            boundary: storage_from(ctx, "boundary", &boundary_xv),
             boundary_phase: storage_from(ctx, "boundary_phase", &wall_phase),
             boundary_start: storage_from(ctx, "boundary_start", &boundary_cells.cell_start),
             grid: grid_buffer(ctx, grid),
@@ -115,13 +124,21 @@ impl DeviceState {
             tables: uniform(ctx, "tables", &Tables::new(model)),
             shapes: uniform_words(ctx, "shapes", &uniforms::shapes(model)),
             colliders: uniform(ctx, "colliders", &uniforms::colliders(colliders)),
+            walls: uniform_words(ctx, "walls", &crate::walls::uniform_words(walls, model.wall_guard)),
+            smooth_walls: !walls.walls().is_empty(),
+            contacts: storage::<[f32; 4]>(
+                ctx,
+                "contacts",
+                if walls.walls().is_empty() { 1 } else { n * 2 * crate::walls::MAX_CONTACTS },
+            ),
             control: storage::<Control>(ctx, "control", 1),
         }
     }
 
-    /// The buffers of the shared headers' bindings (0–6): the grid, the constants, the cell
-    /// ranges, the tables, the control record and the shapes.
-    pub fn header(&self) -> [(u32, &wgpu::Buffer); 7] {
+    /// The buffers of the shared headers' bindings: the grid, the constants, the cell ranges,
+    /// the tables, the control record and the shapes (0–6), the smooth walls (17), and what
+    /// the solid terms read: the boundary particles (20, 21) or the walls' contacts (22).
+    pub fn header(&self) -> [(u32, &wgpu::Buffer); 11] {
         [
             (0, &self.grid),
             (1, &self.constants),
@@ -130,6 +147,10 @@ impl DeviceState {
             (4, &self.tables),
             (5, &self.control),
             (6, &self.shapes),
+            (17, &self.walls),
+            (20, &self.boundary),
+            (21, &self.boundary_phase),
+            (22, &self.contacts),
         ]
     }
 
@@ -168,6 +189,8 @@ impl DeviceState {
             &self.tables,
             &self.shapes,
             &self.colliders,
+            &self.walls,
+            &self.contacts,
             &self.control,
         ];
         let optional = [&self.normals, &self.smoothed].into_iter().flatten();

@@ -18,8 +18,8 @@ pub fn check(model: &Model, particles: &ParticleState, ctx: &GpuContext) -> Resu
         (model.surface.detect_each_step, "surface detection in every step (simulation.surface.every_step)".to_owned()),
         (model.domain.is_some(), "a domain that removes fluid leaving it (simulation.domain)".to_owned()),
         (
-            !particles.walls.is_empty(),
-            format!("smooth walls (simulation.boundary = \"smooth\", {} solids)", particles.walls.len()),
+            !particles.walls.is_empty() && !particles.boundary.is_empty(),
+            "smooth walls beside solids of boundary particles".to_owned(),
         ),
         (
             model.phases.len() > MAX_PHASES,
@@ -31,12 +31,7 @@ pub fn check(model: &Model, particles: &ParticleState, ctx: &GpuContext) -> Resu
         ),
     ];
     if let Some((_, feature)) = missing.iter().find(|(needed, _)| *needed) {
-        return Err(BackendError::Unavailable {
-            backend: "gpu",
-            message: format!(
-                "the scene uses {feature}, which the GPU backend does not have yet; run it with --backend cpu"
-            ),
-        });
+        return Err(unavailable(feature));
     }
     let largest = ctx.limits.max_storage_buffer_binding_size;
     let g = &model.grid;
@@ -58,4 +53,12 @@ pub fn check(model: &Model, particles: &ParticleState, ctx: &GpuContext) -> Resu
         }
     }
     Ok(())
+}
+
+/// The error for a scene that uses `feature`, which this backend does not have.
+pub fn unavailable(feature: &str) -> BackendError {
+    BackendError::Unavailable {
+        backend: "gpu",
+        message: format!("the scene uses {feature}, which the GPU backend does not have yet; run it with --backend cpu"),
+    }
 }

@@ -15,7 +15,7 @@ use crate::kernels::Kernel;
 use glam::Vec3;
 
 /// Grid steps per axis over [−pad, reach].
-const STEPS: usize = 48;
+pub const STEPS: usize = 48;
 
 /// Midpoint cells per reach of the wedge quadrature.
 const CELLS_PER_REACH: usize = 16;
@@ -97,6 +97,17 @@ impl EdgeProfile {
         let [number, along_a] = self.bilinear(a, b);
         let [_, along_b] = self.bilinear(b, a);
         EdgeTerms { number, gradient: na * along_a + nb * along_b }
+    }
+
+    /// The nodes, (number, gradient along n_A) at (start + i/steps_per_metre, start +
+    /// j/steps_per_metre), row-major in i, [`STEPS`] + 1 to a side.
+    pub fn samples(&self) -> &[[f32; 2]] {
+        &self.samples
+    }
+
+    /// The grid's (first distance, nodes per metre, reach).
+    pub fn grid(&self) -> (f32, f32, f32) {
+        (self.start, self.steps_per_metre, self.reach)
     }
 
     fn bilinear(&self, a: f32, b: f32) -> [f32; 2] {

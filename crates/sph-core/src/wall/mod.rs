@@ -228,6 +228,48 @@ impl SmoothWalls {
         }
     }
 
+    /// The walls of `model` with its kernels and adhesion shape, buffers for `capacity` fluid
+    /// particles: what every backend builds from the scene's smooth solids.
+    pub fn for_model(walls: Vec<WallSolid>, model: &crate::model::Model, capacity: usize) -> Self {
+        let adhesion = model.interaction.as_ref().map(|p| &p.solid_shape);
+        match model.resolution.kernels() {
+            crate::kernels::KernelPair::Poly6Spiky { density, gradient } => {
+                Self::new(walls, &density, &gradient, adhesion, capacity)
+            }
+            crate::kernels::KernelPair::Cubic(k) => Self::new(walls, &k, &k, adhesion, capacity),
+        }
+    }
+
+    /// The walls, in the order contacts name them.
+    pub fn walls(&self) -> &[WallSolid] {
+        &self.walls
+    }
+
+    /// The distinct slab profiles (one per wall thickness).
+    pub fn profiles(&self) -> &[SlabProfile] {
+        &self.profiles
+    }
+
+    /// The index in [`SmoothWalls::profiles`] of wall `wall`'s profile.
+    pub fn profile_of(&self, wall: usize) -> usize {
+        self.profile_of[wall]
+    }
+
+    /// The edge correction of profile `profile` (None: no box container uses it).
+    pub fn edge(&self, profile: usize) -> Option<&EdgeProfile> {
+        self.edges[profile].as_ref()
+    }
+
+    /// The window contacts are found in: (behind, reach) of the surface.
+    pub fn window(&self) -> (f32, f32) {
+        (self.behind, self.reach)
+    }
+
+    /// Whether wall `wall` needs the guard of [`SmoothWalls::resolve`].
+    pub fn guards(&self, wall: usize) -> bool {
+        self.walls[wall].guarded_here()
+    }
+
     /// Poses the moving walls for the step from `t0` to `t1`.
     pub fn move_walls(&mut self, t0: f64, t1: f64) {
         self.dt = (t1 - t0) as f32;

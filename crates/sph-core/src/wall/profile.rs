@@ -214,6 +214,17 @@ impl SlabProfile {
         })
     }
 
+    /// The samples at d = −t − reach + k/steps_per_metre, k = 0 … [`INTERVALS`], and a
+    /// trailing zero.
+    pub fn samples(&self) -> &[WallTerms] {
+        &self.samples
+    }
+
+    /// Samples per metre of d.
+    pub fn steps_per_metre(&self) -> f32 {
+        self.steps_per_metre
+    }
+
     /// Beyond this distance every term is 0.
     pub fn reach(&self) -> f32 {
         self.reach

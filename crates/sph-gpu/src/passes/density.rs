@@ -18,10 +18,10 @@ impl DensityPass {
         Self(Pass::particle(
             ctx,
             "density",
-            SOURCE,
+            &super::with_solids(s, SOURCE),
             "main",
             s,
-            &[(8, &s.x), (9, &s.predicted), (10, &s.boundary), (11, &s.solve)],
+            &[(8, &s.x), (9, &s.predicted), (11, &s.solve)],
         ))
     }
 

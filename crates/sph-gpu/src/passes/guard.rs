@@ -21,7 +21,7 @@ impl GuardPass {
             }
             None => "guard_direct",
         };
-        Self(Pass::particle(ctx, "guard", SOURCE, entry, s, &own))
+        Self(Pass::particle(ctx, "guard", &format!("{}\n{SOURCE}", super::WALLS), entry, s, &own))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

@@ -7,7 +7,6 @@ use super::Pass;
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
-const SHAPES: &str = include_str!("../../../../shaders/shape_table.wgsl");
 const SOURCE: &str = include_str!("../../../../shaders/interaction.wgsl");
 
 /// Writes `interaction_accel`.
@@ -15,9 +14,8 @@ pub struct InteractionPass(Pass);
 
 impl InteractionPass {
     pub fn new(ctx: &GpuContext, s: &DeviceState) -> Self {
-        let own =
-            [(8, &s.x), (9, &s.predicted), (10, &s.boundary), (11, &s.boundary_phase), (12, &s.interaction_accel)];
-        Self(Pass::particle(ctx, "interaction", &format!("{SHAPES}\n{SOURCE}"), "main", s, &own))
+        let own = [(8, &s.x), (9, &s.predicted), (12, &s.interaction_accel)];
+        Self(Pass::particle(ctx, "interaction", &super::with_solids(s, SOURCE), "main", s, &own))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

@@ -18,16 +18,28 @@ pub mod pressure;
 pub mod reduce;
 pub mod reorder;
 pub mod viscosity;
+pub mod wall_contacts;
 pub mod xsph;
 
 use crate::context::GpuContext;
 use crate::state::DeviceState;
 
 const SPH_HEADER: &str = include_str!("../../../../shaders/sph.wgsl");
+const SHAPES: &str = include_str!("../../../../shaders/shape_table.wgsl");
+pub(crate) const WALLS: &str = include_str!("../../../../shaders/walls.wgsl");
+const BOUNDARY_PARTICLES: &str = include_str!("../../../../shaders/boundary_particles.wgsl");
+const SMOOTH_WALLS: &str = include_str!("../../../../shaders/smooth_walls.wgsl");
 
 /// A particle pass's `body` after the grid header and the shared `shaders/sph.wgsl`.
 pub(crate) fn particle_source(body: &str) -> String {
     grid::with_grid(&format!("{SPH_HEADER}\n{body}"))
+}
+
+/// `body` after the interaction shapes, the smooth walls' header and the solid terms of `s`:
+/// on its smooth walls, or on its boundary particles.
+pub(crate) fn with_solids(s: &DeviceState, body: &str) -> String {
+    let solids = if s.smooth_walls { SMOOTH_WALLS } else { BOUNDARY_PARTICLES };
+    format!("{SHAPES}\n{WALLS}\n{solids}\n{body}")
 }
 
 /// Invocations per workgroup of every pass (WebGPU's default limit).

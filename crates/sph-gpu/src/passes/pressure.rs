@@ -16,10 +16,10 @@ impl PressurePass {
         Self(Pass::particle(
             ctx,
             "pressure",
-            SOURCE,
+            &super::with_solids(s, SOURCE),
             "main",
             s,
-            &[(8, &s.x), (9, &s.solve), (10, &s.boundary), (11, &s.pressure_accel), (12, &s.wall_force)],
+            &[(8, &s.x), (9, &s.solve), (11, &s.pressure_accel), (12, &s.wall_force)],
         ))
     }
 

@@ -15,10 +15,10 @@ impl ViscosityPass {
         Self(Pass::particle(
             ctx,
             "viscosity",
-            SOURCE,
+            &super::with_solids(s, SOURCE),
             "main",
             s,
-            &[(8, &s.x), (9, &s.v), (10, &s.boundary), (11, &s.boundary_phase), (12, &s.nonpressure)],
+            &[(8, &s.x), (9, &s.v), (12, &s.nonpressure)],
         ))
     }
 

@@ -109,13 +109,7 @@ impl CpuBackend {
             KernelPair::Poly6Spiky { density, .. } => Box::new(Pcisph::new(settings, density, capacity)),
             KernelPair::Cubic(k) => Box::new(Pcisph::new(settings, k, capacity)),
         };
-        let adhesion = model.interaction.as_ref().map(|p| &p.solid_shape);
-        let walls = match kernels {
-            KernelPair::Poly6Spiky { density, gradient } => {
-                SmoothWalls::new(walls, &density, &gradient, adhesion, capacity)
-            }
-            KernelPair::Cubic(k) => SmoothWalls::new(walls, &k, &k, adhesion, capacity),
-        };
+        let walls = SmoothWalls::for_model(walls, model, capacity);
         let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
         let interaction = model.interaction.as_ref().and_then(|p| {
             if p.model.entry().curvature_term

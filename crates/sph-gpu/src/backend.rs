@@ -57,9 +57,6 @@ impl GpuBackend {
         support::check(model, &particles, &ctx)?;
         let ParticleState { mut fluid, mut boundary, colliders, walls, .. } = particles;
         let walls = SmoothWalls::for_model(walls, model, 0);
-        if let Some(feature) = crate::walls::unsupported(&walls) {
-            return Err(support::unavailable(&feature));
-        }
         let g = &model.grid;
         let grid = UniformGrid::new(g.lo, g.hi, g.reach, g.cells_per_radius);
         let mut boundary_cells = CellSort::default();
@@ -74,7 +71,8 @@ impl GpuBackend {
         let groups = crate::context::workgroups(n, crate::passes::WORKGROUP_SIZE);
         let mut constants = Constants::new(model, n, groups.0, colliders.len());
         constants.set_dt(model, model.clock.bounds.dt.max(f32::MIN_POSITIVE));
-        let state = DeviceState::new(&ctx, model, &constants, &fluid, &boundary, &boundary_cells, &grid, &colliders, &walls);
+        let state =
+            DeviceState::new(&ctx, model, &constants, &fluid, &boundary, &boundary_cells, &grid, &colliders, &walls);
         let passes = StepPasses::new(&ctx, &state, &grid, model.interaction.is_some());
         let readback = Readback::new::<Control>(&ctx, "control.readback");
         Ok(Self {

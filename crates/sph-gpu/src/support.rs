@@ -33,6 +33,9 @@ pub fn check(model: &Model, particles: &ParticleState, ctx: &GpuContext) -> Resu
     if let Some((_, feature)) = missing.iter().find(|(needed, _)| *needed) {
         return Err(unavailable(feature));
     }
+    if let Some(feature) = crate::walls::unsupported(&particles.walls) {
+        return Err(unavailable(&feature));
+    }
     let largest = ctx.limits.max_storage_buffer_binding_size;
     let g = &model.grid;
     let cells =
@@ -59,6 +62,8 @@ pub fn check(model: &Model, particles: &ParticleState, ctx: &GpuContext) -> Resu
 pub fn unavailable(feature: &str) -> BackendError {
     BackendError::Unavailable {
         backend: "gpu",
-        message: format!("the scene uses {feature}, which the GPU backend does not have yet; run it with --backend cpu"),
+        message: format!(
+            "the scene uses {feature}, which the GPU backend does not have yet; run it with --backend cpu"
+        ),
     }
 }

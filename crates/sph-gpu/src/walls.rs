@@ -7,7 +7,7 @@
 
 use sph_core::glam::Vec3;
 use sph_core::wall::surface::WallGeometry;
-use sph_core::wall::{SmoothWalls, edge, profile};
+use sph_core::wall::{SmoothWalls, WallSolid, edge, profile};
 
 /// The most smooth walls and cuts a GPU scene has (`MAX_WALLS`, `MAX_CUTS` of the shader).
 pub const MAX_WALLS: usize = 16;
@@ -28,15 +28,16 @@ pub const WORDS: usize = HEADER_WORDS + MAX_WALLS * WALL_WORDS + CUT_WORDS + PRO
 // The shader's table sizes are literals: keep them with the CPU's.
 const _: () = assert!(PROFILE_SAMPLES == 1026 && EDGE_NODES == 49 && MAX_CONTACTS == sph_core::wall::MAX_TOUCHES);
 
-/// What of `walls` this backend does not have, if anything.
-pub fn unsupported(walls: &SmoothWalls) -> Option<String> {
-    let list = walls.walls();
+/// What of the smooth walls `list` this backend does not have, if anything.
+pub fn unsupported(list: &[WallSolid]) -> Option<String> {
     let meshes = list.iter().filter(|w| matches!(w.geometry, WallGeometry::Mesh { .. })).count();
     let cuts: usize = list.iter().map(|w| w.keep.len()).sum();
+    // One profile per thickness, as `SmoothWalls` builds them.
+    let thick = list.iter().filter(|w| w.thickness != list[0].thickness).count();
     if meshes > 0 {
-        Some(format!("smooth walls on mesh solids ({meshes} solids)"))
-    } else if walls.profiles().len() > 1 {
-        Some(format!("smooth walls of {} different thicknesses (layers)", walls.profiles().len()))
+        Some(format!("smooth walls on mesh solids ({meshes} in the scene)"))
+    } else if thick > 0 {
+        Some(format!("smooth walls of different thicknesses (layers; {thick} solids differ from the first)"))
     } else if list.len() > MAX_WALLS {
         Some(format!("more than {MAX_WALLS} smooth walls (the scene has {})", list.len()))
     } else if cuts > MAX_CUTS {
@@ -47,7 +48,7 @@ pub fn unsupported(walls: &SmoothWalls) -> Option<String> {
 }
 
 /// The `Walls` uniform of `walls` (every count 0 without walls); `guard`: whether the wall
-/// guard runs. [`unsupported`] must have passed.
+/// guard runs. [`unsupported`] must have passed on its walls.
 pub fn uniform_words(walls: &SmoothWalls, guard: bool) -> Vec<u32> {
     let mut words = vec![0u32; WORDS];
     let list = walls.walls();
@@ -85,9 +86,8 @@ pub fn uniform_words(walls: &SmoothWalls, guard: bool) -> Vec<u32> {
         let head = [kind, inside as u32, wall.phase as u32, (cut as u32) | ((cuts as u32) << 16)];
         let guarded = walls.guards(k) as u32 as f32;
         let slot = HEADER_WORDS + k * WALL_WORDS;
-        words[slot..slot + WALL_WORDS].copy_from_slice(
-            &[head, a, b, c, d, [f(wall.thickness), f(wall.spacing), f(guarded), 0]].concat(),
-        );
+        words[slot..slot + WALL_WORDS]
+            .copy_from_slice(&[head, a, b, c, d, [f(wall.thickness), f(wall.spacing), f(guarded), 0]].concat());
         for h in &wall.keep {
             let at = HEADER_WORDS + MAX_WALLS * WALL_WORDS + cut * 8;
             words[at..at + 8].copy_from_slice(&[v4(h.point.into(), 0.0), v4(h.normal.into(), 0.0)].concat());

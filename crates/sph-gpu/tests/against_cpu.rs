@@ -172,3 +172,128 @@ fn one_step_matches_the_cpu_for_every_model() {
         assert!(on_gpu.velocity <= 1.5 * rounding.velocity.max(1e-5), "{model}: velocity {on_gpu:?} vs {rounding:?}");
     }
 }
+
+/// Two fluids in a tank of smooth walls (`boundary = "smooth"`) holding a sphere, a dome (a
+/// sphere cut in half), an egg-shaped ellipsoid and a capped post in the water: every wall kind
+/// the GPU has, the box container's edges and corners, and a cut.
+fn smooth_wall_tank(model: &str, kernel: &str) -> Scene {
+    let text = format!(
+        r#"
+format = "sphrs-scene/1"
+name = "gpu_vs_cpu_smooth"
+[simulation]
+particle_spacing = 0.01
+gravity = [0.0, -9.81, 0.0]
+fps = 100
+substeps = 10
+duration = 0.1
+kernel = "{kernel}"
+interaction_model = "{model}"
+interaction_ratio = 1.4
+boundary = "smooth"
+[simulation.solver]
+min_iterations = 3
+max_iterations = 3
+[[phase]]
+name = "water"
+kind = "fluid"
+rest_density = 1000.0
+viscosity = 1e-3
+[[phase]]
+name = "oil"
+kind = "fluid"
+rest_density = 800.0
+viscosity = 2e-3
+[[phase]]
+name = "tank"
+kind = "solid"
+viscosity = 1e-4
+[[phase]]
+name = "stone"
+kind = "solid"
+viscosity = 0.0
+[[interaction]]
+phases = ["water", "water"]
+surface_tension = 0.0728
+[[interaction]]
+phases = ["oil", "oil"]
+surface_tension = 0.032
+[[interaction]]
+phases = ["water", "oil"]
+c = -40.0
+[[interaction]]
+phases = ["water", "tank"]
+contact_angle_deg = 70.0
+[[interaction]]
+phases = ["oil", "tank"]
+contact_angle_deg = 40.0
+[[interaction]]
+phases = ["water", "stone"]
+contact_angle_deg = 110.0
+[[fluid]]
+phase = "water"
+shape = {{ type = "box", min = [0.0, 0.0, 0.0], max = [0.2, 0.08, 0.2] }}
+velocity = [0.1, 0.0, -0.05]
+[[fluid]]
+phase = "oil"
+shape = {{ type = "box", min = [0.03, 0.08, 0.03], max = [0.17, 0.12, 0.17] }}
+[[solid]]
+phase = "tank"
+shape = {{ type = "box", min = [0.0, 0.0, 0.0], max = [0.2, 0.3, 0.2] }}
+inside = true
+[[solid]]
+phase = "stone"
+shape = {{ type = "sphere", centre = [0.05, 0.04, 0.05], radius = 0.025 }}
+[[solid]]
+phase = "stone"
+shape = {{ type = "sphere", centre = [0.15, 0.0, 0.05], radius = 0.03 }}
+keep = [{{ point = [0.15, 0.0, 0.05], normal = [0.0, 1.0, 0.0] }}]
+[[solid]]
+phase = "tank"
+shape = {{ type = "ellipsoid", centre = [0.05, 0.045, 0.145], radii = [0.03, 0.02, 0.025] }}
+[[solid]]
+phase = "stone"
+shape = {{ type = "cylinder", base = [0.15, 0.0, 0.15], axis = [0.0, 0.1, 0.0], radius = 0.02, capped = true }}
+"#
+    );
+    scene(&text)
+}
+
+/// One step on smooth walls, GPU against CPU, held to the same bounds as on boundary
+/// particles.
+#[test]
+fn one_step_on_smooth_walls_matches_the_cpu() {
+    if !gpu_available() {
+        return;
+    }
+    for (model, kernel) in [("cosine", "cubic"), ("akinci2013", "poly6_spiky")] {
+        let scene = smooth_wall_tank(model, kernel);
+        let mut cpu = start(scene.clone(), BackendChoice::Cpu);
+        let mut gpu = start(scene.clone(), BackendChoice::Gpu);
+        let mut nudged = start(scene, BackendChoice::Cpu);
+        let moved: Vec<Vec3> =
+            nudged.fluid().position.iter().map(|p| Vec3::new(f32::from_bits(p.x.to_bits() + 1), p.y, p.z)).collect();
+        nudged.set_positions(&moved).expect("finite positions");
+        for sim in [&mut cpu, &mut gpu, &mut nudged] {
+            sim.step().expect("a stable step");
+        }
+        let (on_gpu, rounding) = (differences(&cpu, &gpu), differences(&cpu, &nudged));
+        println!(
+            "smooth {model:>10}/{kernel:<11} n = {}, rms pressure accel {:.3e}, rms interaction accel {:.3e} m/s²",
+            cpu.fluid().id.len(),
+            rms(cpu.pressure_acceleration()),
+            rms(cpu.interaction_acceleration()),
+        );
+        println!("    gpu vs cpu:          {on_gpu}");
+        println!("    cpu vs cpu + 1 ulp:  {rounding}");
+        assert_eq!(cpu.last_step().iterations, gpu.last_step().iterations);
+        assert!(on_gpu.density < 1e-5, "{model}: density {:.2e}", on_gpu.density);
+        assert!(on_gpu.interaction_accel < 1e-4, "{model}: interaction {:.2e}", on_gpu.interaction_accel);
+        assert!(on_gpu.pressure <= 1.5 * rounding.pressure.max(1e-5), "{model}: pressure {on_gpu:?} vs {rounding:?}");
+        assert!(
+            on_gpu.pressure_accel <= 1.5 * rounding.pressure_accel.max(1e-4),
+            "{model}: pressure acceleration {on_gpu:?} vs {rounding:?}"
+        );
+        assert!(on_gpu.velocity <= 1.5 * rounding.velocity.max(1e-5), "{model}: velocity {on_gpu:?} vs {rounding:?}");
+    }
+}

@@ -1,9 +1,10 @@
 //! Whole runs on the GPU backend meeting the CPU's physics checks, through the validation
 //! drivers of sph-validate (the same code that validates the CPU backend): the interaction
 //! force conserving momentum, two runs giving identical frames, the dam-break front following
-//! the CPU run's, the 90° drop at the CPU's angle, a checkpoint resuming on either backend, a
-//! smooth-wall scene refused (and run on the CPU under `auto`), and (on demand, `-- --ignored`, long on a
-//! software adapter) the hydrostatic tank's slope and cube → sphere.
+//! the CPU run's on boundary particles and on smooth walls, water in a curved smooth bowl
+//! following the CPU's, the 90° drop at the CPU's angle, a checkpoint resuming on either
+//! backend, smooth mesh walls refused (and run on the CPU under `auto`), and (on demand,
+//! `-- --ignored`, long on a software adapter) the hydrostatic tank's slope and cube → sphere.
 //!
 //! Without an adapter the tests say so and pass, unless `SPHRS_REQUIRE_GPU=1` (as in CI).
 
@@ -232,18 +233,136 @@ fn a_gpu_checkpoint_resumes_on_either_backend() {
     }
 }
 
-/// A scene on smooth walls (`simulation.boundary = "smooth"`), which the GPU backend does not
-/// have yet, is refused on it with the feature named, and `auto` runs it on the CPU.
+/// The dam break on smooth walls (`simulation.boundary = "smooth"`): the GPU's surge front
+/// follows the CPU's as closely as on boundary particles.
 #[test]
-fn smooth_walls_are_refused_by_the_gpu_and_run_on_the_cpu_under_auto() {
+fn the_dam_break_on_smooth_walls_follows_the_cpu() {
     if !gpu_available() {
         return;
     }
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/hydrostatic_tank.toml");
-    let load = || sph_validate::load_scene(path, &["simulation.boundary=smooth", "simulation.duration=0.02"]);
-    let refused = sph_gpu::start(load(), BackendChoice::Gpu).err().expect("refused on the GPU").to_string();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/dam_break.toml");
+    let overrides = ["simulation.particle_spacing=0.15", "simulation.duration=0.6", "simulation.boundary=smooth"];
+    let front = |choice: BackendChoice| {
+        let mut sim = sph_validate::start(sph_validate::load_scene(path, &overrides), choice);
+        let front = |sim: &sph_core::Simulation| sim.fluid().position.iter().map(|p| p.x).fold(f32::MIN, f32::max);
+        let mut history = vec![front(&sim)];
+        for _ in 0..sim.frame_count() {
+            sim.advance_frame().unwrap_or_else(|e| panic!("{choice}: {e}"));
+            history.push(front(&sim));
+        }
+        (sim.fluid().len(), history)
+    };
+    let ((n, cpu), (_, gpu)) = (front(BackendChoice::Cpu), front(BackendChoice::Gpu));
+    let worst =
+        cpu.iter().zip(&gpu).map(|(c, g)| ((g - c).abs() / (c - cpu[0]).max(0.15)) as f64).fold(0.0f64, f64::max);
+    println!(
+        "smooth walls, {n} fluid particles: front at 0.6 s cpu {:.4} m, gpu {:.4} m; worst difference {:.2} % of the distance travelled",
+        cpu.last().unwrap(),
+        gpu.last().unwrap(),
+        worst * 100.0
+    );
+    assert!(worst < 0.03, "the GPU front is {:.2} % off the CPU's", worst * 100.0);
+}
+
+/// Water sloshing in an egg-shaped bowl of smooth walls (curved, so the walls' own guard
+/// acts): on the GPU its centre of mass follows the CPU's, and no particle leaves the bowl.
+#[test]
+fn water_sloshing_in_a_curved_smooth_bowl_follows_the_cpu() {
+    if !gpu_available() {
+        return;
+    }
+    let text = r#"
+format = "sphrs-scene/1"
+name = "bowl"
+[simulation]
+particle_spacing = 0.02
+gravity = [0.0, -9.81, 0.0]
+fps = 50
+substeps = 20
+duration = 0.4
+boundary = "smooth"
+[[phase]]
+name = "water"
+kind = "fluid"
+rest_density = 1000.0
+viscosity = 1e-3
+[[phase]]
+name = "bowl"
+kind = "solid"
+[[fluid]]
+phase = "water"
+shape = { type = "box", min = [-0.16, -0.2, -0.1], max = [0.04, -0.08, 0.1] }
+velocity = [1.0, 0.0, 0.0]
+[[solid]]
+phase = "bowl"
+shape = { type = "ellipsoid", centre = [0.0, 0.0, 0.0], radii = [0.3, 0.25, 0.2] }
+inside = true
+"#;
+    let run = |choice: BackendChoice| {
+        let mut sim = sph_validate::start(scene(text), choice);
+        let mut centres = Vec::new();
+        let (mut outside, mut corrected) = (0usize, 0u64);
+        for _ in 0..sim.frame_count() {
+            corrected += sim.advance_frame().unwrap_or_else(|e| panic!("{choice}: {e}")).wall_corrections;
+            let x = &sim.fluid().position;
+            centres.push(x.iter().map(|p| p.as_dvec3()).sum::<DVec3>() / x.len() as f64);
+            // Past the wall's first layer (Δx/2 beyond the surface) counts as out.
+            let beyond =
+                |p: &sph_core::glam::Vec3| (*p / sph_core::glam::Vec3::new(0.3, 0.25, 0.2)).length() > 1.0 + 0.01 / 0.2;
+            outside = outside.max(x.iter().filter(|p| beyond(p)).count());
+        }
+        (sim.fluid().len(), centres, outside, corrected)
+    };
+    let ((n, cpu, cpu_out, cpu_guard), (_, gpu, gpu_out, gpu_guard)) =
+        (run(BackendChoice::Cpu), run(BackendChoice::Gpu));
+    let worst = cpu.iter().zip(&gpu).map(|(c, g)| (*c - *g).length()).fold(0.0f64, f64::max);
+    let swing = cpu.iter().map(|c| c.x).fold(f64::MIN, f64::max) - cpu.iter().map(|c| c.x).fold(f64::MAX, f64::min);
+    println!(
+        "{n} particles in the bowl: the centre of mass swings {:.1} mm; GPU within {:.2} mm of the CPU's; outside the bowl: cpu {cpu_out}, gpu {gpu_out}; guard corrections: cpu {cpu_guard}, gpu {gpu_guard}",
+        swing * 1e3,
+        worst * 1e3
+    );
+    assert!(swing > 0.02, "the water hardly moved: {swing} m");
+    assert!(worst < 0.05 * swing, "the GPU's centre of mass is {worst} m off the CPU's");
+    assert_eq!(gpu_out, 0, "{gpu_out} particles left the bowl on the GPU");
+    // The curved wall's guard acts, as often on both.
+    let (c, g) = (cpu_guard as f64, gpu_guard as f64);
+    assert!(c > 0.0 && (g - c).abs() < 0.2 * c, "guard corrections: cpu {cpu_guard}, gpu {gpu_guard}");
+}
+
+/// Smooth walls on a mesh solid, which the GPU backend does not have yet, are refused on it
+/// with the feature named, and `auto` runs the scene on the CPU.
+#[test]
+fn smooth_mesh_walls_are_refused_by_the_gpu_and_run_on_the_cpu_under_auto() {
+    if !gpu_available() {
+        return;
+    }
+    let ball = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/meshes/ball.obj");
+    let text = format!(
+        r#"
+format = "sphrs-scene/1"
+name = "mesh_walls"
+[simulation]
+particle_spacing = 0.02
+duration = 0.02
+boundary = "smooth"
+[[phase]]
+name = "water"
+kind = "fluid"
+[[phase]]
+name = "ball"
+kind = "solid"
+[[fluid]]
+phase = "water"
+shape = {{ type = "box", min = [-0.1, 0.06, -0.1], max = [0.1, 0.12, 0.1] }}
+[[solid]]
+phase = "ball"
+shape = {{ type = "mesh", path = "{ball}" }}
+"#
+    );
+    let refused = sph_gpu::start(scene(&text), BackendChoice::Gpu).err().expect("refused on the GPU").to_string();
     println!("{refused}");
-    assert!(refused.contains("smooth walls"), "{refused}");
-    let (sim, _) = sph_gpu::start(load(), BackendChoice::Auto).unwrap_or_else(|e| panic!("{e}"));
+    assert!(refused.contains("smooth walls on mesh solids"), "{refused}");
+    let (sim, _) = sph_gpu::start(scene(&text), BackendChoice::Auto).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(sim.backend().name(), "cpu");
 }

@@ -4,8 +4,9 @@
 # m_particle_updates_per_s, engine_bytes_per_fluid_particle, adapter, ...), each beside the CPU
 # backend's figure for the same case where SPHRS_GPU_BENCH_CPU=1.
 #
-#   scripts/gpu_bench.sh                 # dam break at 50k, 180k, 1M; the cube with the k = 1.4
-#                                        # interaction force at 50k, 180k
+#   scripts/gpu_bench.sh                 # dam break at 50k, 180k, 1M on boundary particles and on
+#                                        # smooth walls; the cube with the k = 1.4 interaction
+#                                        # force at 50k, 180k
 #   SPHRS_GPU_BENCH_SIZES=50k scripts/gpu_bench.sh   # only the 50k cases
 #
 # On a software adapter (Mesa's lavapipe, device type Cpu) the default is the 50k cases with
@@ -50,10 +51,15 @@ run() {
 for size in $sizes; do
   dx=$(dam_spacing "$size")
   if [ -n "$dx" ]; then
-    run "dam_break_$size" gpu scenes/dam_break.toml --set "simulation.particle_spacing=$dx"
-    if [ "${SPHRS_GPU_BENCH_CPU:-0}" = 1 ]; then
-      run "dam_break_$size" cpu scenes/dam_break.toml --set "simulation.particle_spacing=$dx"
-    fi
+    for boundary in particles smooth; do
+      label="dam_break_$size"
+      [ "$boundary" = smooth ] && label="dam_break_smooth_$size"
+      dam=(scenes/dam_break.toml --set "simulation.particle_spacing=$dx" --set "simulation.boundary=$boundary")
+      run "$label" gpu "${dam[@]}"
+      if [ "${SPHRS_GPU_BENCH_CPU:-0}" = 1 ]; then
+        run "$label" cpu "${dam[@]}"
+      fi
+    done
   fi
   half=$(cube_half "$size")
   if [ -n "$half" ]; then

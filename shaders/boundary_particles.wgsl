@@ -8,7 +8,7 @@
 @group(0) @binding(21) var<storage, read> boundary_phase: array<u32>;
 
 // Σ_b n0 V_b W(|x*_i − x_b|) over the boundary neighbours of x(t) within h.
-fn solid_number(c: vec3<i32>, i: u32, xi: vec3<f32>, xp: vec3<f32>) -> f32 {
+fn solid_number(c: vec3<i32>, xi: vec3<f32>, xp: vec3<f32>) -> f32 {
     let h2 = constants.h * constants.h;
     var number = 0.0;
     for (var k = 0u; k < search_rows(); k = k + 1u) {
@@ -30,7 +30,7 @@ fn solid_number(c: vec3<i32>, i: u32, xi: vec3<f32>, xp: vec3<f32>) -> f32 {
 }
 
 // −Σ_b n0 V_b (p_i + p_b) ∇W_ib with p_b = max(p̄_i + ρ0_i g·(x_b − x_i), 0).
-fn solid_pressure(c: vec3<i32>, i: u32, xi: vec3<f32>, p_i: f32, mean_p: f32, rho0_g: vec3<f32>) -> vec3<f32> {
+fn solid_pressure(c: vec3<i32>, xi: vec3<f32>, p_i: f32, mean_p: f32, rho0_g: vec3<f32>) -> vec3<f32> {
     let h2 = constants.h * constants.h;
     var wall = vec3<f32>(0.0);
     for (var k = 0u; k < search_rows(); k = k + 1u) {
@@ -50,7 +50,7 @@ fn solid_pressure(c: vec3<i32>, i: u32, xi: vec3<f32>, p_i: f32, mean_p: f32, rh
 }
 
 // Σ_b factor_aσ V_b S_σ(|x_b − x*_i|) (x_b − x_i)/|x_b − x_i| over the neighbours within R.
-fn solid_adhesion(c: vec3<i32>, i: u32, a: u32, xi: vec3<f32>, xp: vec3<f32>) -> vec3<f32> {
+fn solid_adhesion(c: vec3<i32>, a: u32, xi: vec3<f32>, xp: vec3<f32>) -> vec3<f32> {
     let solid_r2 = shapes.params[1].radius2;
     var force = vec3<f32>(0.0);
     for (var k = 0u; k < search_rows(); k = k + 1u) {
@@ -71,7 +71,7 @@ fn solid_adhesion(c: vec3<i32>, i: u32, a: u32, xi: vec3<f32>, xp: vec3<f32>) ->
 }
 
 // Σ_b ν_σ V_b (v_i·x_ib)/(|x_ib|² + 0.01h²) ∇W_ib (static solids: v_b = 0), before the factor 10.
-fn solid_friction(c: vec3<i32>, i: u32, xi: vec3<f32>, vi: vec3<f32>) -> vec3<f32> {
+fn solid_friction(c: vec3<i32>, xi: vec3<f32>, vi: vec3<f32>) -> vec3<f32> {
     let h2 = constants.h * constants.h;
     let eps = 0.01 * h2;
     var sum = vec3<f32>(0.0);
@@ -92,4 +92,10 @@ fn solid_friction(c: vec3<i32>, i: u32, xi: vec3<f32>, vi: vec3<f32>) -> vec3<f3
         }
     }
     return sum;
+}
+
+// Boundary particles need no guard of their own: their solids' colliders guard them
+// (guard.wgsl).
+fn guard_solids(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
+    return false;
 }

@@ -37,7 +37,7 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
         }
     }
     // After every fluid neighbour, as the CPU sums its lists (both in ascending index order).
-    number = number + solid_number(c, i, xi, pi);
+    number = number + solid_number(c, xi, pi);
     let phase = phase_data(phase_of(x[i]));
     let rho = phase.x * number;
     let compression = max(rho - phase.y, 0.0);

@@ -1,8 +1,8 @@
 // The wall guard and the stability figure (crates/sph-gpu/src/passes/guard.rs), the CPU's
 // `geometry::collide::Collider::resolve` applied collider by collider to the integrated
 // particles: a particle whose centre crossed a static plane, box or sphere is put back on its
-// surface and loses its velocity into the solid (counted); then the smooth walls' own guard
-// (curved and cut walls, after walls.wgsl). It writes the final x and v, and
+// surface and loses its velocity into the solid (counted); then the solids' own guard
+// (`guard_solids`: the curved and cut smooth walls', none on boundary particles). It writes the final x and v, and
 // before the guard acts |v|² for the largest speed (+∞ for a non-finite position or velocity,
 // found by the bits), as the CPU checks stability before its guard.
 
@@ -36,14 +36,6 @@ struct Counters {
 @group(0) @binding(11) var<storage, read> smoothed: array<vec4<f32>>;
 @group(0) @binding(12) var<storage, read_write> speed2: array<f32>;
 @group(0) @binding(16) var<uniform> colliders: Colliders;
-
-fn push(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>, n: vec3<f32>, depth: f32) {
-    *x = *x + n * depth;
-    let vn = dot(*v, n);
-    if (vn < 0.0) {
-        *v = *v - n * vn;
-    }
-}
 
 fn resolve(c: Collider, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
     switch c.kind.x {
@@ -122,37 +114,6 @@ fn resolve(c: Collider, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>
     }
 }
 
-// The CPU's `SmoothWalls::resolve` for smooth wall k (curved or cut): a particle whose centre
-// is deeper than Δx/2 in it goes back to that depth on the nearer side and loses its velocity
-// into the wall.
-fn resolve_wall(k: u32, x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>) -> bool {
-    let g = walls.items[k].guard;
-    if (g.z == 0.0) {
-        return false;
-    }
-    let thickness = g.x;
-    let first = 0.5 * g.y;
-    let touches = wall_touches(k, *x, thickness - first, -first);
-    var hit = -1;
-    for (var t = 0u; t < touches.count; t = t + 1u) {
-        if (touches.coverage[t] >= 0.5) {
-            hit = i32(t);
-        }
-    }
-    if (hit < 0) {
-        return false;
-    }
-    let distance = touches.at[hit].w;
-    let normal = touches.at[hit].xyz;
-    // Back through the nearer face: the fluid side, or the far side of a thin wall.
-    if (distance > -0.5 * thickness) {
-        push(x, v, normal, -first - distance);
-    } else {
-        push(x, v, -normal, thickness - first + distance);
-    }
-    return true;
-}
-
 fn guard(i: u32, velocity: vec3<f32>) {
     var xi = moved[i].xyz;
     var vi = velocity;
@@ -166,11 +127,7 @@ fn guard(i: u32, velocity: vec3<f32>) {
     for (var k = 0u; k < constants.n_colliders; k = k + 1u) {
         crossed = resolve(colliders.items[k], &xi, &vi) || crossed;
     }
-    if (walls.counts.y != 0u) {
-        for (var k = 0u; k < walls.counts.x; k = k + 1u) {
-            crossed = resolve_wall(k, &xi, &vi) || crossed;
-        }
-    }
+    crossed = guard_solids(&xi, &vi) || crossed;
     if (crossed) {
         atomicAdd(&control.wall_corrections, 1u);
     }

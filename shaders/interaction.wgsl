@@ -41,7 +41,7 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
     }
     // After the fluid, as the CPU sums them.
     if (shapes.solid_pairs != 0u) {
-        force = force + solid_adhesion(c, i, a, xi, pi);
+        force = force + solid_adhesion(c, a, xi, pi);
     }
     accel[i] = vec4<f32>(force / phase_data(a).x, 0.0);
 }

@@ -43,7 +43,7 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
     }
     let mean_p = weighted_p / weight;
     let rho0_g = phase.y * constants.gravity;
-    let wall = solid_pressure(c, i, xi, p_i, mean_p, rho0_g);
+    let wall = solid_pressure(c, xi, p_i, mean_p, rho0_g);
     wall_force[i] = vec4<f32>(wall * constants.force_scale, 0.0);
     accel[i] = vec4<f32>((force + wall) * (constants.force_scale / phase.x), 0.0);
 }

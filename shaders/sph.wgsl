@@ -200,3 +200,12 @@ fn inverse_distance(d2: f32) -> f32 {
     }
     return 0.0;
 }
+
+// The wall guard's correction: x moved `depth` along the unit n, and v's part against n dropped.
+fn push(x: ptr<function, vec3<f32>>, v: ptr<function, vec3<f32>>, n: vec3<f32>, depth: f32) {
+    *x = *x + n * depth;
+    let vn = dot(*v, n);
+    if (vn < 0.0) {
+        *v = *v - n * vn;
+    }
+}

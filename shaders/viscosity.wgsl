@@ -42,6 +42,6 @@ fn main(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index
         }
     }
     // After every fluid neighbour, as the CPU sums them.
-    sum = sum + solid_friction(c, i, xi, vi);
+    sum = sum + solid_friction(c, xi, vi);
     accel[i] = vec4<f32>(constants.gravity + 10.0 * sum, 0.0);
 }

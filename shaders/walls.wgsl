@@ -9,7 +9,7 @@ const PROFILE_SAMPLES: u32 = 1026u;
 const EDGE_NODES: u32 = 49u;
 const MAX_WALLS: u32 = 16u;
 const MAX_CUTS: u32 = 32u;
-// Contact slots per particle: two vec4 each.
+// Contacts a particle keeps, as the CPU's MAX_TOUCHES.
 const MAX_CONTACTS: u32 = 4u;
 
 struct Wall {

@@ -69,9 +69,6 @@ pub struct DeviceState {
     pub walls: wgpu::Buffer,
     /// Whether the solids are smooth walls (else boundary particles).
     pub smooth_walls: bool,
-    /// Each particle's smooth-wall contacts this step ([`crate::walls::MAX_CONTACTS`] slots of
-    /// two `vec4`; one element without smooth walls).
-    pub contacts: wgpu::Buffer,
     pub control: wgpu::Buffer,
 }
 
@@ -126,19 +123,14 @@ impl DeviceState {
             colliders: uniform(ctx, "colliders", &uniforms::colliders(colliders)),
             walls: uniform_words(ctx, "walls", &crate::walls::uniform_words(walls, model.wall_guard)),
             smooth_walls: !walls.walls().is_empty(),
-            contacts: storage::<[f32; 4]>(
-                ctx,
-                "contacts",
-                if walls.walls().is_empty() { 1 } else { n * 2 * crate::walls::MAX_CONTACTS },
-            ),
             control: storage::<Control>(ctx, "control", 1),
         }
     }
 
     /// The buffers of the shared headers' bindings: the grid, the constants, the cell ranges,
-    /// the tables, the control record and the shapes (0–6), the smooth walls (17), and what
-    /// the solid terms read: the boundary particles (20, 21) or the walls' contacts (22).
-    pub fn header(&self) -> [(u32, &wgpu::Buffer); 11] {
+    /// the tables, the control record and the shapes (0–6), the smooth walls (17) and the
+    /// boundary particles (20, 21).
+    pub fn header(&self) -> [(u32, &wgpu::Buffer); 10] {
         [
             (0, &self.grid),
             (1, &self.constants),
@@ -150,7 +142,6 @@ impl DeviceState {
             (17, &self.walls),
             (20, &self.boundary),
             (21, &self.boundary_phase),
-            (22, &self.contacts),
         ]
     }
 
@@ -190,7 +181,6 @@ impl DeviceState {
             &self.shapes,
             &self.colliders,
             &self.walls,
-            &self.contacts,
             &self.control,
         ];
         let optional = [&self.normals, &self.smoothed].into_iter().flatten();

@@ -1,7 +1,6 @@
 //! The compiled passes of a step and the order they run in (docs/gpu.md, "One step"):
 //!
-//! 1. the cell sort of x(t), and x, v and the ids put in its order; the smooth walls'
-//!    contacts at x(t);
+//! 1. the cell sort of x(t), and x, v and the ids put in its order;
 //! 2. the non-pressure acceleration (gravity, viscosity, wall friction; the curvature term);
 //! 3. the prediction, then PCISPH iterations, each: density and pressure update, the
 //!    convergence test, the interaction force, the pressure force, the next prediction, the
@@ -27,7 +26,6 @@ use crate::passes::pressure::PressurePass;
 use crate::passes::reduce::ReducePass;
 use crate::passes::reorder::ReorderPass;
 use crate::passes::viscosity::ViscosityPass;
-use crate::passes::wall_contacts::WallContactsPass;
 use crate::passes::xsph::XsphPass;
 use crate::state::DeviceState;
 use sph_core::neighbours::grid::UniformGrid;
@@ -38,7 +36,6 @@ pub struct StepPasses {
     reorder_x: ReorderPass,
     reorder_v: ReorderPass,
     reorder_id: ReorderPass,
-    contacts: Option<WallContactsPass>,
     viscosity: ViscosityPass,
     curvature: Option<CurvaturePass>,
     predict: PredictPass,
@@ -67,7 +64,6 @@ impl StepPasses {
             reorder_v: ReorderPass::new(ctx, &sort.order, &s.v, &s.nonpressure, s.n),
             reorder_id: ReorderPass::new_u32(ctx, &sort.order, &s.id, &s.speed2, s.n),
             sort,
-            contacts: WallContactsPass::new(ctx, s),
             viscosity: ViscosityPass::new(ctx, s),
             curvature: CurvaturePass::new(ctx, s),
             predict: PredictPass::new(ctx, s),
@@ -95,9 +91,6 @@ impl StepPasses {
         encoder.copy_buffer_to_buffer(&s.nonpressure, 0, &s.v, 0, bytes);
         self.reorder_id.record(encoder);
         encoder.copy_buffer_to_buffer(&s.speed2, 0, &s.id, 0, s.n as u64 * 4);
-        if let Some(contacts) = &self.contacts {
-            contacts.record(encoder);
-        }
         self.viscosity.record(encoder);
         if let Some(curvature) = &self.curvature {
             curvature.record(encoder);

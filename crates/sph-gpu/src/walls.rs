@@ -12,7 +12,7 @@ use sph_core::wall::{SmoothWalls, WallSolid, edge, profile};
 /// The most smooth walls and cuts a GPU scene has (`MAX_WALLS`, `MAX_CUTS` of the shader).
 pub const MAX_WALLS: usize = 16;
 pub const MAX_CUTS: usize = 32;
-/// Contact slots per particle, two `vec4` each (`MAX_CONTACTS` of the shader).
+/// Contacts a particle keeps (`MAX_CONTACTS` of the shader).
 pub const MAX_CONTACTS: usize = 4;
 
 const PROFILE_SAMPLES: usize = profile::INTERVALS + 2;
@@ -47,14 +47,15 @@ pub fn unsupported(list: &[WallSolid]) -> Option<String> {
     }
 }
 
-/// The `Walls` uniform of `walls` (every count 0 without walls); `guard`: whether the wall
+/// The `Walls` uniform of `walls` (a placeholder vec4 without walls); `guard`: whether the wall
 /// guard runs. [`unsupported`] must have passed on its walls.
 pub fn uniform_words(walls: &SmoothWalls, guard: bool) -> Vec<u32> {
-    let mut words = vec![0u32; WORDS];
     let list = walls.walls();
     if list.is_empty() {
-        return words;
+        // No pass reads it then: one vec4 rather than 54 KB.
+        return vec![0; 4];
     }
+    let mut words = vec![0u32; WORDS];
     let f = |v: f32| v.to_bits();
     let v4 = |v: Vec3, w: f32| [f(v.x), f(v.y), f(v.z), f(w)];
     let profile = &walls.profiles()[0];

@@ -1,6 +1,6 @@
 //! The wall guard and each particle's |v|² for the stability check (`shaders/guard.wgsl`),
-//! the CPU's `geometry::collide::Collider::resolve` after integration (and XSPH); it writes the
-//! step's final positions and velocities.
+//! the CPU's `geometry::collide::Collider::resolve` after integration (and XSPH), then the
+//! curved and cut smooth walls' own guard; it writes the step's final positions and velocities.
 
 use super::Pass;
 use crate::context::GpuContext;
@@ -21,7 +21,7 @@ impl GuardPass {
             }
             None => "guard_direct",
         };
-        Self(Pass::particle(ctx, "guard", &format!("{}\n{SOURCE}", super::WALLS), entry, s, &own))
+        Self(Pass::particle(ctx, "guard", &super::with_solids(s, SOURCE), entry, s, &own))
     }
 
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {

@@ -18,7 +18,6 @@ pub mod pressure;
 pub mod reduce;
 pub mod reorder;
 pub mod viscosity;
-pub mod wall_contacts;
 pub mod xsph;
 
 use crate::context::GpuContext;
@@ -26,7 +25,7 @@ use crate::state::DeviceState;
 
 const SPH_HEADER: &str = include_str!("../../../../shaders/sph.wgsl");
 const SHAPES: &str = include_str!("../../../../shaders/shape_table.wgsl");
-pub(crate) const WALLS: &str = include_str!("../../../../shaders/walls.wgsl");
+const WALLS: &str = include_str!("../../../../shaders/walls.wgsl");
 const BOUNDARY_PARTICLES: &str = include_str!("../../../../shaders/boundary_particles.wgsl");
 const SMOOTH_WALLS: &str = include_str!("../../../../shaders/smooth_walls.wgsl");
 

@@ -8,7 +8,7 @@
 //!   cargo run --release --example validate -- contact       # contact-angle sweep = the calibration
 //!   cargo run --release --example validate -- contact --angles 40,50,55,60,80,100,120,140  # ask θ, get θ?
 //!   cargo run --release --example validate -- surface       # surface detectors compared
-//!   cargo run --release --example validate -- drip [--spacing 0.003]  # the dripping tap's drops against Tate's law (8 s)
+//!   cargo run --release --example validate -- drip [--spacing 0.003] [--for 8]  # the dripping tap's drops against Tate's law
 //!   cargo run --release --example validate -- egg [--spacing 0.0025]  # where the cracked egg's white and yolk come to rest
 //!   cargo run --release --example validate -- sauce [--spacing 0.007]  # cherry sauce's film on its ball and its drips
 //!   cargo run --release --example validate -- crown [--spacing 0.009] [--for 0.25]  # the water crown's wall and radius
@@ -120,6 +120,7 @@ fn main() {
         if let Some(s) = &spacing {
             overrides = vec![s.as_str()];
         }
+        let duration = text_argument("--for").map_or(duration, |t| t.parse().expect("--for T (seconds)"));
         let sets = set_arguments();
         overrides.extend(sets.iter().map(String::as_str));
         println!("{}", drip::dripping_tap(options, &overrides, duration).table());

@@ -184,13 +184,12 @@ fn a_continuous_stream_blows_bubbles_that_pinch_off_one_after_another() {
 }
 
 /// The tap drips drops of one size at a steady rate (sph_validate::drip, `cargo run --release
-/// --example validate -- drip`), and prints their mass against Tate's law with the Harkins–Brown
-/// correction. That comparison does not meet the 15 % asked for: the drops weigh 1.15–1.55 × the
-/// prediction, depending on which rim radius the wetting water hangs from (docs/validation.md,
-/// "Dripping tap"), so it is printed, not asserted.
+/// --example validate -- drip`), each weighing what Tate's law with the Harkins–Brown
+/// correction says the nozzle's 22 mm rim holds at the γ `sphrs info` prints, within 15 %
+/// (measured 1.11×; 1.09× at Δx = 3 mm, 1.03× at 5 mm: docs/validation.md, "Dripping tap").
 #[test]
-fn the_tap_drips_drops_of_one_size_at_a_steady_rate() {
-    let report = sph_validate::drip::dripping_tap(sph_validate::Options::default(), &[], 8.0);
+fn the_tap_drips_drops_of_one_size_at_a_steady_rate_as_tates_law_says() {
+    let report = sph_validate::drip::dripping_tap(sph_validate::Options::default(), &[], 12.0);
     println!("{}", report.table());
     let times: Vec<f64> = report.drops.iter().map(|d| d.time).collect();
     let gaps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
@@ -200,6 +199,8 @@ fn the_tap_drips_drops_of_one_size_at_a_steady_rate() {
     assert!(report.drops.len() >= 4, "the tap must drip: {} drops", report.drops.len());
     assert!(sd < 0.2 * mean, "drops must come at a steady rate: interval {mean:.3} ± {sd:.3} s");
     assert!(report.spread() < 0.1, "drops of one size: {:.1} %", report.spread() * 100.0);
+    let tate = report.mean_mass() / report.predicted_mass;
+    assert!((tate - 1.0).abs() < 0.15, "drops of {tate:.3} × Tate–Harkins–Brown at the rim");
 }
 
 #[test]

@@ -117,9 +117,24 @@ impl DripReport {
     }
 }
 
-/// Runs scenes/dripping_tap.toml with `overrides` for `duration` s and measures each drop.
+/// Runs scenes/dripping_tap.toml with `overrides` for `duration` s (its supply too) and measures
+/// each drop. At
+/// another particle spacing the nozzle keeps the wall thickness it has as written (its layer
+/// count rescaled to the nearest whole number), unless `overrides` set `solid[0].layers`: the
+/// drop hangs from the tube's outer surface, which is a property of the tap, not of Δx.
 pub fn dripping_tap(options: Options, overrides: &[&str], duration: f64) -> DripReport {
-    let scene = crate::load_scene(&crate::shipped_scene("dripping_tap"), overrides);
+    let path = crate::shipped_scene("dripping_tap");
+    let written = crate::load_scene(&path, &[]);
+    let thickness = written.solids[0].layers as f64 * written.simulation.particle_spacing as f64;
+    // The scene's duration is the supply's: it runs as long as the measurement.
+    let until = format!("simulation.duration={duration}");
+    let mut overrides: Vec<&str> = [&[until.as_str()], overrides].concat();
+    let spacing = crate::load_scene(&path, &overrides).simulation.particle_spacing as f64;
+    let keep = format!("solid[0].layers={}", (thickness / spacing).round().max(1.0));
+    if !overrides.iter().any(|o| o.trim_start().starts_with("solid[0].layers")) {
+        overrides.push(&keep);
+    }
+    let scene = crate::load_scene(&path, &overrides);
     let tube = scene.solids.first().expect("the tap");
     let (radius, layers) = match &tube.shape {
         sph_core::geometry::shape::Shape::Cylinder { radius, base, .. } => {

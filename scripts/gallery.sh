@@ -19,7 +19,7 @@ shots=(
   water_crown:3,6,9,15
   cherry_sauce:10,25,100,250
   wetting:1,3,8,20
-  dripping_tap:58,62,65,67
+  dripping_tap:76,83,85,86
   blowing_bubbles:17,25,42,70
   popping_bubbles:45,50,55,100
 )

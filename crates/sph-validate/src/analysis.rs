@@ -9,7 +9,8 @@
 //!   (the l = 2 mode), [`fit_sphere`];
 //! - clustering and break-up: [`nearest_neighbour_distances`], [`clustered_fraction`],
 //!   [`isolated_count`], [`component_sizes`], [`outside_main_body`];
-//! - wetting: [`contact_angle`] of a sessile drop, by a spherical-cap formula and a sphere fit;
+//! - wetting: [`contact_angle`] of a sessile drop, by a spherical-cap formula and a sphere fit,
+//!   and [`wall_layer`], the order of the particles in a layer along the wall;
 //! - time series: [`linear_fit`] ([`weighted_linear_fit`]) and [`fit_damped_oscillation`] (frequency and damping of an
 //!   oscillating drop).
 //!
@@ -1036,10 +1037,105 @@ fn symmetric_eigenvalues(m: [[f64; 3]; 3]) -> [f64; 3] {
     ev
 }
 
+/// The structure of one layer of particles parallel to a wall at y = `wall_y`: those with
+/// `lo`Δx ≤ y − wall_y < `hi`Δx.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LayerMeasure {
+    /// Particles in the layer.
+    pub count: usize,
+    /// Their mean height above the wall, in Δx.
+    pub height: f64,
+    /// Particles per Δx² of the disc they cover (radius: the farthest from their centroid +
+    /// Δx/2); a square lattice of spacing Δx has 1.
+    pub areal_density: f64,
+    /// Mean |Σ_j exp(4iφ_ij)|/N_i over the particles with at least two in-layer neighbours
+    /// within 1.25Δx (φ_ij the bond's angle in the wall's plane): 1 on a square lattice.
+    pub square_order: f64,
+    /// The same with exp(6iφ): 1 on a triangular (close-packed) lattice.
+    pub hexagonal_order: f64,
+}
+
+/// [`LayerMeasure`] of the particles of `points` in the slab `lo`Δx ≤ y − wall_y < `hi`Δx.
+pub fn wall_layer(points: &[Vec3], wall_y: f64, dx: f64, lo: f64, hi: f64) -> LayerMeasure {
+    let layer: Vec<(f64, f64, f64)> = points
+        .iter()
+        .map(|p| (p.x as f64, p.y as f64 - wall_y, p.z as f64))
+        .filter(|&(_, y, _)| y >= lo * dx && y < hi * dx)
+        .collect();
+    let n = layer.len();
+    let mut out = LayerMeasure {
+        count: n,
+        height: f64::NAN,
+        areal_density: f64::NAN,
+        square_order: f64::NAN,
+        hexagonal_order: f64::NAN,
+    };
+    if n == 0 {
+        return out;
+    }
+    out.height = layer.iter().map(|p| p.1).sum::<f64>() / n as f64 / dx;
+    let (cx, cz) =
+        (layer.iter().map(|p| p.0).sum::<f64>() / n as f64, layer.iter().map(|p| p.2).sum::<f64>() / n as f64);
+    let reach = layer.iter().map(|p| ((p.0 - cx).powi(2) + (p.2 - cz).powi(2)).sqrt()).fold(0.0, f64::max) + 0.5 * dx;
+    out.areal_density = n as f64 / (PI * reach * reach) * dx * dx;
+    // Nearest neighbours only: within 1.5Δx a square lattice's diagonals would cancel its ψ4.
+    let link2 = (1.25 * dx).powi(2);
+    let (mut square, mut hexagonal, mut counted) = (0.0, 0.0, 0usize);
+    for (i, a) in layer.iter().enumerate() {
+        let (mut s4, mut s6, mut k) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64), 0usize);
+        for (j, b) in layer.iter().enumerate() {
+            let (ux, uz) = (b.0 - a.0, b.2 - a.2);
+            if i != j && ux * ux + uz * uz < link2 {
+                let phi = uz.atan2(ux);
+                s4 = (s4.0 + (4.0 * phi).cos(), s4.1 + (4.0 * phi).sin());
+                s6 = (s6.0 + (6.0 * phi).cos(), s6.1 + (6.0 * phi).sin());
+                k += 1;
+            }
+        }
+        if k >= 2 {
+            square += s4.0.hypot(s4.1) / k as f64;
+            hexagonal += s6.0.hypot(s6.1) / k as f64;
+            counted += 1;
+        }
+    }
+    if counted > 0 {
+        out.square_order = square / counted as f64;
+        out.hexagonal_order = hexagonal / counted as f64;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use sph_core::rng;
+
+    #[test]
+    fn a_wall_layer_tells_a_square_lattice_from_a_triangular_one() {
+        let dx = 0.01;
+        let square: Vec<Vec3> = (-10..=10)
+            .flat_map(|i| (-10..=10).map(move |k| Vec3::new(i as f32 * dx, 0.5 * dx, k as f32 * dx)))
+            .filter(|p| p.x * p.x + p.z * p.z < (10.0 * dx).powi(2))
+            .collect();
+        let s = wall_layer(&square, 0.0, dx as f64, 0.0, 1.0);
+        // Triangular at the spacing of the same areal density would be denser; here the same
+        // bond length Δx.
+        let triangular: Vec<Vec3> = (-12..=12)
+            .flat_map(|r| {
+                (-12..=12).map(move |c| {
+                    Vec3::new((c as f32 + 0.5 * (r & 1) as f32) * dx, 0.5 * dx, r as f32 * dx * 0.866_025_4)
+                })
+            })
+            .filter(|p| p.x * p.x + p.z * p.z < (10.0 * dx).powi(2))
+            .collect();
+        let t = wall_layer(&triangular, 0.0, dx as f64, 0.0, 1.0);
+        println!("square {s:?}\ntriangular {t:?}");
+        assert!((s.height - 0.5).abs() < 1e-6 && (t.height - 0.5).abs() < 1e-6);
+        assert!(s.square_order > 0.95 && s.hexagonal_order < 0.4, "{s:?}");
+        assert!(t.hexagonal_order > 0.95 && t.square_order < 0.4, "{t:?}");
+        assert!((s.areal_density - 0.9).abs() < 0.1 && (t.areal_density / s.areal_density - 1.155).abs() < 0.06);
+        assert_eq!(wall_layer(&square, 0.0, dx as f64, 1.0, 2.0).count, 0);
+    }
 
     #[test]
     fn near_finds_the_points_within_reach_of_another_set() {

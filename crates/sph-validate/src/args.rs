@@ -62,3 +62,8 @@ pub(crate) fn scalar_argument(flag: &str) -> Option<f32> {
 pub(crate) fn jitter_argument() -> Option<f32> {
     list_argument("--jitter").and_then(|v| v.first().copied())
 }
+
+/// Whether `flag` is on the example's command line (`--layers`).
+pub(crate) fn flag_argument(flag: &str) -> bool {
+    std::env::args().any(|a| a == flag)
+}

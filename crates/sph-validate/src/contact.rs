@@ -6,7 +6,7 @@
 
 use crate::Options;
 use crate::analysis;
-use crate::args::{list_argument, scalar_argument, text_argument};
+use crate::args::{flag_argument, list_argument, scalar_argument, text_argument};
 use crate::setup::{History, Setup, kick_randomly, positions, run_mut};
 use sph_core::calibration::wetting::WettingRelation;
 use sph_core::{BackendChoice, Simulation};
@@ -159,7 +159,7 @@ pub fn contact_angles_of(options: Options, asked: Option<f64>) -> (Vec<ContactRo
                 Err(e) => format!(
                     "| {ratio} | {vacuum:.1}° | {paper:.1}° | {protocol_cell} | {label} | {start:.0}° | – | – | – | – | – | stopped: {e} |"
                 ),
-                Ok(Settled { cap, sphere, t, trace, outside, fps, history }) => {
+                Ok(Settled { cap, sphere, t, trace, outside, fps, history, .. }) => {
                     runs.push(ContactRun {
                         ratio: ratio as f64,
                         receding: label == "receding",
@@ -229,6 +229,8 @@ pub struct Ended {
     pub angle: Result<(f64, f64), String>,
     /// c_σβ/c_ββ as the scene resolved it.
     pub ratio: f32,
+    /// The first and second particle layers on the plate at the end (None: the run stopped).
+    pub layers: Option<[analysis::LayerMeasure; 2]>,
 }
 
 /// Each start of `case` settled.
@@ -254,9 +256,9 @@ pub fn settle_unagitated(options: Options, case: &Unagitated) -> Vec<Ended> {
     };
     case.starts
         .iter()
-        .map(|&start| Ended {
-            angle: settle(&plate.setup(start, agitation), agitation, 0).map(|s| (s.cap, s.sphere)),
-            ratio,
+        .map(|&start| {
+            let settled = settle(&plate.setup(start, agitation), agitation, 0);
+            Ended { layers: settled.as_ref().ok().map(|s| s.layers), angle: settled.map(|s| (s.cap, s.sphere)), ratio }
         })
         .collect()
 }
@@ -272,7 +274,9 @@ fn resolved_ratio(setup: &Setup) -> f32 {
 /// wall without agitation, each from a flat sheet, a hemisphere and a tall column
 /// (`--starts sheet,hemisphere,column`), with `--cells R` [11], `--nu N` [2e-4], `--duration S`
 /// [7], `--c-fluid C` [−1400], `--dt S` [0.002], `--jitter J` [0]: the table of
-/// docs/validation.md, "Smooth walls".
+/// docs/validation.md, "Smooth walls"; `--layers` adds how the particles lie on the plate at
+/// the end (the first two layers' counts, heights, areal densities and square and hexagonal
+/// order, analysis::wall_layer).
 pub fn asked_from_starts(options: Options) {
     if text_argument("--boundary").is_some() {
         panic!("--boundary: `starts` always runs on smooth walls (its table is theirs); leave the option out");
@@ -296,6 +300,7 @@ pub fn asked_from_starts(options: Options) {
         labels.join(", ")
     );
     println!("| asked θ | c_σβ/c_ββ | {} | mean | error | spread |", labels.join(" | "));
+    let mut layer_rows = Vec::new();
     println!("|---|---|{}---|---|---|", "---|".repeat(starts.len()));
     for theta in angles {
         let case = Unagitated {
@@ -329,6 +334,33 @@ pub fn asked_from_starts(options: Options) {
             cells.join(" | "),
             mean - theta as f64
         );
+        if flag_argument("--layers") {
+            layer_rows.extend(ended.iter().zip(&labels).filter_map(|(e, label)| {
+                let [first, second] = e.layers?;
+                Some(format!(
+                    "| {theta}° | {label} | {} | {:.2}Δx | {:.3} | {:.2} | {:.2} | {} | {:.3} | {:.2} | {:.2} |",
+                    first.count,
+                    first.height,
+                    first.areal_density,
+                    first.square_order,
+                    first.hexagonal_order,
+                    second.count,
+                    second.areal_density,
+                    second.square_order,
+                    second.hexagonal_order
+                ))
+            }));
+        }
+    }
+    if !layer_rows.is_empty() {
+        // `--layers`: how the particles lie on the plate at the end (analysis::wall_layer).
+        println!(
+            "\n| asked θ | start | first layer | its height | per Δx² | ψ4 | ψ6 | second layer | per Δx² | ψ4 | ψ6 |"
+        );
+        println!("|---|---|---|---|---|---|---|---|---|---|---|");
+        for row in &layer_rows {
+            println!("{row}");
+        }
     }
 }
 
@@ -474,6 +506,8 @@ struct Settled {
     outside: usize,
     fps: u64,
     history: History,
+    /// The first and second particle layers on the plate at the end.
+    layers: [analysis::LayerMeasure; 2],
 }
 
 /// Runs `setup` under `agitation`, its kicks drawn from `state`, measuring the angle each
@@ -512,7 +546,10 @@ fn settle(setup: &Setup, agitation: Agitation, mut state: u64) -> Result<Settled
     let broke_up = 100 * outside > sim.fluid().len();
     let (cap, sphere) =
         if broke_up { (f64::NAN, f64::NAN) } else { (cap_sum / samples as f64, sphere_sum / samples as f64) };
-    Ok(Settled { cap, sphere, t, trace, outside, fps, history })
+    let end = positions(&sim);
+    let layers =
+        [analysis::wall_layer(&end, 0.0, dx as f64, 0.0, 1.0), analysis::wall_layer(&end, 0.0, dx as f64, 1.0, 2.0)];
+    Ok(Settled { cap, sphere, t, trace, outside, fps, history, layers })
 }
 
 /// Per case: the measured angle against what each relation predicts.

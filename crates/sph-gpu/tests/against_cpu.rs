@@ -140,37 +140,42 @@ fn one_step_matches_the_cpu_for_every_model() {
     for (model, kernel) in
         [("cosine", "cubic"), ("dpd", "poly6_spiky"), ("akinci", "cubic"), ("akinci2013", "poly6_spiky")]
     {
-        let scene = two_fluid_box(model, kernel, 0.3, 3);
-        let mut cpu = start(scene.clone(), BackendChoice::Cpu);
-        let mut gpu = start(scene.clone(), BackendChoice::Gpu);
-        let mut nudged = start(scene, BackendChoice::Cpu);
-        let moved: Vec<Vec3> =
-            nudged.fluid().position.iter().map(|p| Vec3::new(f32::from_bits(p.x.to_bits() + 1), p.y, p.z)).collect();
-        nudged.set_positions(&moved).expect("finite positions");
-        for sim in [&mut cpu, &mut gpu, &mut nudged] {
-            sim.step().expect("a stable step");
-        }
-        let (on_gpu, rounding) = (differences(&cpu, &gpu), differences(&cpu, &nudged));
-        println!(
-            "{model:>10}/{kernel:<11} n = {}, {} iterations, rms pressure accel {:.3e}, rms interaction accel {:.3e} m/s²",
-            cpu.fluid().id.len(),
-            gpu.last_step().iterations,
-            rms(cpu.pressure_acceleration()),
-            rms(cpu.interaction_acceleration()),
-        );
-        println!("    gpu vs cpu:          {on_gpu}");
-        println!("    cpu vs cpu + 1 ulp:  {rounding}");
-        assert_eq!(cpu.last_step().iterations, gpu.last_step().iterations);
-        assert!(on_gpu.density < 1e-5, "{model}: density {:.2e}", on_gpu.density);
-        assert!(on_gpu.interaction_accel < 1e-4, "{model}: interaction {:.2e}", on_gpu.interaction_accel);
-        assert!(on_gpu.pressure <= 1.5 * rounding.pressure.max(1e-5), "{model}: pressure {on_gpu:?} vs {rounding:?}");
-        assert!(
-            on_gpu.pressure_accel <= 1.5 * rounding.pressure_accel.max(1e-4),
-            "{model}: pressure acceleration {on_gpu:?} vs {rounding:?}"
-        );
-        // After integration, XSPH (ε = 0.3) and the wall guard.
-        assert!(on_gpu.velocity <= 1.5 * rounding.velocity.max(1e-5), "{model}: velocity {on_gpu:?} vs {rounding:?}");
+        one_step_against_the_cpu(two_fluid_box(model, kernel, 0.3, 3), &format!("{model}/{kernel}"));
     }
+}
+
+/// One step of `scene` on the GPU, on the CPU and on the CPU from positions moved by one ulp
+/// in x, printed under `label`, with the bounds above asserted.
+fn one_step_against_the_cpu(scene: Scene, label: &str) {
+    let mut cpu = start(scene.clone(), BackendChoice::Cpu);
+    let mut gpu = start(scene.clone(), BackendChoice::Gpu);
+    let mut nudged = start(scene, BackendChoice::Cpu);
+    let moved: Vec<Vec3> =
+        nudged.fluid().position.iter().map(|p| Vec3::new(f32::from_bits(p.x.to_bits() + 1), p.y, p.z)).collect();
+    nudged.set_positions(&moved).expect("finite positions");
+    for sim in [&mut cpu, &mut gpu, &mut nudged] {
+        sim.step().expect("a stable step");
+    }
+    let (on_gpu, rounding) = (differences(&cpu, &gpu), differences(&cpu, &nudged));
+    println!(
+        "{label:>22} n = {}, {} iterations, rms pressure accel {:.3e}, rms interaction accel {:.3e} m/s²",
+        cpu.fluid().id.len(),
+        gpu.last_step().iterations,
+        rms(cpu.pressure_acceleration()),
+        rms(cpu.interaction_acceleration()),
+    );
+    println!("    gpu vs cpu:          {on_gpu}");
+    println!("    cpu vs cpu + 1 ulp:  {rounding}");
+    assert_eq!(cpu.last_step().iterations, gpu.last_step().iterations);
+    assert!(on_gpu.density < 1e-5, "{label}: density {:.2e}", on_gpu.density);
+    assert!(on_gpu.interaction_accel < 1e-4, "{label}: interaction {:.2e}", on_gpu.interaction_accel);
+    assert!(on_gpu.pressure <= 1.5 * rounding.pressure.max(1e-5), "{label}: pressure {on_gpu:?} vs {rounding:?}");
+    assert!(
+        on_gpu.pressure_accel <= 1.5 * rounding.pressure_accel.max(1e-4),
+        "{label}: pressure acceleration {on_gpu:?} vs {rounding:?}"
+    );
+    // After integration, XSPH (if on) and the wall guard.
+    assert!(on_gpu.velocity <= 1.5 * rounding.velocity.max(1e-5), "{label}: velocity {on_gpu:?} vs {rounding:?}");
 }
 
 /// Two fluids in a tank of smooth walls (`boundary = "smooth"`) holding a sphere, a dome (a
@@ -267,33 +272,6 @@ fn one_step_on_smooth_walls_matches_the_cpu() {
         return;
     }
     for (model, kernel) in [("cosine", "cubic"), ("akinci2013", "poly6_spiky")] {
-        let scene = smooth_wall_tank(model, kernel);
-        let mut cpu = start(scene.clone(), BackendChoice::Cpu);
-        let mut gpu = start(scene.clone(), BackendChoice::Gpu);
-        let mut nudged = start(scene, BackendChoice::Cpu);
-        let moved: Vec<Vec3> =
-            nudged.fluid().position.iter().map(|p| Vec3::new(f32::from_bits(p.x.to_bits() + 1), p.y, p.z)).collect();
-        nudged.set_positions(&moved).expect("finite positions");
-        for sim in [&mut cpu, &mut gpu, &mut nudged] {
-            sim.step().expect("a stable step");
-        }
-        let (on_gpu, rounding) = (differences(&cpu, &gpu), differences(&cpu, &nudged));
-        println!(
-            "smooth {model:>10}/{kernel:<11} n = {}, rms pressure accel {:.3e}, rms interaction accel {:.3e} m/s²",
-            cpu.fluid().id.len(),
-            rms(cpu.pressure_acceleration()),
-            rms(cpu.interaction_acceleration()),
-        );
-        println!("    gpu vs cpu:          {on_gpu}");
-        println!("    cpu vs cpu + 1 ulp:  {rounding}");
-        assert_eq!(cpu.last_step().iterations, gpu.last_step().iterations);
-        assert!(on_gpu.density < 1e-5, "{model}: density {:.2e}", on_gpu.density);
-        assert!(on_gpu.interaction_accel < 1e-4, "{model}: interaction {:.2e}", on_gpu.interaction_accel);
-        assert!(on_gpu.pressure <= 1.5 * rounding.pressure.max(1e-5), "{model}: pressure {on_gpu:?} vs {rounding:?}");
-        assert!(
-            on_gpu.pressure_accel <= 1.5 * rounding.pressure_accel.max(1e-4),
-            "{model}: pressure acceleration {on_gpu:?} vs {rounding:?}"
-        );
-        assert!(on_gpu.velocity <= 1.5 * rounding.velocity.max(1e-5), "{model}: velocity {on_gpu:?} vs {rounding:?}");
+        one_step_against_the_cpu(smooth_wall_tank(model, kernel), &format!("smooth walls, {model}/{kernel}"));
     }
 }

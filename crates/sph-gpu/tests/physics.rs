@@ -115,10 +115,26 @@ fn the_dam_break_front_follows_the_cpu() {
     if !gpu_available() {
         return;
     }
+    dam_break_fronts_agree(&[]);
+}
+
+/// The dam break on smooth walls (`simulation.boundary = "smooth"`): the GPU's surge front
+/// follows the CPU's as closely as on boundary particles.
+#[test]
+fn the_dam_break_on_smooth_walls_follows_the_cpu() {
+    if !gpu_available() {
+        return;
+    }
+    dam_break_fronts_agree(&["simulation.boundary=smooth"]);
+}
+
+/// The dam break at Δx = 0.15 m for 0.6 s with `extra` overrides: the GPU's front within 3 %
+/// of the distance the CPU's has travelled, every frame.
+fn dam_break_fronts_agree(extra: &[&str]) {
     let (spacing, duration) = (0.15, 0.6);
-    let (n, cpu) = sph_validate::dam_break::dam_break_front(Options::default(), spacing, duration);
+    let (n, cpu) = sph_validate::dam_break::dam_break_front(Options::default(), spacing, duration, extra);
     let (_, gpu) =
-        sph_validate::dam_break::dam_break_front(Options::default().on(BackendChoice::Gpu), spacing, duration);
+        sph_validate::dam_break::dam_break_front(Options::default().on(BackendChoice::Gpu), spacing, duration, extra);
     let start = cpu[0].1;
     let mut worst = 0.0f64;
     for ((t, c), (_, g)) in cpu.iter().zip(&gpu) {
@@ -129,7 +145,7 @@ fn the_dam_break_front_follows_the_cpu() {
             println!("t = {t:.2} s: front cpu {c:.4} m, gpu {g:.4} m");
         }
     }
-    println!("{n} fluid particles: worst front difference {:.2} % of the distance travelled", worst * 100.0);
+    println!("{extra:?}: {n} fluid particles: worst front difference {:.2} % of the distance travelled", worst * 100.0);
     assert!(worst < 0.03, "the GPU front is {:.2} % off the CPU's", worst * 100.0);
 }
 
@@ -231,37 +247,6 @@ fn a_gpu_checkpoint_resumes_on_either_backend() {
         );
         assert!(worst < 0.02 * dx, "resumed on the {choice}: {worst} m off");
     }
-}
-
-/// The dam break on smooth walls (`simulation.boundary = "smooth"`): the GPU's surge front
-/// follows the CPU's as closely as on boundary particles.
-#[test]
-fn the_dam_break_on_smooth_walls_follows_the_cpu() {
-    if !gpu_available() {
-        return;
-    }
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/dam_break.toml");
-    let overrides = ["simulation.particle_spacing=0.15", "simulation.duration=0.6", "simulation.boundary=smooth"];
-    let front = |choice: BackendChoice| {
-        let mut sim = sph_validate::start(sph_validate::load_scene(path, &overrides), choice);
-        let front = |sim: &sph_core::Simulation| sim.fluid().position.iter().map(|p| p.x).fold(f32::MIN, f32::max);
-        let mut history = vec![front(&sim)];
-        for _ in 0..sim.frame_count() {
-            sim.advance_frame().unwrap_or_else(|e| panic!("{choice}: {e}"));
-            history.push(front(&sim));
-        }
-        (sim.fluid().len(), history)
-    };
-    let ((n, cpu), (_, gpu)) = (front(BackendChoice::Cpu), front(BackendChoice::Gpu));
-    let worst =
-        cpu.iter().zip(&gpu).map(|(c, g)| ((g - c).abs() / (c - cpu[0]).max(0.15)) as f64).fold(0.0f64, f64::max);
-    println!(
-        "smooth walls, {n} fluid particles: front at 0.6 s cpu {:.4} m, gpu {:.4} m; worst difference {:.2} % of the distance travelled",
-        cpu.last().unwrap(),
-        gpu.last().unwrap(),
-        worst * 100.0
-    );
-    assert!(worst < 0.03, "the GPU front is {:.2} % off the CPU's", worst * 100.0);
 }
 
 /// Water sloshing in an egg-shaped bowl of smooth walls (curved, so the walls' own guard

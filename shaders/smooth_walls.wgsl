@@ -1,7 +1,7 @@
 // The solid terms of the particle passes on smooth walls (after walls.wgsl), the CPU's
 // `SmoothWalls`: each sum over boundary particles becomes one profile lookup per contact with
-// a wall, along the contact's normal. The same functions over
-// boundary particles are boundary_particles.wgsl's; a pass is built with one or the other.
+// a wall, along the contact's normal. The same functions over boundary particles are
+// boundary_particles.wgsl's; a pass is built with one or the other.
 
 // A particle's contacts: the first MAX_CONTACTS parts of the walls within (−behind, reach) of
 // x(t), in wall order, as the CPU's `SmoothWalls::update` keeps them once per step. Nothing

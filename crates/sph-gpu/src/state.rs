@@ -65,7 +65,7 @@ pub struct DeviceState {
     pub tables: wgpu::Buffer,
     pub shapes: wgpu::Buffer,
     pub colliders: wgpu::Buffer,
-    /// The smooth walls (`Walls` of `shaders/walls.wgsl`; every count 0 without them).
+    /// The smooth walls (`Walls` of `shaders/walls.wgsl`; one placeholder vec4 without them).
     pub walls: wgpu::Buffer,
     /// Whether the solids are smooth walls (else boundary particles).
     pub smooth_walls: bool,

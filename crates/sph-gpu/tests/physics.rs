@@ -4,7 +4,8 @@
 //! the CPU run's on boundary particles and on smooth walls, water in a curved smooth bowl
 //! following the CPU's, the 90° drop at the CPU's angle, a checkpoint resuming on either
 //! backend, smooth mesh walls refused (and run on the CPU under `auto`), and (on demand,
-//! `-- --ignored`, long on a software adapter) the hydrostatic tank's slope and cube → sphere.
+//! `-- --ignored`, long on a software adapter) the hydrostatic tank's slope, cube → sphere and
+//! a 90° drop on smooth walls.
 //!
 //! Without an adapter the tests say so and pass, unless `SPHRS_REQUIRE_GPU=1` (as in CI).
 
@@ -207,6 +208,36 @@ fn a_90_degree_drop_on_the_gpu_settles_at_the_cpus_angle() {
         c.measured, c.hysteresis, g.measured, g.hysteresis
     );
     assert!((g.measured - c.measured).abs() <= 3.0, "gpu {:.1}° vs cpu {:.1}°", g.measured, c.measured);
+}
+
+/// A drop asked for 90° on a smooth wall, started as a hemisphere and left alone (the
+/// smooth walls' table of docs/validation.md: 11Δx, ν = 2e-4, 7 s, zero gravity): on the GPU it
+/// settles at the CPU's angle within 2°.
+#[test]
+#[ignore]
+fn a_90_degree_drop_on_smooth_walls_on_the_gpu_settles_at_the_cpus_angle() {
+    if !gpu_available() {
+        return;
+    }
+    let case = sph_validate::contact::Unagitated {
+        adhesion: "contact_angle_deg = 90".into(),
+        c_fluid: -1400.0,
+        cells: 11.0,
+        starts: vec![sph_validate::contact::Start::Cap(90.0)],
+        viscosity: 2e-4,
+        duration: 7.0,
+        boundary: sph_core::wall::BoundaryMethod::Smooth,
+        dt: 0.002,
+        jitter: 0.0,
+    };
+    let angle = |choice: BackendChoice| {
+        let ended = sph_validate::contact::settle_unagitated(Options::default().on(choice), &case);
+        let (cap, sphere) = ended[0].angle.clone().unwrap_or_else(|e| panic!("{choice}: {e}"));
+        0.5 * (cap + sphere)
+    };
+    let (cpu, gpu) = (angle(BackendChoice::Cpu), angle(BackendChoice::Gpu));
+    println!("asked 90° on smooth walls, hemisphere start: cpu {cpu:.1}°, gpu {gpu:.1}°");
+    assert!((gpu - cpu).abs() <= 2.0, "gpu {gpu:.1}° vs cpu {cpu:.1}°");
 }
 
 /// A GPU run checkpointed and resumed on the GPU goes on as the uninterrupted run (to rounding:

@@ -56,7 +56,8 @@ impl GpuBackend {
     pub fn new(ctx: GpuContext, model: &Model, particles: ParticleState) -> Result<Self, BackendError> {
         support::check(model, &particles, &ctx)?;
         let ParticleState { mut fluid, mut boundary, colliders, walls, .. } = particles;
-        let walls = SmoothWalls::for_model(walls, model, 0);
+        let adhesion = model.interaction.as_ref().map(|p| &p.solid_shape);
+        let walls = SmoothWalls::for_kernels(walls, model.resolution.kernels(), adhesion, 0);
         let g = &model.grid;
         let grid = UniformGrid::new(g.lo, g.hi, g.reach, g.cells_per_radius);
         let mut boundary_cells = CellSort::default();

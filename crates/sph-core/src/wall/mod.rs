@@ -228,11 +228,15 @@ impl SmoothWalls {
         }
     }
 
-    /// The walls of `model` with its kernels and adhesion shape, buffers for `capacity` fluid
-    /// particles: what every backend builds from the scene's smooth solids.
-    pub fn for_model(walls: Vec<WallSolid>, model: &crate::model::Model, capacity: usize) -> Self {
-        let adhesion = model.interaction.as_ref().map(|p| &p.solid_shape);
-        match model.resolution.kernels() {
+    /// [`SmoothWalls::new`] with the run's kernel pair: what every backend builds from the
+    /// scene's smooth solids.
+    pub fn for_kernels(
+        walls: Vec<WallSolid>,
+        kernels: crate::kernels::KernelPair,
+        adhesion: Option<&crate::interaction::InteractionShape>,
+        capacity: usize,
+    ) -> Self {
+        match kernels {
             crate::kernels::KernelPair::Poly6Spiky { density, gradient } => {
                 Self::new(walls, &density, &gradient, adhesion, capacity)
             }

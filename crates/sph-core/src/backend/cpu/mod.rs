@@ -109,7 +109,8 @@ impl CpuBackend {
             KernelPair::Poly6Spiky { density, .. } => Box::new(Pcisph::new(settings, density, capacity)),
             KernelPair::Cubic(k) => Box::new(Pcisph::new(settings, k, capacity)),
         };
-        let walls = SmoothWalls::for_model(walls, model, capacity);
+        let adhesion = model.interaction.as_ref().map(|p| &p.solid_shape);
+        let walls = SmoothWalls::for_kernels(walls, kernels, adhesion, capacity);
         let mut forces: Vec<Box<dyn NonPressureForce>> = vec![Box::new(Viscosity)];
         let interaction = model.interaction.as_ref().and_then(|p| {
             if p.model.entry().curvature_term

@@ -4,11 +4,10 @@
 // a keyframed solid is refused before a GPU run.
 
 // The tables' sizes: the profile's 1024 intervals (+1 node, +1 trailing zero), the edge
-// grid's 49² nodes two floats each.
+// grid's 49² nodes two floats each. `Walls` holds at most 16 walls and 32 cuts
+// (crates/sph-gpu/src/walls.rs).
 const PROFILE_SAMPLES: u32 = 1026u;
 const EDGE_NODES: u32 = 49u;
-const MAX_WALLS: u32 = 16u;
-const MAX_CUTS: u32 = 32u;
 // Contacts a particle keeps, as the CPU's MAX_TOUCHES.
 const MAX_CONTACTS: u32 = 4u;
 

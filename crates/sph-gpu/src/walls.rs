@@ -12,8 +12,6 @@ use sph_core::wall::{SmoothWalls, WallSolid, edge, profile};
 /// The most smooth walls and cuts a GPU scene has (`MAX_WALLS`, `MAX_CUTS` of the shader).
 pub const MAX_WALLS: usize = 16;
 pub const MAX_CUTS: usize = 32;
-/// Contacts a particle keeps (`MAX_CONTACTS` of the shader).
-pub const MAX_CONTACTS: usize = 4;
 
 const PROFILE_SAMPLES: usize = profile::INTERVALS + 2;
 const EDGE_NODES: usize = edge::STEPS + 1;
@@ -23,10 +21,10 @@ const CUT_WORDS: usize = MAX_CUTS * 2 * 4;
 const PROFILE_WORDS: usize = PROFILE_SAMPLES * 2 * 4;
 const EDGE_WORDS: usize = EDGE_NODES * EDGE_NODES * 2 + 2;
 /// Words of the uniform (its struct's size over 4).
-pub const WORDS: usize = HEADER_WORDS + MAX_WALLS * WALL_WORDS + CUT_WORDS + PROFILE_WORDS + EDGE_WORDS;
+const WORDS: usize = HEADER_WORDS + MAX_WALLS * WALL_WORDS + CUT_WORDS + PROFILE_WORDS + EDGE_WORDS;
 
-// The shader's table sizes are literals: keep them with the CPU's.
-const _: () = assert!(PROFILE_SAMPLES == 1026 && EDGE_NODES == 49 && MAX_CONTACTS == sph_core::wall::MAX_TOUCHES);
+// The shader's table sizes and MAX_CONTACTS are literals: keep them with the CPU's.
+const _: () = assert!(PROFILE_SAMPLES == 1026 && EDGE_NODES == 49 && sph_core::wall::MAX_TOUCHES == 4);
 
 /// What of the smooth walls `list` this backend does not have, if anything.
 pub fn unsupported(list: &[WallSolid]) -> Option<String> {

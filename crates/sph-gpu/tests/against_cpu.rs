@@ -13,26 +13,9 @@ use sph_gpu::BackendSelector;
 mod common;
 use common::{gpu_available, scene};
 
-/// Two fluids (water under oil) in a closed box, with every pair of the table set.
-fn two_fluid_box(model: &str, kernel: &str, xsph: f32, iterations: u32) -> Scene {
-    let text = format!(
-        r#"
-format = "sphrs-scene/1"
-name = "gpu_vs_cpu"
-[simulation]
-particle_spacing = 0.01
-gravity = [0.0, -9.81, 0.0]
-fps = 100
-substeps = 10
-duration = 0.1
-kernel = "{kernel}"
-interaction_model = "{model}"
-interaction_ratio = 1.4
-xsph = {xsph}
-[simulation.solver]
-min_iterations = {iterations}
-max_iterations = {iterations}
-[[phase]]
+/// Water, oil and a tank, with every pair of the table set: the phases and interactions of
+/// both comparison scenes.
+const TWO_FLUIDS: &str = r#"[[phase]]
 name = "water"
 kind = "fluid"
 rest_density = 1000.0
@@ -60,7 +43,28 @@ phases = ["water", "tank"]
 contact_angle_deg = 70.0
 [[interaction]]
 phases = ["oil", "tank"]
-contact_angle_deg = 40.0
+contact_angle_deg = 40.0"#;
+
+/// Two fluids (water under oil) in a closed box.
+fn two_fluid_box(model: &str, kernel: &str, xsph: f32, iterations: u32) -> Scene {
+    let text = format!(
+        r#"
+format = "sphrs-scene/1"
+name = "gpu_vs_cpu"
+[simulation]
+particle_spacing = 0.01
+gravity = [0.0, -9.81, 0.0]
+fps = 100
+substeps = 10
+duration = 0.1
+kernel = "{kernel}"
+interaction_model = "{model}"
+interaction_ratio = 1.4
+xsph = {xsph}
+[simulation.solver]
+min_iterations = {iterations}
+max_iterations = {iterations}
+{TWO_FLUIDS}
 [[fluid]]
 phase = "water"
 shape = {{ type = "box", min = [0.0, 0.0, 0.0], max = [0.2, 0.07, 0.2] }}
@@ -199,39 +203,11 @@ boundary = "smooth"
 [simulation.solver]
 min_iterations = 3
 max_iterations = 3
-[[phase]]
-name = "water"
-kind = "fluid"
-rest_density = 1000.0
-viscosity = 1e-3
-[[phase]]
-name = "oil"
-kind = "fluid"
-rest_density = 800.0
-viscosity = 2e-3
-[[phase]]
-name = "tank"
-kind = "solid"
-viscosity = 1e-4
+{TWO_FLUIDS}
 [[phase]]
 name = "stone"
 kind = "solid"
 viscosity = 0.0
-[[interaction]]
-phases = ["water", "water"]
-surface_tension = 0.0728
-[[interaction]]
-phases = ["oil", "oil"]
-surface_tension = 0.032
-[[interaction]]
-phases = ["water", "oil"]
-c = -40.0
-[[interaction]]
-phases = ["water", "tank"]
-contact_angle_deg = 70.0
-[[interaction]]
-phases = ["oil", "tank"]
-contact_angle_deg = 40.0
 [[interaction]]
 phases = ["water", "stone"]
 contact_angle_deg = 110.0

@@ -1046,7 +1046,7 @@ pub struct LayerMeasure {
     /// Their mean height above the wall, in Δx.
     pub height: f64,
     /// Particles per Δx² of the disc they cover (radius: the farthest from their centroid +
-    /// Δx/2); a square lattice of spacing Δx has 1.
+    /// Δx/2, which a disc cut from a square lattice of spacing Δx reads as about 0.9).
     pub areal_density: f64,
     /// Mean |Σ_j exp(4iφ_ij)|/N_i over the particles with at least two in-layer neighbours
     /// within 1.25Δx (φ_ij the bond's angle in the wall's plane): 1 on a square lattice.

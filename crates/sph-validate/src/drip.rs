@@ -129,12 +129,12 @@ pub fn dripping_tap(options: Options, overrides: &[&str], duration: f64) -> Drip
     // The scene's duration is the supply's: it runs as long as the measurement.
     let until = format!("simulation.duration={duration}");
     let mut overrides: Vec<&str> = [&[until.as_str()], overrides].concat();
-    let spacing = crate::load_scene(&path, &overrides).simulation.particle_spacing as f64;
-    let keep = format!("solid[0].layers={}", (thickness / spacing).round().max(1.0));
+    let mut scene = crate::load_scene(&path, &overrides);
+    let keep = format!("solid[0].layers={}", (thickness / scene.simulation.particle_spacing as f64).round().max(1.0));
     if !overrides.iter().any(|o| o.trim_start().starts_with("solid[0].layers")) {
         overrides.push(&keep);
+        scene = crate::load_scene(&path, &overrides);
     }
-    let scene = crate::load_scene(&path, &overrides);
     let tube = scene.solids.first().expect("the tap");
     let (radius, layers) = match &tube.shape {
         sph_core::geometry::shape::Shape::Cylinder { radius, base, .. } => {

@@ -254,11 +254,6 @@ impl SmoothWalls {
         &self.profiles
     }
 
-    /// The index in [`SmoothWalls::profiles`] of wall `wall`'s profile.
-    pub fn profile_of(&self, wall: usize) -> usize {
-        self.profile_of[wall]
-    }
-
     /// The edge correction of profile `profile` (None: no box container uses it).
     pub fn edge(&self, profile: usize) -> Option<&EdgeProfile> {
         self.edges[profile].as_ref()
